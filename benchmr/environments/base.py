@@ -1,0 +1,122 @@
+"""The environment interface: the world a robot plans in, and the collision test derived from it.
+
+Units: metres and radians. The world frame has x to the right and y up.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from benchmr.geometry import Pose
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from benchmr.robots import Robot
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """An axis-aligned box in metres."""
+
+    x_min: float
+    y_min: float
+    x_max: float
+    y_max: float
+
+    @property
+    def width(self) -> float:
+        return self.x_max - self.x_min
+
+    @property
+    def height(self) -> float:
+        return self.y_max - self.y_min
+
+
+class CollisionChecker(ABC):
+    """Tests robot poses against one environment for one robot.
+
+    A pose is free when the robot (a point or its footprint polygon placed at the pose) lies inside the
+    environment's bounds and touches no obstacle. ``checks`` and ``check_time_s`` count the single-pose
+    tests made through :meth:`is_free` (the planners' calls), so a run can report its collision time.
+    """
+
+    def __init__(self) -> None:
+        self.checks = 0
+        self.check_time_s = 0.0
+
+    @abstractmethod
+    def _is_free(self, x: float, y: float, yaw: float) -> bool:
+        """Whether the robot at (x m, y m, yaw rad) is collision free."""
+
+    @abstractmethod
+    def are_free(self, states: np.ndarray) -> np.ndarray:
+        """Vectorised test of an ``(N, 3)`` array of poses; returns an ``(N,)`` bool array. Not counted."""
+
+    def is_free(self, x: float, y: float, yaw: float) -> bool:
+        """Counted and timed single-pose test; returns a Python ``bool``."""
+        start = time.perf_counter()
+        free = bool(self._is_free(x, y, yaw))
+        self.check_time_s += time.perf_counter() - start
+        self.checks += 1
+        return free
+
+    def reset_counters(self) -> None:
+        self.checks = 0
+        self.check_time_s = 0.0
+
+
+class Environment(ABC):
+    """A navigation environment: obstacles, bounds, a distance field and default start/goal poses."""
+
+    #: the kind of world, e.g. ``"grid"`` or ``"polygon"``
+    kind: str = "abstract"
+
+    @property
+    @abstractmethod
+    def bounds(self) -> Bounds:
+        """The region a robot may occupy (m)."""
+
+    @property
+    @abstractmethod
+    def resolution(self) -> float:
+        """The environment's characteristic length (m): the cell size of a grid."""
+
+    @property
+    def motion_check_step(self) -> float:
+        """Default spacing (m) of the planners' motion validation: half a cell."""
+        return 0.5 * self.resolution
+
+    @property
+    def dense_check_step(self) -> float:
+        """Spacing (m) of the dense re-check of every reported path: a tenth of a cell."""
+        return 0.1 * self.resolution
+
+    @abstractmethod
+    def start_goal(self, robot: Robot) -> tuple[Pose, Pose]:
+        """The default start and goal poses of this environment (chosen as Bench-MR does)."""
+
+    @abstractmethod
+    def collision_checker(self, robot: Robot) -> CollisionChecker:
+        """The exact collision test of ``robot`` in this environment."""
+
+    @abstractmethod
+    def clearance(self, xy: np.ndarray) -> np.ndarray:
+        """Distance (m) from each point of an ``(N, 2)`` array to the nearest obstacle; 0 inside obstacles."""
+
+    @abstractmethod
+    def draw(self, ax: Axes) -> None:
+        """Draw the obstacles onto a matplotlib axes, in world coordinates."""
+
+    @abstractmethod
+    def describe(self) -> dict[str, Any]:
+        """Plain-data summary for the record: kind, size (m and cells), obstacle fraction, parameters."""
+
+    def occupancy_image(self) -> tuple[np.ndarray, Bounds] | None:
+        """A boolean occupancy image (row 0 at y_min) and its extent, for grids; ``None`` otherwise."""
+        return None

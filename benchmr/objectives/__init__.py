@@ -1,0 +1,5 @@
+"""Optimization objectives."""
+
+from benchmr.objectives.base import Objective
+
+__all__ = ["Objective"]

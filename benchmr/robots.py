@@ -1,0 +1,111 @@
+"""Robots: a footprint (a polygon in the body frame, or a point) and kinematic limits.
+
+The body frame has its origin at the pose's (x, y) and its x axis along the heading. Units: metres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from benchmr.data_files import resolve_data_file
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A wheeled robot.
+
+    Attributes:
+        name: the public name (the YAML file's name).
+        footprint: ``(K, 2)`` polygon vertices in the body frame (m), counter-clockwise; ``None`` for a point.
+        turning_radius: minimum turning radius (m) given to curvature-bounded steer functions.
+        wheelbase: distance (m) between the axles, for forward-propagation models.
+    """
+
+    name: str
+    footprint: np.ndarray | None = field(default=None, compare=False)
+    turning_radius: float = 4.0
+    wheelbase: float = 1.1
+
+    @property
+    def is_point(self) -> bool:
+        return self.footprint is None
+
+    @property
+    def circumscribed_radius(self) -> float:
+        """Largest distance (m) from the body origin to the footprint; 0 for a point."""
+        if self.footprint is None:
+            return 0.0
+        return float(np.max(np.hypot(self.footprint[:, 0], self.footprint[:, 1])))
+
+    def footprint_at(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """The footprint's vertices (m) in the world frame at pose (x, y, yaw); ``(1, 2)`` for a point."""
+        if self.footprint is None:
+            return np.array([[x, y]], dtype=float)
+        c, s = math.cos(yaw), math.sin(yaw)
+        rotation = np.array([[c, -s], [s, c]])
+        return self.footprint @ rotation.T + np.array([x, y])
+
+
+def point_robot(name: str = "point", turning_radius: float = 4.0, wheelbase: float = 1.1) -> Robot:
+    """A point robot (collision-checked at its position only)."""
+    return Robot(name=name, footprint=None, turning_radius=turning_radius, wheelbase=wheelbase)
+
+
+def polygon_robot(
+    name: str,
+    footprint: str | list[list[float]],
+    turning_radius: float = 4.0,
+    wheelbase: float = 1.1,
+    scale: float = 1.0,
+) -> Robot:
+    """A robot whose footprint is a polygon.
+
+    Args:
+        footprint: an SVG file (a shipped name such as ``"car.svg"`` or a path) whose first shape is the
+            footprint, or an explicit list of ``[x, y]`` vertices (m) in the body frame.
+        scale: factor applied to the footprint (Bench-MR's ``env.polygon.scaling``).
+
+    As in Bench-MR, an SVG footprint is centred on the mean of its vertices.
+    """
+    if isinstance(footprint, str):
+        from benchmr.svg import load_svg_polygons
+
+        polygons = load_svg_polygons(resolve_data_file(footprint, "polygon_mazes"))
+        if not polygons:
+            raise ValueError(f"{footprint}: the SVG holds no polygon to use as a robot footprint")
+        vertices = np.asarray(polygons[0], dtype=float)
+        vertices = vertices - vertices.mean(axis=0)
+    else:
+        vertices = np.asarray(footprint, dtype=float)
+        if vertices.ndim != 2 or vertices.shape[1] != 2:
+            raise ValueError(f"robot {name!r}: footprint must be a list of [x, y] vertices")
+    if len(vertices) < 3:
+        raise ValueError(f"robot {name!r}: a footprint polygon needs at least 3 vertices, got {len(vertices)}")
+    vertices = _counter_clockwise(_drop_repeated(vertices * scale))
+    return Robot(name=name, footprint=vertices, turning_radius=turning_radius, wheelbase=wheelbase)
+
+
+def _drop_repeated(vertices: np.ndarray, tolerance: float = 1e-9) -> np.ndarray:
+    """Remove consecutive duplicate vertices and a closing vertex equal to the first."""
+    kept = [vertices[0]]
+    for vertex in vertices[1:]:
+        if np.linalg.norm(vertex - kept[-1]) > tolerance:
+            kept.append(vertex)
+    if len(kept) > 1 and np.linalg.norm(kept[-1] - kept[0]) <= tolerance:
+        kept.pop()
+    return np.array(kept)
+
+
+def _counter_clockwise(vertices: np.ndarray) -> np.ndarray:
+    x, y = vertices[:, 0], vertices[:, 1]
+    signed_area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return vertices if signed_area >= 0 else vertices[::-1].copy()
+
+
+def robot_path(path: str | Path) -> Path:
+    """Resolve a robot footprint file given by shipped name or path."""
+    return resolve_data_file(str(path), "polygon_mazes")

@@ -1,0 +1,55 @@
+"""A scenario: environment, robot, start and goal poses, and the goal tolerances that define 'exact'."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from benchmr.environments.base import CollisionChecker, Environment
+from benchmr.geometry import Pose, wrap_angle
+from benchmr.robots import Robot
+
+
+@dataclass(frozen=True)
+class GoalTolerance:
+    """How close (m, rad) a path's last pose must come to the goal to count as exact."""
+
+    position: float = 0.1
+    heading: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not (self.position > 0 and self.heading > 0):
+            raise ValueError(f"goal_tolerance: position and heading must be > 0, got {self}")
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """One navigation problem for one robot."""
+
+    environment: Environment
+    robot: Robot
+    start: Pose
+    goal: Pose
+    goal_tolerance: GoalTolerance = GoalTolerance()
+
+    @cached_property
+    def collision_checker(self) -> CollisionChecker:
+        return self.environment.collision_checker(self.robot)
+
+    def invalid_reason(self) -> str | None:
+        """Why the start or goal is unusable for this robot (outside the map or in collision), or ``None``."""
+        for label, pose in (("start", self.start), ("goal", self.goal)):
+            if not all(math.isfinite(v) for v in pose):
+                return f"{label} pose {tuple(pose)} is not finite"
+            if not bool(self.collision_checker.are_free(np.array([pose], dtype=float))[0]):
+                return f"{label} pose ({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f}) is in collision for robot {self.robot.name!r}"
+        return None
+
+    def reaches_goal(self, pose: np.ndarray | Pose) -> bool:
+        """Whether ``pose`` is within the goal tolerance, in position and in heading."""
+        x, y, yaw = (float(v) for v in pose)
+        close = math.hypot(x - self.goal.x, y - self.goal.y) <= self.goal_tolerance.position
+        return close and abs(wrap_angle(yaw - self.goal.yaw)) <= self.goal_tolerance.heading

@@ -1,0 +1,5 @@
+"""Post-smoothers."""
+
+from benchmr.smoothers.base import SmoothResult, Smoother
+
+__all__ = ["SmoothResult", "Smoother"]
