@@ -76,6 +76,8 @@ class Environment(ABC):
 
     #: the kind of world, e.g. ``"grid"`` or ``"polygon"``
     kind: str = "abstract"
+    #: a known optimal path length (m) for the default start/goal, e.g. from a Moving AI scenario file
+    reference_length: float | None = None
 
     @property
     @abstractmethod
