@@ -8,6 +8,7 @@ through a pipe, and must therefore be plain data (numpy arrays, dicts, dataclass
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import pickle
@@ -99,10 +100,8 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float) -> Isolated[T]:
 
 def _kill(process: multiprocessing.process.BaseProcess) -> None:
     if process.pid is not None and process.is_alive():
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.kill(process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
 
 
 def _describe_exit(exitcode: int | None) -> str:

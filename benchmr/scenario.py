@@ -45,7 +45,8 @@ class Scenario:
             if not all(math.isfinite(v) for v in pose):
                 return f"{label} pose {tuple(pose)} is not finite"
             if not bool(self.collision_checker.are_free(np.array([pose], dtype=float))[0]):
-                return f"{label} pose ({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f}) is in collision for robot {self.robot.name!r}"
+                where = f"({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f})"
+                return f"{label} pose {where} is in collision or outside the map for robot {self.robot.name!r}"
         return None
 
     def reaches_goal(self, pose: np.ndarray | Pose) -> bool:

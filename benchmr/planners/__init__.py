@@ -1,5 +1,5 @@
 """Motion planners."""
 
-from benchmr.planners.base import PlanResult, Planner, Problem
+from benchmr.planners.base import Planner, PlanResult, Problem
 
 __all__ = ["PlanResult", "Planner", "Problem"]

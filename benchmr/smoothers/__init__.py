@@ -1,5 +1,5 @@
 """Post-smoothers."""
 
-from benchmr.smoothers.base import SmoothResult, Smoother
+from benchmr.smoothers.base import Smoother, SmoothResult
 
 __all__ = ["SmoothResult", "Smoother"]

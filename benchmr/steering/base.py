@@ -5,6 +5,7 @@ Units: metres and radians. A curve is sampled as an ``(N, 3)`` array of poses, b
 
 from __future__ import annotations
 
+import itertools
 import math
 from abc import ABC, abstractmethod
 
@@ -54,7 +55,7 @@ class SteerFunction(ABC):
         if len(waypoints) < 2:
             return waypoints.copy()
         pieces = [waypoints[:1]]
-        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+        for a, b in itertools.pairwise(waypoints):
             pieces.append(self.curve(a, b, max_step, rotation_radius)[1:])
         return np.concatenate(pieces)
 
@@ -68,7 +69,7 @@ class SteerFunction(ABC):
         n_states = len(waypoints)
         if n_states < 2 or count < n_states:
             return waypoints.copy()
-        lengths = [self.distance(a, b) for a, b in zip(waypoints[:-1], waypoints[1:], strict=True)]
+        lengths = [self.distance(a, b) for a, b in itertools.pairwise(waypoints)]
         remaining_length = float(sum(lengths))
         remaining = count
         last = n_states - 1

@@ -1,0 +1,88 @@
+"""The ``benchmr`` command: a Hydra app that runs one benchmark run (or, with ``-m``, a sweep of them).
+
+    benchmr env=random_indoor robot=car planner=rrt_star steer=reeds_shepp time_limit=2 seed=3
+
+Each run writes ``record.json`` into the Hydra output folder and prints a one-line summary with its path.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, open_dict
+
+from benchmr.components import CONF_DIR, GROUPS
+from benchmr.records import RECORD_FILE
+from benchmr.records import run_id as compute_run_id
+from benchmr.run import identity_config, run
+
+
+def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[dict[str, Any]]:
+    """Run the job's runs: one per seed of ``control.seeds`` (or the single ``seed``), one record each."""
+    seeds = cfg.control.seeds
+    if seeds is None:
+        plan = [(int(cfg.seed), output_dir)]
+    else:
+        plan = [(int(seed), output_dir / f"seed={int(seed)}") for seed in seeds]
+    records = []
+    for seed, folder in plan:
+        run_cfg = cfg.copy()
+        with open_dict(run_cfg):
+            run_cfg.seed = seed
+        existing = _existing_record(folder, compute_run_id(identity_config(run_cfg)))
+        if existing is not None and cfg.control.skip_existing:
+            records.append(existing)
+            continue
+        record = run(run_cfg, choices, folder)
+        records.append(record)
+        if not cfg.control.quiet:
+            print(summary_line(record, folder / RECORD_FILE), flush=True)
+    return records
+
+
+def _existing_record(folder: Path, expected_id: str) -> dict[str, Any] | None:
+    path = folder / RECORD_FILE
+    if not path.is_file():
+        return None
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    return record if isinstance(record, dict) and record.get("run_id") == expected_id else None
+
+
+def summary_line(record: dict[str, Any], path: Path) -> str:
+    """A one-line summary of a run's outcome and where its record is."""
+    names = record["components"]
+    raw = record["metrics"]["raw"]
+    parts = [f"[{record['status']}]", f"{names['planner']['name']}+{names['steer']['name']}",
+             f"on {names['env']['name']} ({names['robot']['name']}) seed {record['seed']}"]
+    if raw.get("found"):
+        parts.append(f"length {raw['path_length']:.2f} m, {raw['planning_time']:.3f} s,"
+                     f" cusps {raw['cusps']}, collision-free {raw['collision_free']}")
+    elif record["message"]:
+        parts.append(f"- {record['message'].splitlines()[0]}")
+    parts.append(f"-> {path}")
+    return " ".join(parts)
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
+def _hydra_main(cfg: DictConfig) -> None:
+    hydra_cfg = HydraConfig.get()
+    choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
+    run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
+
+
+def main() -> None:
+    """Console entry point."""
+    _hydra_main()
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,265 @@
+"""The run record: one JSON file per run, of a fixed and versioned schema.
+
+A record is plain data (dicts, lists, numbers, strings, null). It is the only thing the report stage reads. Every
+field is listed in :data:`RECORD_FIELDS` with its type and unit, and :func:`validate_record` checks a record
+against that list. Records are written atomically (a temporary file in the same folder, then a rename), so a
+reader never sees half a record.
+
+Bump :data:`SCHEMA_VERSION` whenever a field is added, removed, renamed or changes meaning.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import platform
+import socket
+import subprocess
+import tempfile
+from collections.abc import Mapping
+from datetime import UTC, datetime
+from functools import cache
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+SCHEMA_VERSION = 1
+RECORD_FILE = "record.json"
+
+#: every status a run can end with
+STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
+
+#: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, unit and meaning)
+METRIC_BLOCK: dict[str, tuple[str, str]] = {
+    "found": ("bool", "the planner returned a path of at least 2 states (approximate solutions count)"),
+    "exact": ("bool|null", "the path ends within the goal tolerance, in position and in heading"),
+    "collision_free": ("bool|null", "every pose of the path re-checked densely (at most 0.1 cell apart) is free"),
+    "path_length": ("number|null", "m; sum of the distances between consecutive evaluated states"),
+    "max_curvature": ("number|null", "1/m; largest curvature of a circle through state triples >= 0.3 m apart"),
+    "normalized_curvature": ("number|null", "sum of curvature times the triple's length (Bench-MR), unitless"),
+    "aol": ("number|null", "rad/m; angle over length: sum of absolute heading changes over the path length"),
+    "cusps": ("int|null", "count of heading changes above 60 degrees between consecutive segments"),
+    "mean_clearance": ("number|null", "m; mean distance to the nearest obstacle over the evaluated states"),
+    "min_clearance": ("number|null", "m; smallest such distance"),
+    "max_clearance": ("number|null", "m; largest such distance"),
+    "planning_time": ("number|null", "s; wall-clock time of the planner's solve call"),
+    "smoothing_time": ("number|null", "s; time of the smoother (null for the raw path)"),
+    "nodes": ("int|null", "vertices in the planner's graph or tree"),
+    "collision_checks": ("int|null", "single-pose validity checks made while producing this path"),
+    "collision_time": ("number|null", "s; time spent in those checks"),
+    "steer_calls": ("int|null", "steer-function calls; null where they cannot be measured (C++ steer functions)"),
+    "steer_time": ("number|null", "s; time in the steer function; null where it cannot be measured"),
+}
+
+#: the top-level record fields: dotted name -> (type, unit and meaning)
+RECORD_FIELDS: dict[str, tuple[str, str]] = {
+    "schema_version": ("int", "the schema version of this record (see SCHEMA_VERSION)"),
+    "run_id": ("str", "hex digest of the resolved run configuration, seed included; same config, same id"),
+    "status": ("str", "one of " + ", ".join(STATUSES)),
+    "message": ("str", "what happened, in words (why a run failed, was refused or crashed)"),
+    "seed": ("int", "the run's seed (environment generation and planner sampling)"),
+    "time_limit": ("number", "s; the planner's time budget"),
+    "components": ("object", "for each of env, robot, planner, steer, smoother, objective: {name, params}"),
+    "scenario": ("object", "start, goal ([x m, y m, yaw rad]), goal_tolerance, environment summary, "
+                 "reference_length (m or null), motion_check_step (m), dense_check_step (m)"),
+    "metrics": ("object", "{raw: metric block, smoothed: metric block or null when no smoother ran}"),
+    "planner_parameters": ("object", "the planner's effective parameters, as the planner reports them"),
+    "progress": ("list", "anytime progress: [{time (s since the solve started), best_cost}] for optimizing planners"),
+    "paths": ("object", "{raw, smoothed}: each {waypoints, trajectory} as [[x, y, yaw], ...]; the trajectory is "
+              "the path resampled as Bench-MR evaluates it (500 states); empty lists when there is no path"),
+    "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
+                   "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
+    "config": ("object", "the resolved configuration that ran"),
+}
+
+PROVENANCE_FIELDS = ("benchmr_version", "ompl_version", "python_version", "git_revision", "host", "cpu_model",
+                     "start_time", "wall_time", "isolation_time")
+
+
+class RecordError(ValueError):
+    """A record that does not match the schema."""
+
+
+def run_id(config: Mapping[str, Any]) -> str:
+    """A stable identity of a run: the SHA-256 of its resolved configuration (seed included), 16 hex digits."""
+    canonical = json.dumps(to_plain(config), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+def to_plain(value: Any) -> Any:
+    """Convert numpy scalars/arrays, tuples and non-finite floats into JSON-safe plain data (NaN, inf -> null)."""
+    if isinstance(value, Mapping):
+        return {str(k): to_plain(v) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        return to_plain(value.tolist())
+    if isinstance(value, list | tuple):
+        return [to_plain(v) for v in value]
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        number = float(value)
+        return number if math.isfinite(number) else None
+    return value
+
+
+def path_rows(states: np.ndarray | None, decimals: int = 6) -> list[list[float]]:
+    """An ``(N, 3)`` path as rounded JSON rows."""
+    if states is None or len(states) == 0:
+        return []
+    return np.round(np.asarray(states, dtype=float), decimals).tolist()
+
+
+def write_record(record: Mapping[str, Any], folder: Path) -> Path:
+    """Validate and write ``record`` as ``folder/record.json`` atomically; return the path."""
+    plain = to_plain(record)
+    validate_record(plain)
+    folder.mkdir(parents=True, exist_ok=True)
+    target = folder / RECORD_FILE
+    descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".record-", suffix=".tmp")
+    try:
+        with os.fdopen(descriptor, "w") as stream:
+            json.dump(plain, stream, indent=1, allow_nan=False)
+            stream.write("\n")
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, target)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def read_record(path: Path) -> dict[str, Any]:
+    """Read and validate one record; a record of another schema version is a :class:`RecordError`."""
+    try:
+        record = json.loads(Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise RecordError(f"{path}: not a readable JSON record ({exc})") from exc
+    version = record.get("schema_version") if isinstance(record, dict) else None
+    if version != SCHEMA_VERSION:
+        raise RecordError(f"{path}: schema_version {version!r}, but this benchmr reads version {SCHEMA_VERSION}")
+    try:
+        validate_record(record)
+    except RecordError as exc:
+        raise RecordError(f"{path}: {exc}") from exc
+    return record
+
+
+_TYPE_CHECKS = {
+    "int": lambda v: isinstance(v, int) and not isinstance(v, bool),
+    "number": lambda v: isinstance(v, int | float) and not isinstance(v, bool),
+    "bool": lambda v: isinstance(v, bool),
+    "str": lambda v: isinstance(v, str),
+    "object": lambda v: isinstance(v, dict),
+    "list": lambda v: isinstance(v, list),
+    "null": lambda v: v is None,
+}
+
+
+def _matches(value: Any, declared: str) -> bool:
+    return any(_TYPE_CHECKS[kind](value) for kind in declared.split("|"))
+
+
+def validate_record(record: Mapping[str, Any]) -> None:
+    """Raise :class:`RecordError` naming the first field that is missing, extra or of the wrong type."""
+    missing = [key for key in RECORD_FIELDS if key not in record]
+    extra = [key for key in record if key not in RECORD_FIELDS]
+    if missing or extra:
+        raise RecordError(f"record fields missing: {missing}, unexpected: {extra}")
+    for key, (declared, _) in RECORD_FIELDS.items():
+        if not _matches(record[key], declared):
+            raise RecordError(f"record field {key!r} should be {declared}, got {type(record[key]).__name__}")
+    if record["schema_version"] != SCHEMA_VERSION:
+        raise RecordError(f"schema_version is {record['schema_version']}, expected {SCHEMA_VERSION}")
+    if record["status"] not in STATUSES:
+        raise RecordError(f"status {record['status']!r} is not one of {STATUSES}")
+    for variant in ("raw", "smoothed"):
+        if variant not in record["metrics"]:
+            raise RecordError(f"metrics.{variant} is missing")
+        block = record["metrics"][variant]
+        if block is None and variant == "smoothed":
+            continue
+        if not isinstance(block, dict):
+            raise RecordError(f"metrics.{variant} should be an object")
+        if set(block) != set(METRIC_BLOCK):
+            raise RecordError(f"metrics.{variant} keys differ from the schema: "
+                              f"missing {sorted(set(METRIC_BLOCK) - set(block))}, "
+                              f"unexpected {sorted(set(block) - set(METRIC_BLOCK))}")
+        for key, (declared, _) in METRIC_BLOCK.items():
+            if not _matches(block[key], declared):
+                raise RecordError(f"metrics.{variant}.{key} should be {declared}, got {block[key]!r}")
+    for key in PROVENANCE_FIELDS:
+        if key not in record["provenance"]:
+            raise RecordError(f"provenance.{key} is missing")
+    for variant in ("raw", "smoothed"):
+        if not isinstance(record["paths"].get(variant), dict):
+            raise RecordError(f"paths.{variant} should be an object with waypoints and trajectory")
+    for entry in record["progress"]:
+        if not (isinstance(entry, dict) and set(entry) == {"time", "best_cost"}):
+            raise RecordError(f"progress entries must be {{time, best_cost}}, got {entry!r}")
+
+
+def empty_metrics(found: bool = False) -> dict[str, Any]:
+    """A metric block with every field null (``found`` as given): for runs that produced no path."""
+    block: dict[str, Any] = dict.fromkeys(METRIC_BLOCK)
+    block["found"] = found
+    return block
+
+
+@cache
+def _static_provenance() -> dict[str, Any]:
+    def version(package: str) -> str | None:
+        try:
+            return metadata.version(package)
+        except metadata.PackageNotFoundError:
+            return None
+
+    return {
+        "benchmr_version": version("benchmr"),
+        "ompl_version": version("ompl"),
+        "python_version": platform.python_version(),
+        "git_revision": _git_revision(),
+        "host": socket.gethostname(),
+        "cpu_model": _cpu_model(),
+    }
+
+
+def provenance(start_time: datetime, wall_time: float, isolation_time: float | None) -> dict[str, Any]:
+    """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601."""
+    return {
+        **_static_provenance(),
+        "start_time": start_time.astimezone(UTC).isoformat(timespec="seconds"),
+        "wall_time": wall_time,
+        "isolation_time": isolation_time,
+    }
+
+
+def _git_revision() -> str | None:
+    root = Path(__file__).resolve().parents[1]
+    try:
+        result = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=5, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    revision = result.stdout.strip()
+    if result.returncode != 0 or not revision:
+        return None
+    dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True, timeout=5, check=False).stdout.strip()
+    return revision + ("-dirty" if dirty else "")
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()

@@ -1,0 +1,40 @@
+# benchmr's primary config: one run = one scenario (env + robot), one planner with one steer function, one
+# smoother, one objective, one time limit and one seed. Every group option is one YAML file in conf/<group>/;
+# the file name is the public name (planner=rrt_star). Units: metres, radians, seconds.
+defaults:
+  - env: random_indoor
+  - robot: car
+  - planner: rrt_star
+  - steer: reeds_shepp
+  - smoother: none
+  - objective: path_length
+  - _self_
+
+seed: 0                    # drives the environment generator (env.seed) and the planner's sampling
+time_limit: 1.0            # s, the planner's budget
+motion_check_step: null    # m between collision checks along a motion while planning; null: half a grid cell
+goal_tolerance:            # a path is exact when its last pose is this close to the goal
+  position: 0.1            # m
+  heading: 0.1             # rad
+isolation:                 # each planning attempt runs in a forked child, killed after
+  grace: 5.0               #   time_limit + grace + grace_fraction * time_limit seconds
+  grace_fraction: 0.5
+
+# How a run is executed, not what it computes: left out of the run id.
+control:
+  seeds: null              # a list of seeds to run one after the other in this job (one record each)
+  skip_existing: true      # skip a run whose record (same run id) already exists
+  quiet: false             # no per-run summary line
+
+hydra:
+  run:
+    dir: outputs/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}-${hydra.runtime.choices.planner}-${hydra.runtime.choices.steer}
+  sweep:
+    dir: outputs/sweeps/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        exclude_keys: [control.seeds, control.skip_existing, control.quiet, hydra.launcher.n_jobs]
