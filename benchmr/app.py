@@ -7,8 +7,11 @@ Each run writes ``record.json`` into the Hydra output folder and prints a one-li
 
 from __future__ import annotations
 
+import hashlib
 import json
+import os
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -41,8 +44,50 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
         record = run(run_cfg, choices, folder)
         records.append(record)
         if not cfg.control.quiet:
-            print(summary_line(record, folder / RECORD_FILE), flush=True)
+            print(summary_line(record, folder / RECORD_FILE) + _sweep_progress(len(plan)), flush=True)
     return records
+
+
+def _sweep_progress(runs_per_job: int) -> str:
+    """Count this run in the sweep's progress file and describe the sweep's progress (empty outside a sweep)."""
+    sweep_dir = os.environ.get("BENCHMR_SWEEP_DIR")
+    if not sweep_dir:
+        return ""
+    progress = Path(sweep_dir) / ".progress"
+    descriptor = os.open(progress, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(descriptor, b".")
+    finally:
+        os.close(descriptor)
+    done = progress.stat().st_size
+    total = max(done, int(os.environ.get("BENCHMR_SWEEP_JOBS", "1")) * runs_per_job)
+    elapsed = time.time() - float(os.environ.get("BENCHMR_SWEEP_START", time.time()))
+    eta = elapsed / done * (total - done) if done else 0.0
+    return f"  [{done}/{total} runs, {_clock(elapsed)} elapsed, ETA {_clock(eta)}]"
+
+
+def _clock(seconds: float) -> str:
+    minutes, secs = divmod(int(seconds), 60)
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours}:{minutes:02d}:{secs:02d}"
+
+
+def default_sweep_dir(arguments: list[str]) -> str:
+    """A stable sweep folder named from the command line, so that running the same sweep again resumes it.
+
+    ``+sweep=NAME`` gives ``outputs/sweeps/NAME``; further overrides add a short hash of them.
+    """
+    name = "cli"
+    others = []
+    for argument in arguments:
+        key, _, value = argument.lstrip("+~").partition("=")
+        if key == "sweep":
+            name = value
+        elif not argument.startswith("-") and not key.startswith(("hydra.", "control.")):
+            others.append(argument)
+    if others or name == "cli":
+        name += "-" + hashlib.sha256("\n".join(sorted(others)).encode()).hexdigest()[:8]
+    return f"outputs/sweeps/{name}"
 
 
 def _existing_record(folder: Path, expected_id: str) -> dict[str, Any] | None:
@@ -79,7 +124,11 @@ def _hydra_main(cfg: DictConfig) -> None:
 
 
 def main() -> None:
-    """Console entry point."""
+    """Console entry point. A multirun without ``hydra.sweep.dir`` gets a stable folder (see default_sweep_dir)."""
+    arguments = sys.argv[1:]
+    multirun = any(a in ("-m", "--multirun") for a in arguments)
+    if multirun and not any(a.startswith("hydra.sweep.dir=") for a in arguments):
+        sys.argv.append(f"hydra.sweep.dir={default_sweep_dir(arguments)}")
     _hydra_main()
     sys.stdout.flush()
 

@@ -8,6 +8,8 @@ defaults:
   - steer: reeds_shepp
   - smoother: none
   - objective: path_length
+  - override hydra/sweeper: benchmr
+  - override hydra/launcher: joblib
   - _self_
 
 seed: 0                    # drives the environment generator (env.seed) and the planner's sampling
@@ -20,13 +22,21 @@ isolation:                 # each planning attempt runs in a forked child, kille
   grace: 5.0               #   time_limit + grace + grace_fraction * time_limit seconds
   grace_fraction: 0.5
 
+experiment:               # set by an experiment file in sweeps/ (part of the run id: bump the version to re-run)
+  name: null
+  version: null
+
 # How a run is executed, not what it computes: left out of the run id.
 control:
   seeds: null              # a list of seeds to run one after the other in this job (one record each)
   skip_existing: true      # skip a run whose record (same run id) already exists
   quiet: false             # no per-run summary line
+report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
+  figures: null
 
 hydra:
+  launcher:
+    n_jobs: -1             # joblib workers for sweeps; -1: one per core
   run:
     dir: outputs/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}-${hydra.runtime.choices.planner}-${hydra.runtime.choices.steer}
   sweep:
@@ -37,4 +47,4 @@ hydra:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [control.seeds, control.skip_existing, control.quiet, hydra.launcher.n_jobs]
+        exclude_keys: [sweep, control.seeds, control.skip_existing, control.quiet, report.figures, hydra.launcher.n_jobs]

@@ -1,0 +1,1 @@
+"""Hydra plugins of benchmr: the ``benchmr`` sweeper (resume, cheap start) and the ``sweep`` config group."""
