@@ -1,0 +1,31 @@
+"""Shared fixtures: composing benchmr's config the way the app does, without running Hydra's app."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+from omegaconf import DictConfig, open_dict
+
+from benchmr.components import CONF_DIR, GROUPS
+
+Composer = Callable[..., tuple[DictConfig, dict[str, str]]]
+
+
+@pytest.fixture
+def compose_run() -> Composer:
+    """Compose the primary config with overrides; return (config without hydra, group choices)."""
+
+    def _compose(*overrides: str) -> tuple[DictConfig, dict[str, str]]:
+        GlobalHydra.instance().clear()
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=list(overrides), return_hydra_config=True)
+        choices = {group: str(cfg.hydra.runtime.choices[group]) for group in GROUPS}
+        with open_dict(cfg):
+            del cfg["hydra"]
+        GlobalHydra.instance().clear()
+        return cfg, choices
+
+    return _compose
