@@ -53,6 +53,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose, as_path, wrap_angles
 from benchmr.robots import Robot, point_robot, polygon_robot
 from benchmr.scenario import GoalTolerance, Scenario
@@ -293,8 +294,6 @@ def _metrics_of_file(file: Path) -> dict[str, object]:
     fallback = Pose(*states[0]) if len(states) else (goal or Pose(0.0, 0.0, 0.0))
     start = start if start is not None else fallback
     scenario_goal = goal if goal is not None else (Pose(*states[-1]) if len(states) else start)
-    from benchmr.environments.grid import GridEnvironment
-
     try:
         environment = GridEnvironment(occupied, cell_size=cell_size, start=start, goal=scenario_goal)
     except ValueError as error:

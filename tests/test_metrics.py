@@ -425,6 +425,9 @@ def test_cli_help(capsys: pytest.CaptureFixture[str]) -> None:
         ({"states": [[0, 0, 0], [1, 2]]}, "'states[1]'"),
         ({"states": [[0, 0, 0], [1, "a", 0]]}, "'states[1]'"),
         ({"states": [[0, 0, 0]], "robot": "tank"}, "'robot'"),
+        ({"states": [[0, 0, 0]], "robot": ["car"]}, "'robot'"),
+        ('{"states": [[0, 0, NaN]]}', "'states[0]'"),
+        ({"states": [[0, 0, 0]], "grid": "map.png"}, "'grid'"),
         ({"states": [[0, 0, 0]], "goal": [1, 2]}, "'goal'"),
         ({"states": [[0, 0, 0]], "start": "here"}, "'start'"),
         ({"states": [[0, 0, 0]], "goal_tolerance": {"position": -1}}, "'goal_tolerance.position'"),
@@ -453,3 +456,68 @@ def test_cli_malformed_input_exits_2_naming_the_key(
 def test_cli_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run_cli(capsys, tmp_path / "absent.json")
     assert code == 2 and "absent.json" in err and "no such file" in err
+
+
+# a 5 x 3 grid of 1 m cells with the single obstacle cell (column 2, row 1), i.e. [2, 3) x [1, 2). Its distance
+# field (cell centre to the obstacle's centre, cells): row 1 = 2, 1, 0, 1, 2; rows 0 and 2 = √5, √2, 1, √2, √5
+SMALL_GRID = {"width": 5, "height": 3, "cell_size": 1.0,
+              "occupied": [[0, 0, 0, 0, 0], [0, 0, 1, 0, 0], [False, False, False, False, False]]}
+
+
+def test_cli_grid_clearance_checked_by_hand(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    states = [[0.5, 0.5, 0.0], [1.0, 0.5, 0.0], [2.5, 0.5, 0.0], [4.5, 0.5, 0.0]]
+    file = write(tmp_path, {"states": states, "grid": SMALL_GRID, "goal": [4.5, 0.5, 0.0]})
+    code, result, err = run_cli(capsys, file)
+    assert code == 0, err
+    assert result is not None
+    # clearances: (0.5, 0.5) is a cell centre: √5; (1.0, 0.5) lies halfway between centres √5 and √2;
+    # (2.5, 0.5) is the centre below the obstacle: 1; (4.5, 0.5): √5
+    values = [math.sqrt(5), (math.sqrt(5) + math.sqrt(2)) / 2, 1.0, math.sqrt(5)]
+    assert result["min_clearance"] == pytest.approx(1.0)
+    assert result["max_clearance"] == pytest.approx(math.sqrt(5))
+    assert result["mean_clearance"] == pytest.approx(sum(values) / 4)
+    assert result["collision_free"] is True
+    assert result["exact"] is True
+    assert result["path_length"] == pytest.approx(4.0)
+
+
+def test_cli_collision_between_two_free_states(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # both states are free; the segment between them crosses the obstacle cell [2, 3) x [1, 2)
+    file = write(tmp_path, {"states": [[0.5, 1.5, 0.0], [4.5, 1.5, 0.0]], "grid": SMALL_GRID})
+    code, result, err = run_cli(capsys, file)
+    assert code == 0, err
+    assert result is not None
+    assert result["collision_free"] is False
+    assert result["exact"] is None  # no goal given
+    assert result["min_clearance"] == pytest.approx(2.0)
+
+
+def test_cli_exact_with_goal_tolerance(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    base = {"states": [[0.5, 0.5, 0.0], [4.5, 0.5, 0.0]], "grid": SMALL_GRID, "goal": [4.5, 0.7, 0.3]}
+    code, result, _ = run_cli(capsys, write(tmp_path, base))
+    assert code == 0 and result is not None and result["exact"] is False  # default tolerance 0.1 m, 0.1 rad
+    loose = dict(base, goal_tolerance={"position": 0.25, "heading": 0.35})
+    code, result, _ = run_cli(capsys, write(tmp_path, loose))
+    assert code == 0 and result is not None and result["exact"] is True
+
+
+def test_cli_empty_path_on_grid(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, result, err = run_cli(capsys, write(tmp_path, {"states": [], "grid": SMALL_GRID, "goal": [1, 1, 0]}))
+    assert code == 0, err
+    assert result is not None
+    assert result["found"] is False and result["exact"] is False and result["collision_free"] is False
+    assert result["max_curvature"] is None and result["mean_clearance"] is None
+
+
+def test_cli_car_footprint_is_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("benchmr.svg")
+    # 20 x 10 grid, one obstacle cell [10, 11) x [6, 7); the path runs along y = 5: a point passes, the car
+    # (car.svg, about 4.25 m x 2.43 m, so it reaches y = 6.22) does not
+    occupied = [[0] * 20 for _ in range(10)]
+    occupied[6][10] = 1
+    grid = {"width": 20, "height": 10, "occupied": occupied}
+    states = [[3.0, 5.0, 0.0], [17.0, 5.0, 0.0]]
+    for robot, free in (("point", True), ("car", False)):
+        code, result, err = run_cli(capsys, write(tmp_path, {"states": states, "grid": grid, "robot": robot}))
+        assert code == 0, err
+        assert result is not None and result["collision_free"] is free, robot
