@@ -1,0 +1,38 @@
+"""The command line: composition errors are clear, one run prints a summary and writes a record."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+BENCHMR = [sys.executable, "-c", "from benchmr.app import main; main()"]
+
+
+def benchmr(*arguments: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*BENCHMR, *arguments], capture_output=True, text=True, cwd=cwd, timeout=120, check=False)
+
+
+def test_unknown_option_lists_the_choices(tmp_path: Path) -> None:
+    result = benchmr("planner=rtt", cwd=tmp_path)
+    assert result.returncode != 0
+    assert "planner/rtt" in result.stderr
+    assert "rrt_star" in result.stderr and "kpiece" in result.stderr
+
+
+def test_misspelt_key_fails_at_composition(tmp_path: Path) -> None:
+    result = benchmr("planner=rrt", "planner.params.rang=3", cwd=tmp_path)
+    assert result.returncode != 0
+    assert "rang" in result.stderr
+    assert not (tmp_path / "outputs").exists() or not list((tmp_path / "outputs").rglob("record.json"))
+
+
+def test_one_run_from_the_command_line(tmp_path: Path) -> None:
+    result = benchmr("env=random_outdoor", "robot=point", "planner=rrt", "steer=dubins", "time_limit=0.3",
+                     "seed=1", "hydra.run.dir=run", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "record.json" in result.stdout and "rrt+dubins" in result.stdout
+    record = json.loads((tmp_path / "run" / "record.json").read_text())
+    assert record["status"] in ("solved", "approximate", "failed")
+    assert record["components"]["steer"]["params"]["turning_radius"] == 4.0

@@ -1,0 +1,93 @@
+"""One run end to end: scenario, isolated planning, metrics, record; failures end as records."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import Composer
+from omegaconf import OmegaConf, open_dict
+
+from benchmr.records import read_record
+from benchmr.run import run
+
+QUICK = ("env=random_outdoor", "env.width=30", "env.height=30", "env.obstacle_ratio=0.05", "robot=point",
+         "planner=rrt", "steer=reeds_shepp", "time_limit=0.5", "seed=2")
+
+
+def test_one_run_writes_a_valid_record(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK)
+    record = run(cfg, choices, tmp_path)
+    assert read_record(tmp_path / "record.json") == record
+    assert record["status"] == "solved", record["message"]
+    raw = record["metrics"]["raw"]
+    assert raw["found"] and raw["exact"] and raw["collision_free"]
+    assert raw["path_length"] > 0 and raw["planning_time"] > 0 and raw["collision_checks"] > 0
+    assert record["components"]["planner"]["name"] == "rrt"
+    assert record["metrics"]["smoothed"] is None
+    waypoints = np.array(record["paths"]["raw"]["waypoints"])
+    np.testing.assert_allclose(waypoints[0], record["scenario"]["start"], atol=1e-6)
+    assert record["provenance"]["isolation_time"] is not None
+
+
+def test_same_seed_same_path(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK)
+    first = run(cfg, choices, tmp_path / "a")
+    second = run(cfg, choices, tmp_path / "b")
+    assert first["run_id"] == second["run_id"]
+    assert first["paths"]["raw"]["waypoints"] == second["paths"]["raw"]["waypoints"]
+    other, _ = compose_run(*QUICK[:-1], "seed=3")
+    assert run(other, choices, tmp_path / "c")["run_id"] != first["run_id"]
+
+
+def test_smoother_adds_a_second_metric_block(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK, "smoother=simplify_max")
+    record = run(cfg, choices, tmp_path)
+    smoothed = record["metrics"]["smoothed"]
+    assert smoothed is not None and smoothed["found"]
+    assert smoothed["smoothing_time"] is not None
+    assert smoothed["path_length"] <= record["metrics"]["raw"]["path_length"] + 1e-6
+    assert smoothed["collision_free"]
+
+
+@pytest.mark.parametrize(("planner", "status", "words"), [
+    ("fakes.CrashingPlanner", "crashed", "SIGSEGV"),
+    ("fakes.AbortingPlanner", "crashed", "SIGABRT"),
+    ("fakes.HangingPlanner", "timeout", "hard limit"),
+    ("fakes.RaisingPlanner", "error", "planner exploded"),
+])
+def test_misbehaving_planner_ends_as_a_record(compose_run: Composer, tmp_path: Path, planner: str, status: str,
+                                              words: str) -> None:
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=0.5")
+    with open_dict(cfg):
+        cfg.planner = OmegaConf.create({"_target_": planner})
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == status
+    assert words in record["message"]
+    assert json.loads((tmp_path / "record.json").read_text())["status"] == status
+
+
+def test_invalid_start_is_reported_not_planned(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK, "env.start=[-5.0,-5.0,0.0]")
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == "invalid_scenario"
+    assert "start" in record["message"]
+    assert record["metrics"]["raw"]["found"] is False
+
+
+def test_refused_combination_is_an_error_record(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK[:-3], "planner=prm", "steer=dubins", "time_limit=0.2")
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == "error"
+    assert "dubins" in record["message"].lower()
+
+
+def test_bad_component_key_is_an_error_record(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK)
+    with open_dict(cfg):
+        cfg.env.corridor_with = 3
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == "error"
+    assert "corridor_with" in record["message"] and "valid keys" in record["message"]
