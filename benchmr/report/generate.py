@@ -1,0 +1,122 @@
+"""The report stage: a sweep folder's records → tables, figures and an index, in ``<sweep_dir>/report/``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from benchmr.records import RecordError
+from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
+from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, write_tables
+from benchmr.report.tables import console_summary, summary_latex, summary_markdown
+
+#: report items that are tables, not figures (a sweep file may list them beside the figures)
+TABLES = ("summary",)
+INDEX_FILE = "index.md"
+
+
+def report_items(figures: Sequence[str] | None) -> list[str]:
+    """The figures and tables to produce: all of them for ``None``; an unknown name is a ``ValueError``."""
+    if figures is None:
+        return [*FIGURES, *TABLES]
+    names = [str(name).strip() for name in figures if str(name).strip()]
+    unknown = [name for name in names if name not in FIGURES and name not in TABLES]
+    if unknown:
+        raise ValueError(f"report.figures: unknown name{'s' if len(unknown) > 1 else ''} "
+                         f"{', '.join(map(repr, unknown))}; valid names are: {', '.join([*FIGURES, *TABLES])}")
+    return list(dict.fromkeys(names))
+
+
+def generate_report(sweep_dir: str | Path, figures: Sequence[str] | None = None,
+                    output: str | Path | None = None) -> Path:
+    """Read every record below ``sweep_dir`` and write the report; return the report folder.
+
+    Args:
+        sweep_dir: a folder holding job folders, each with a ``record.json`` or ``seed=<s>/record.json``.
+        figures: the figure (and table) names to produce (see ``FIGURES`` and ``TABLES``); ``None`` for all.
+            A figure the data cannot support is left out and noted in ``index.md``.
+        output: the report folder; ``<sweep_dir>/report`` by default.
+
+    Writes runs.parquet/csv, progress.parquet/csv, summary.md/tex, ``<figure>.png``/``.pdf`` and index.md.
+    """
+    return _generate(Path(sweep_dir), report_items(figures), output)[0]
+
+
+def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[Path, Collection]:
+    collection = collect_records(root)
+    folder = Path(output) if output is not None else root / "report"
+    folder.mkdir(parents=True, exist_ok=True)
+    written = write_tables(collection.runs, collection.progress, folder)
+    if "summary" in items:
+        (folder / "summary.md").write_text(summary_markdown(collection.runs))
+        (folder / "summary.tex").write_text(summary_latex(collection.runs))
+        written += [folder / "summary.md", folder / "summary.tex"]
+    data = ReportData(runs=collection.runs, progress=collection.progress, sweep_dir=root)
+    drawn: dict[str, list[str]] = {}
+    left_out: dict[str, str] = {}
+    for name in (item for item in items if item in FIGURES):
+        data.notes = []
+        try:
+            figure = FIGURES[name](data)
+        except FigureSkipped as skipped:
+            left_out[name] = str(skipped)
+            continue
+        written += save_figure(figure, folder, name)
+        drawn[name] = data.notes
+    (folder / INDEX_FILE).write_text(_index(root, collection, written, drawn, left_out))
+    return folder, collection
+
+
+def _index(root: Path, collection: Collection, written: list[Path], drawn: dict[str, list[str]],
+           left_out: dict[str, str]) -> str:
+    runs = collection.runs
+    raw = runs[runs["variant"] == "raw"]
+    statuses = raw["status"].value_counts().sort_index()
+    lines = [f"# Report of {root}", "",
+             f"{collection.record_count} records read ({len(raw)} runs, "
+             f"{int((runs['variant'] == 'smoothed').sum())} with a smoothed path); statuses: "
+             + ", ".join(f"{status} {count}" for status, count in statuses.items()) + ".",
+             f"Runs with status {' or '.join(EXCLUDED_STATUSES)} are left out of the shares and the summary.", ""]
+    hosts = sorted(raw["host"].dropna().astype(str).unique())
+    cpus = sorted(raw["cpu"].dropna().astype(str).unique())
+    lines += [f"Hardware: {', '.join(hosts) or 'unknown host'} ({'; '.join(cpus) or 'unknown CPU'}).", ""]
+    if collection.skipped:
+        lines += ["## Files skipped", ""]
+        lines += [f"- `{path}`: {why}" for path, why in collection.skipped]
+        lines.append("")
+    lines += ["## Tables", ""]
+    lines += [f"- [{p.name}]({p.name})" for p in written if p.suffix in (".parquet", ".csv", ".md", ".tex")]
+    summary = [p for p in written if p.name == "summary.md"]
+    if summary:
+        lines += ["", "### Summary", "", summary[0].read_text()]
+    lines += ["", "## Figures", ""]
+    for name, notes in drawn.items():
+        lines.append(f"- **{name}**: [{name}.png]({name}.png), [{name}.pdf]({name}.pdf)")
+        lines += [f"  - {note}" for note in notes]
+    if not drawn:
+        lines.append("(none drawn)")
+    if left_out:
+        lines += ["", "## Left out", ""]
+        lines += [f"- **{name}**: {why}" for name, why in left_out.items()]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``benchmr-report SWEEP_DIR [--figures a,b] [--output DIR]``: write the report and print a summary."""
+    parser = argparse.ArgumentParser(prog="benchmr-report", description="Tables and figures from a sweep's records.")
+    parser.add_argument("sweep_dir", type=Path, help="the sweep folder (job folders with record.json files)")
+    parser.add_argument("--figures", default=None,
+                        help=f"comma-separated names (default: all that apply): {', '.join([*FIGURES, *TABLES])}")
+    parser.add_argument("--output", type=Path, default=None, help="the report folder (default SWEEP_DIR/report)")
+    arguments = parser.parse_args(argv)
+    figures = None if arguments.figures is None else arguments.figures.split(",")
+    try:
+        folder, collection = _generate(arguments.sweep_dir, report_items(figures), arguments.output)
+    except (RecordError, ValueError, FileNotFoundError) as exc:
+        print(f"benchmr-report: {exc}", file=sys.stderr)
+        return 1
+    print(console_summary(collection.runs))
+    print(f"report: {folder / INDEX_FILE}")
+    return 0

@@ -1,0 +1,279 @@
+"""Records → tidy tables: one row per run and path variant, and the anytime progress as its own table.
+
+The runs table has one row per run for the raw path (``variant == "raw"``) and one more where a smoother ran
+(``variant == "smoothed"``). Its columns: the run's identity and status, the component names (``env``, ``robot``,
+``planner``, ``steer``, ``smoother``, ``objective``), every scalar component parameter as ``<group>.<key>`` (nested
+parameters as ``<group>.<key>.<subkey>``; lists are left out), every metric of
+:data:`benchmr.records.METRIC_BLOCK` under its own name, ``reference_length`` (m) and ``reference_ratio``
+(path_length / reference_length), the provenance (``host``, ``cpu``, ...), ``scenario_id`` (a short hash of the
+environment config and the start/goal poses: the runs of one scenario share it) and ``record`` (the record's path,
+relative to the sweep folder).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import warnings
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from benchmr.components import GROUPS
+from benchmr.records import METRIC_BLOCK, RECORD_FILE, RecordError, read_record
+
+#: statuses whose runs say nothing about the planner (the scenario or the config was at fault): left out of the
+#: success shares and of the summary tables, but kept in the runs table
+EXCLUDED_STATUSES = ("invalid_scenario", "error")
+
+#: the progress table's columns
+PROGRESS_COLUMNS = ("run_id", "planner", "steer", "env", "seed", "time", "best_cost", "scenario_id")
+
+BOOL_METRICS = tuple(k for k, (kind, _) in METRIC_BLOCK.items() if kind.split("|")[0] == "bool")
+INT_METRICS = tuple(k for k, (kind, _) in METRIC_BLOCK.items() if kind.split("|")[0] == "int")
+NUMBER_METRICS = tuple(k for k in METRIC_BLOCK if k not in BOOL_METRICS and k not in INT_METRICS)
+
+_SCALARS = (str, int, float, bool, type(None))
+
+
+class ReportWarning(UserWarning):
+    """A record file that the report could not read and left out."""
+
+
+@dataclass
+class Collection:
+    """What :func:`collect_records` found below a sweep folder."""
+
+    runs: pd.DataFrame
+    progress: pd.DataFrame
+    record_count: int
+    skipped: list[tuple[Path, str]] = field(default_factory=list)  # (file, why it was left out)
+
+
+def record_files(sweep_dir: Path) -> Iterator[Path]:
+    """Every ``record.json`` below ``sweep_dir``, sorted, skipping hidden folders (``.hydra``, ``.cache``...)."""
+    for path in sorted(sweep_dir.rglob(RECORD_FILE)):
+        relative = path.relative_to(sweep_dir)
+        if any(part.startswith(".") for part in relative.parts) or not path.is_file():
+            continue
+        yield path
+
+
+def collect(sweep_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Read every record below ``sweep_dir`` into ``(runs, progress)`` tables (see the module docstring).
+
+    A record of another schema version or that does not match the schema raises
+    :class:`benchmr.records.RecordError` naming the file; a torn or unreadable file is skipped with a
+    :class:`ReportWarning` naming it. Raises ``FileNotFoundError`` when ``sweep_dir`` is not a folder and
+    ``ValueError`` when it holds no readable record.
+    """
+    found = collect_records(sweep_dir)
+    return found.runs, found.progress
+
+
+def collect_records(sweep_dir: str | Path) -> Collection:
+    """Like :func:`collect`, also returning how many records were read and which files were skipped, and why."""
+    root = Path(sweep_dir)
+    if not root.is_dir():
+        raise FileNotFoundError(f"{root}: no such sweep folder (expected a folder holding job folders with "
+                                f"{RECORD_FILE} files)")
+    rows: list[dict[str, Any]] = []
+    progress: list[dict[str, Any]] = []
+    skipped: list[tuple[Path, str]] = []
+    count = 0
+    for path in record_files(root):
+        try:
+            record = read_record(path)
+        except RecordError as exc:
+            if isinstance(exc.__cause__, OSError | json.JSONDecodeError):
+                warnings.warn(f"{path}: skipped, not a readable record ({exc.__cause__})", ReportWarning,
+                              stacklevel=2)
+                skipped.append((path, str(exc.__cause__)))
+                continue
+            raise
+        count += 1
+        relative = path.relative_to(root).as_posix()
+        rows.extend(flatten_record(record, relative))
+        progress.extend(progress_rows(record))
+    if count == 0:
+        raise ValueError(f"{root}: no readable {RECORD_FILE} below this folder"
+                         + (f" ({len(skipped)} unreadable file(s) skipped)" if skipped else ""))
+    return Collection(runs=_typed_runs(pd.DataFrame.from_records(rows)),
+                      progress=_typed_progress(pd.DataFrame.from_records(progress, columns=list(PROGRESS_COLUMNS))),
+                      record_count=count, skipped=skipped)
+
+
+def scenario_id(record: Mapping[str, Any]) -> str:
+    """A short hash of the environment config and the start/goal poses: equal for runs of the same scenario."""
+    scenario = record.get("scenario") or {}
+    key = {"env": (record.get("config") or {}).get("env"),
+           "start": _rounded(scenario.get("start")), "goal": _rounded(scenario.get("goal"))}
+    return hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:10]
+
+
+def _rounded(pose: Any) -> Any:
+    return [round(float(v), 6) for v in pose] if isinstance(pose, list) else pose
+
+
+def flatten_record(record: Mapping[str, Any], relative_path: str = "") -> list[dict[str, Any]]:
+    """The table rows of one record: the raw variant, and the smoothed one where a smoother ran."""
+    components = record["components"]
+    scenario = record.get("scenario") or {}
+    provenance = record["provenance"]
+    reference = scenario.get("reference_length")
+    base: dict[str, Any] = {
+        "run_id": record["run_id"],
+        "status": record["status"],
+        "message": record["message"],
+        "seed": record["seed"],
+        "time_limit": float(record["time_limit"]),
+    }
+    for group in GROUPS:
+        base[group] = (components.get(group) or {}).get("name")
+    for group in GROUPS:
+        base.update(_flat_scalars((components.get(group) or {}).get("params") or {}, group))
+    base["reference_length"] = reference
+    base["scenario_id"] = scenario_id(record)
+    base.update({
+        "host": provenance.get("host"),
+        "cpu": provenance.get("cpu_model"),
+        "git_revision": provenance.get("git_revision"),
+        "benchmr_version": provenance.get("benchmr_version"),
+        "ompl_version": provenance.get("ompl_version"),
+        "start_time": provenance.get("start_time"),
+        "wall_time": provenance.get("wall_time"),
+        "record": relative_path,
+    })
+    rows = []
+    for variant in ("raw", "smoothed"):
+        block = record["metrics"][variant]
+        if block is None:
+            continue
+        row = {"variant": variant, **base}
+        row.update({key: block[key] for key in METRIC_BLOCK})
+        length = block["path_length"]
+        row["reference_ratio"] = length / reference if length is not None and reference else None
+        rows.append(row)
+    return rows
+
+
+def _flat_scalars(params: Mapping[str, Any], prefix: str) -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for key, value in params.items():
+        name = f"{prefix}.{key}"
+        if isinstance(value, Mapping):
+            flat.update(_flat_scalars(value, name))
+        elif isinstance(value, _SCALARS):
+            flat[name] = value
+    return flat
+
+
+def progress_rows(record: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The anytime progress of one record as rows of :data:`PROGRESS_COLUMNS`."""
+    components = record["components"]
+    identity = {"run_id": record["run_id"], "planner": components["planner"]["name"],
+                "steer": components["steer"]["name"], "env": components["env"]["name"], "seed": record["seed"]}
+    sid = scenario_id(record)
+    return [{**identity, "time": float(entry["time"]),
+             "best_cost": np.nan if entry["best_cost"] is None else float(entry["best_cost"]), "scenario_id": sid}
+            for entry in record["progress"]]
+
+
+def _typed_runs(runs: pd.DataFrame) -> pd.DataFrame:
+    leading = ["run_id", "variant", "status", "seed", "time_limit", *GROUPS]
+    metric_columns = list(METRIC_BLOCK)
+    tail = ["reference_length", "reference_ratio", "scenario_id", "host", "cpu", "git_revision",
+            "benchmr_version", "ompl_version", "start_time", "wall_time", "message", "record"]
+    params = sorted(c for c in runs.columns if c not in {*leading, *metric_columns, *tail})
+    runs = runs[leading + params + metric_columns + tail].copy()
+    for column in BOOL_METRICS:
+        runs[column] = runs[column].astype("boolean")
+    for column in INT_METRICS:
+        runs[column] = pd.to_numeric(runs[column]).astype("Int64")
+    for column in (*NUMBER_METRICS, "reference_length", "reference_ratio", "wall_time", "time_limit"):
+        runs[column] = pd.to_numeric(runs[column]).astype(float)
+    runs["seed"] = runs["seed"].astype(int)
+    for column in params:
+        runs[column] = _uniform(runs[column])
+    return runs.reset_index(drop=True)
+
+
+def _uniform(column: pd.Series) -> pd.Series:
+    """One type per column (parquet needs it): ints and floats become floats, other mixes become strings."""
+    if column.dtype != object:
+        return column
+    kinds = {type(v) for v in column if v is not None and not (isinstance(v, float) and np.isnan(v))}
+    if kinds <= {int, float} and kinds:
+        return pd.to_numeric(column).astype(float)
+    if len(kinds) > 1:
+        return column.map(lambda v: None if v is None else str(v))
+    return column
+
+
+def _typed_progress(progress: pd.DataFrame) -> pd.DataFrame:
+    return progress.astype({"time": float, "best_cost": float, "seed": int}).reset_index(drop=True)
+
+
+def write_tables(runs: pd.DataFrame, progress: pd.DataFrame, output_dir: Path) -> list[Path]:
+    """Write ``runs.parquet``, ``runs.csv``, ``progress.parquet`` and ``progress.csv``; return their paths."""
+    output_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, table in (("runs", runs), ("progress", progress)):
+        parquet = output_dir / f"{name}.parquet"
+        table.to_parquet(parquet, index=False)
+        csv = output_dir / f"{name}.csv"
+        table.to_csv(csv, index=False)
+        written += [parquet, csv]
+    return written
+
+
+def counted(runs: pd.DataFrame) -> pd.DataFrame:
+    """The runs that count for the planner: status not in :data:`EXCLUDED_STATUSES`."""
+    return runs[~runs["status"].isin(EXCLUDED_STATUSES)]
+
+
+def variant_view(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
+    """One row per counted run with the metrics of ``variant``; a run without that variant counts as not found.
+
+    For ``"smoothed"``, a run whose smoother did not run (no path to smooth) keeps its identity columns, with
+    ``found``, ``exact`` and ``collision_free`` False and the other metrics missing.
+    """
+    raw = counted(runs[runs["variant"] == "raw"])
+    if variant == "raw":
+        return raw.copy()
+    chosen = counted(runs[runs["variant"] == variant]).set_index("run_id")
+    view = raw.set_index("run_id").copy()
+    metrics = [*METRIC_BLOCK, "reference_ratio"]
+    view[metrics] = chosen.reindex(view.index)[metrics]
+    for column in BOOL_METRICS:
+        view[column] = view[column].astype("boolean").fillna(False)
+    view["variant"] = variant
+    return view.reset_index()
+
+
+def varying(runs: pd.DataFrame, column: str) -> bool:
+    """Whether ``column`` takes more than one value (missing values count as one) in ``runs``."""
+    return column in runs.columns and runs[column].astype(object).fillna("<none>").nunique() > 1
+
+
+def comparison_columns(runs: pd.DataFrame) -> list[str]:
+    """The columns that identify what a sweep compares: the planner, and the steer function if it varies."""
+    return ["planner"] + (["steer"] if varying(runs, "steer") else [])
+
+
+def swept_parameters(runs: pd.DataFrame) -> list[str]:
+    """The numeric environment parameters (``env.<key>``) that take more than one value; seeds left out."""
+    swept = []
+    for column in runs.columns:
+        if not column.startswith("env.") or column.rsplit(".", 1)[-1] == "seed":
+            continue
+        values = runs[column]
+        if pd.api.types.is_bool_dtype(values) or not pd.api.types.is_numeric_dtype(values):
+            continue
+        if values.dropna().nunique() > 1:
+            swept.append(column)
+    return swept
