@@ -34,6 +34,8 @@ _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 _PATH_TOKEN = re.compile(r"([A-Za-z])|([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|([\s,]+)|(.)", re.DOTALL)
 _TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^)]*)\)\s*,?")
 _CURVES = set("CcSsQqTtAa")
+#: relative distance (a fraction of a shape's diagonal) under which consecutive vertices are merged
+MERGE_TOLERANCE = 1e-5
 _LINE_COMMANDS = set("MmLlHhVvZz")
 
 
@@ -264,15 +266,24 @@ def _length(element: ET.Element, key: str, where: str, default: float | None) ->
 
 
 def _to_world(outline: np.ndarray, matrix: np.ndarray, where: str) -> np.ndarray:
-    """Apply the element's transform, flip y (y_world = -y_svg), drop repeats, orient counter-clockwise."""
+    """Apply the element's transform, flip y (y_world = -y_svg), drop repeats, orient counter-clockwise.
+
+    A vertex closer than ``MERGE_TOLERANCE`` × the shape's diagonal to the previous one, or a closing vertex
+    that close to the first, is dropped: Inkscape's relative coordinates are rounded, so a path drawn back to
+    its start ends a hair (up to 1e-4 m in warehouse.svg) beside it, which would leave a sliver of
+    self-intersection.
+    """
     homogeneous = np.column_stack([outline, np.ones(len(outline))])
     points = (homogeneous @ matrix.T)[:, :2]
     points[:, 1] = -points[:, 1]
-    keep = np.ones(len(points), dtype=bool)
-    keep[1:] = np.any(np.abs(np.diff(points, axis=0)) > 1e-12, axis=1)
-    points = points[keep]
-    if len(points) > 1 and np.all(np.abs(points[-1] - points[0]) <= 1e-12):
-        points = points[:-1]
+    tolerance = MERGE_TOLERANCE * float(np.hypot(*(points.max(axis=0) - points.min(axis=0))))
+    kept = [points[0]]
+    for point in points[1:]:
+        if np.hypot(*(point - kept[-1])) > tolerance:
+            kept.append(point)
+    while len(kept) > 1 and np.hypot(*(kept[-1] - kept[0])) <= tolerance:
+        kept.pop()
+    points = np.array(kept)
     if len(points) < 3:
         raise SvgError(f"{where}: a shape needs at least 3 distinct vertices to be an obstacle, got {len(points)}")
     x, y = points[:, 0], points[:, 1]
