@@ -166,7 +166,7 @@ def _unfilter(scanlines: np.ndarray, stride: int) -> np.ndarray:
 def target_size(image_width: int, image_height: int, width: int | None, height: int | None) -> tuple[int, int]:
     """The grid size (cells) for an image of the given size: both given, one given (aspect kept) or neither."""
     for key, value in (("width", width), ("height", height)):
-        if value is not None and (isinstance(value, bool) or int(value) != value or value <= 0):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int | np.integer) or value <= 0):
             raise ValueError(f"env.{key} must be a positive number of cells, got {value!r}")
     if width is None and height is None:
         return image_width, image_height
@@ -196,7 +196,9 @@ def image_occupancy(
     path: str | Path, occupancy_threshold: float = 0.5, width: int | None = None, height: int | None = None
 ) -> np.ndarray:
     """The ``(H, W)`` occupancy grid (row 0 at y = 0, True = blocked) of an image file."""
-    if not (isinstance(occupancy_threshold, int | float) and 0.0 <= occupancy_threshold <= 1.0):
+    if isinstance(occupancy_threshold, bool) or not (
+        isinstance(occupancy_threshold, int | float) and 0.0 <= occupancy_threshold <= 1.0
+    ):
         raise ValueError(f"env.occupancy_threshold must be a luminance in [0, 1], got {occupancy_threshold!r}")
     luminance = load_luminance(path)
     cells_x, cells_y = target_size(luminance.shape[1], luminance.shape[0], width, height)

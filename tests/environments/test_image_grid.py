@@ -173,7 +173,7 @@ def test_threshold_outside_unit_interval(threshold: float) -> None:
         ImageGrid("intel-lab.png", occupancy_threshold=threshold)
 
 
-@pytest.mark.parametrize(("key", "value"), [("width", 0), ("height", -3), ("width", 2.5)])
+@pytest.mark.parametrize(("key", "value"), [("width", 0), ("height", -3), ("width", 2.5), ("height", "tall")])
 def test_non_positive_size(key: str, value: float) -> None:
     with pytest.raises(ValueError, match=rf"env\.{key} must be a positive number of cells"):
         ImageGrid("intel-lab.png", **{key: value})
