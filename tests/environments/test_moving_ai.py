@@ -61,8 +61,9 @@ def test_astar_length_equals_the_scenario_files_optimal_length(name: str, count:
     for index in indices:
         environment = MovingAiGrid(map=f"{name}.map", scenario=index)
         start, goal = environment.start_goal(point_robot())
-        length, cells = grid_astar(environment.occupied, _cell_of(environment, start.x, start.y),
-                                   _cell_of(environment, goal.x, goal.y))
+        length, cells = grid_astar(
+            environment.occupied, _cell_of(environment, start.x, start.y), _cell_of(environment, goal.x, goal.y)
+        )
         assert environment.reference_length is not None
         assert length == pytest.approx(environment.reference_length, abs=1e-6), f"{name} row {index}"
         assert tuple(cells[0]) == _cell_of(environment, start.x, start.y)
@@ -74,8 +75,9 @@ def test_point_robot_collision_agrees_with_passability_on_every_cell() -> None:
     grid = environment.moving_ai_map
     rows, cols = np.mgrid[0 : grid.height, 0 : grid.width]
     # file cell (x = col, y = row from the top) has its centre at cell_centre(col, row)
-    centres = np.array([cell_centre(int(c), int(r), grid.height, 1.0) for r, c in zip(rows.ravel(), cols.ravel(),
-                                                                                       strict=True)])
+    centres = np.array(
+        [cell_centre(int(c), int(r), grid.height, 1.0) for r, c in zip(rows.ravel(), cols.ravel(), strict=True)]
+    )
     states = np.column_stack([centres, np.zeros(len(centres))])
     free = environment.collision_checker(point_robot()).are_free(states)
     assert np.array_equal(free, grid.passable.ravel())
