@@ -1,0 +1,347 @@
+"""OMPL's geometric planners (through the ``ompl`` wheel) behind benchmr's :class:`Planner` interface.
+
+One class, :class:`OmplPlanner`, serves every OMPL planner; one YAML file per planner in ``conf/planner/`` names
+the OMPL class (``ompl_name``) and lists every declared OMPL parameter at its OMPL default. The declared parameters
+come from a committed table (``benchmr.planners.ompl_parameters``), generated from the wheel's ``printSettings()``
+by ``python -m benchmr.planners.ompl``, so a configuration is validated without creating OMPL objects (the parent
+process must never create one). Units: metres, radians, seconds.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import time
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from benchmr.ompl_setup import make_setup, path_to_array, require_ompl_steer
+from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
+from benchmr.planners.ompl_parameters import DECLARED_PARAMETERS
+from benchmr.steering.base import SteerFunction
+
+#: the OMPL geometric planners the wheel binds and that work on SE(2)-type spaces (AORRTC segfaults: left out)
+OMPL_PLANNERS = (
+    "RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "FMT", "BFMT",
+    "PRM", "PRMstar", "KPIECE1", "BKPIECE1", "LBKPIECE1",
+)  # fmt: skip
+#: asymptotically optimal planners
+OPTIMIZING_PLANNERS = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "FMT", "BFMT", "PRMstar"})
+#: planners whose best cost the wheel exposes (``bestCost()``), sampled into the anytime progress
+BEST_COST_PLANNERS = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar", "BITstar"})
+#: planners that evaluate the termination condition in a second C++ thread: a Python condition would wait for
+#: the GIL held by ``solve()`` and deadlock (measured), so they get OMPL's C++ timed condition
+CPP_TERMINATION_PLANNERS = frozenset({"PRM", "PRMstar"})
+#: planners that validate edges in the reverse direction and so return invalid paths with an asymmetric
+#: (forward-only Dubins) distance; an OMPL limitation measured in the wheel notes (§2)
+REVERSE_EDGE_PLANNERS = frozenset({"BFMT", "PRM", "PRMstar", "BKPIECE1", "LBKPIECE1"})
+#: planners that give valid paths with forward-only Dubins steering
+FORWARD_ONLY_PLANNERS = ("RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "KPIECE1")
+#: spacing (s) of the anytime best-cost samples
+PROGRESS_PERIOD_S = 0.05
+#: OMPL setters whose name does not follow ``set`` + CamelCase(parameter name); lists are tried in order
+SETTER_ALIASES: dict[str, tuple[str, ...]] = {
+    "use_k_nearest": ("setKNearest", "setUseKNearest", "setNearestK"),
+    "delay_collision_checking": ("setDelayCC",),
+    "number_sampling_attempts": ("setNumSamplingAttempts",),
+    "ordering_batch_size": ("setBatchSize",),
+    "use_admissible_heuristic": ("setAdmissibleCostToCome",),
+    "cache_cc": ("setCacheCC",),
+    "extended_fmt": ("setExtendedFMT",),
+    "failed_expansion_score_factor": ("setFailedExpansionCellScoreFactor",),
+    "delay_rewiring_to_first_solution": ("setDelayRewiringUntilInitialSolution",),
+    "drop_unconnected_samples_on_prune": ("setDropSamplesOnPrune",),
+    "find_approximate_solutions": ("setConsiderApproximateSolutions",),
+    "prune_threshold_as_fractional_cost_change": ("setPruneThresholdFraction",),
+    "stop_on_each_solution_improvement": ("setStopOnSolnImprovement",),
+    "use_graph_pruning": ("setPruning",),
+    "use_just_in_time_sampling": ("setJustInTimeSampling",),
+    "use_strict_queue_ordering": ("setStrictQueueOrdering",),
+}
+
+ParameterValue = bool | int | float
+
+
+class DeclaredParameter(NamedTuple):
+    """One declared OMPL planner parameter: its type (``bool``/``int``/``float``), OMPL default and setter."""
+
+    kind: str
+    default: ParameterValue
+    setter: str | None
+
+
+def declared_parameters(ompl_name: str) -> dict[str, DeclaredParameter]:
+    """The declared parameters of OMPL planner ``ompl_name`` (from the committed table, no OMPL objects)."""
+    if ompl_name not in DECLARED_PARAMETERS:
+        raise ValueError(_unknown_planner_message(ompl_name))
+    return {key: DeclaredParameter(*entry) for key, entry in DECLARED_PARAMETERS[ompl_name].items()}
+
+
+class OmplPlanner(Planner):
+    """An OMPL geometric planner.
+
+    Args:
+        ompl_name: the OMPL class, e.g. ``"RRTstar"`` (one of :data:`OMPL_PLANNERS`).
+        params: OMPL parameters by their declared names (numbers and bools, not strings). Only values that
+            differ from OMPL's default are set, through the typed setters.
+        name: the public name (the YAML file's name); defaults to ``ompl_name``.
+    """
+
+    def __init__(self, ompl_name: str, params: Mapping[str, Any] | None = None, name: str | None = None) -> None:
+        declared = declared_parameters(ompl_name)
+        self.ompl_name = ompl_name
+        self.name = name or ompl_name
+        self.optimizing = ompl_name in OPTIMIZING_PLANNERS
+        self.params: dict[str, ParameterValue] = {}
+        for key, value in (params or {}).items():
+            key = str(key)
+            if key not in declared:
+                raise ValueError(
+                    f"planner {ompl_name}: unknown parameter {key!r}; valid parameters: "
+                    f"{', '.join(sorted(declared)) or 'none (it declares no parameters)'}"
+                )
+            self.params[key] = _checked_value(ompl_name, key, declared[key], value)
+
+    def changed_params(self) -> dict[str, ParameterValue]:
+        """The configured parameters whose value differs from OMPL's default (the ones :meth:`solve` sets)."""
+        declared = declared_parameters(self.ompl_name)
+        return {key: value for key, value in self.params.items() if value != declared[key].default}
+
+    def check_compatible(self, steer: SteerFunction) -> None:
+        """Refuse steer functions this planner cannot use or gives invalid paths with (``ValueError``)."""
+        require_ompl_steer(steer, f"planner {self.name} ({self.ompl_name})")
+        if not steer.symmetric and self.ompl_name in REVERSE_EDGE_PLANNERS:
+            raise ValueError(
+                f"planner {self.name} ({self.ompl_name}) returns invalid paths with the forward-only steer "
+                f"function {steer.name!r}: it validates edges in the reverse direction, which an asymmetric "
+                f"distance does not allow (an OMPL limitation). Use steer=reeds_shepp or steer=linear, or one of "
+                f"the OMPL planners {', '.join(FORWARD_ONLY_PLANNERS)}"
+            )
+
+    def solve(self, problem: Problem) -> PlanResult:
+        """Plan with OMPL within ``problem.time_limit`` s. OMPL must already be seeded (``seed_ompl``)."""
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        self.check_compatible(problem.steer)
+        if not (math.isfinite(problem.time_limit) and problem.time_limit > 0):
+            raise ValueError(
+                f"planner {self.name}: time_limit must be a finite number > 0 (s), got {problem.time_limit!r}"
+            )
+        setup = make_setup(problem, f"planner {self.name} ({self.ompl_name})")
+        simple_setup = setup.simple_setup
+        planner = getattr(og, self.ompl_name)(setup.space_information)
+        declared = declared_parameters(self.ompl_name)
+        for key, value in self.changed_params().items():
+            setter = declared[key].setter
+            assert setter is not None  # the constructor refuses changes to parameters without a setter
+            getattr(planner, setter)(value)
+        simple_setup.setPlanner(planner)
+        simple_setup.setup()
+
+        best_cost: Callable[[], float] | None = None
+        if self.ompl_name in BEST_COST_PLANNERS:
+            best_cost = lambda: planner.bestCost().value()  # noqa: E731
+        # One check before the clock: the first call of a numba checker may compile it, which must not eat the
+        # planning time. The counters then start from zero for the solve.
+        problem.checker.is_free(*problem.scenario.start)
+        problem.checker.reset_counters()
+        sampler = _ProgressSampler(problem.time_limit, best_cost, PROGRESS_PERIOD_S)
+        if self.ompl_name in CPP_TERMINATION_PLANNERS:
+            termination = ob.timedPlannerTerminationCondition(problem.time_limit)  # its clock starts here
+        else:
+            termination = ob.PlannerTerminationCondition(sampler)
+        started = time.perf_counter()
+        sampler.started = started
+        ompl_status = simple_setup.solve(termination)
+        planning_time = time.perf_counter() - started
+
+        status: PlanStatus = "failed"
+        waypoints = np.zeros((0, 3))
+        cost: float | None = None
+        message = f"OMPL status: {ompl_status.asString()}"
+        if simple_setup.haveSolutionPath():
+            path = og.PathGeometric(simple_setup.getSolutionPath())  # a copy: the original dangles later
+            waypoints = path_to_array(path)
+            cost = float(path.cost(setup.objective).value())
+            if simple_setup.haveExactSolutionPath():
+                status = "exact"
+            else:
+                status = "approximate"
+                difference = simple_setup.getProblemDefinition().getSolutionDifference()
+                message += f"; approximate solution, {difference:.4g} from the goal (state-space distance)"
+        progress = list(sampler.progress)
+        if self.optimizing and cost is not None and math.isfinite(cost):
+            progress.append((planning_time, cost))
+        planner_data = ob.PlannerData(setup.space_information)
+        planner.getPlannerData(planner_data)
+        return PlanResult(
+            status=status,
+            waypoints=waypoints,
+            planning_time_s=planning_time,
+            nodes=int(planner_data.numVertices()),
+            cost=cost,
+            steer_calls=None,
+            steer_time_s=None,
+            progress=progress,
+            message=message,
+            parameters=_read_back(self.ompl_name, planner.printSettings()),
+        )
+
+
+class _ProgressSampler:
+    """A Python termination condition: true once ``time_limit`` s have passed since ``started``.
+
+    Between calls at least ``period`` s apart it records ``(elapsed s, best cost)`` whenever the best cost is
+    finite; OMPL calls it once per planner iteration.
+    """
+
+    def __init__(self, time_limit: float, best_cost: Callable[[], float] | None, period: float) -> None:
+        self.time_limit = time_limit
+        self.best_cost = best_cost
+        self.period = period
+        self.started = time.perf_counter()
+        self.next_sample = period
+        self.progress: list[tuple[float, float]] = []
+
+    def __call__(self) -> bool:
+        elapsed = time.perf_counter() - self.started
+        if self.best_cost is not None and elapsed >= self.next_sample:
+            self.next_sample = elapsed + self.period
+            cost = self.best_cost()
+            if math.isfinite(cost):
+                self.progress.append((elapsed, cost))
+        return elapsed >= self.time_limit
+
+
+def _checked_value(ompl_name: str, key: str, parameter: DeclaredParameter, value: Any) -> ParameterValue:
+    where = f"planner {ompl_name}: parameter {key!r}"
+    if parameter.kind == "bool":
+        if not isinstance(value, bool):
+            raise ValueError(f"{where} must be true or false, got {value!r}")
+        checked: ParameterValue = value
+    elif parameter.kind == "int":
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ValueError(f"{where} must be an integer >= 0, got {value!r}")
+        checked = int(value)
+    else:
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise ValueError(f"{where} must be a finite number, got {value!r}")
+        checked = float(value)
+    if parameter.setter is None and checked != parameter.default:
+        raise ValueError(
+            f"{where} cannot be changed: the ompl wheel binds no setter for it; keep its default "
+            f"{parameter.default!r}"
+        )
+    return checked
+
+
+def parse_settings(text: str) -> dict[str, str]:
+    """The ``name = value`` lines of OMPL's ``Planner.printSettings()`` (the wheel cannot return ``params()``)."""
+    return dict(re.findall(r"^(\S+) = (.*?)\s*$", text, flags=re.M))
+
+
+def _parse_value(kind: str, text: str) -> ParameterValue:
+    if kind == "bool":
+        return text.strip() not in ("0", "false")
+    if kind == "int":
+        return int(text)
+    return float(text)
+
+
+def _read_back(ompl_name: str, settings: str) -> dict[str, Any]:
+    """The planner's effective parameters after solving (``range = 0`` shows the range chosen at setup)."""
+    declared = declared_parameters(ompl_name)
+    values: dict[str, Any] = {}
+    for key, text in parse_settings(settings).items():
+        values[key] = _parse_value(declared[key].kind, text) if key in declared else text
+    return values
+
+
+def _unknown_planner_message(ompl_name: str) -> str:
+    if ompl_name == "AORRTC":
+        return "planner AORRTC is refused: it segfaults in the ompl wheel on SE(2)-type spaces, even in its destructor"
+    return f"unknown OMPL planner {ompl_name!r}; expected one of {', '.join(OMPL_PLANNERS)}"
+
+
+def _find_setter(planner: Any, key: str) -> str | None:
+    candidates = SETTER_ALIASES.get(key, ("set" + "".join(word.capitalize() for word in key.split("_")),))
+    return next((name for name in candidates if hasattr(planner, name)), None)
+
+
+def _infer_kind(text: str) -> str:
+    if text in ("0", "1"):
+        return "bool"
+    return "int" if re.fullmatch(r"-?\d+", text) else "float"
+
+
+def generate_parameter_table() -> dict[str, dict[str, tuple[str, ParameterValue, str | None]]]:
+    """Build the declared-parameter table from the installed wheel (creates OMPL objects: child or script only).
+
+    The type of each parameter is the type its getter returns; a parameter without a bound setter (BFMT's
+    ``balanced``, ``optimality``) gets a type inferred from its printed default.
+    """
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_ERROR)
+    space = ob.SE2StateSpace()
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0.0)
+    bounds.setHigh(1.0)
+    space.setBounds(bounds)
+    space_information = ob.SpaceInformation(space)
+    table: dict[str, dict[str, tuple[str, ParameterValue, str | None]]] = {}
+    for ompl_name in OMPL_PLANNERS:
+        planner = getattr(og, ompl_name)(space_information)
+        entries: dict[str, tuple[str, ParameterValue, str | None]] = {}
+        for key, text in sorted(parse_settings(planner.printSettings()).items()):
+            setter = _find_setter(planner, key)
+            getter = getattr(planner, "get" + setter[3:], None) if setter else None
+            kind = type(getter()).__name__ if getter is not None else _infer_kind(text)
+            entries[key] = (kind, _parse_value(kind, text), setter)
+        table[ompl_name] = entries
+    return table
+
+
+def render_parameter_table(table: Mapping[str, Mapping[str, tuple[str, ParameterValue, str | None]]]) -> str:
+    """The Python source of ``benchmr/planners/ompl_parameters.py`` for ``table``."""
+    from importlib.metadata import version
+
+    def literal(value: object) -> str:
+        return json.dumps(value) if isinstance(value, str) else repr(value)
+
+    lines = [
+        '"""The declared parameters of the OMPL planners: (type, OMPL default, typed setter or None).',
+        "",
+        f"Generated from the printSettings() of the ompl {version('ompl')} wheel by",
+        "``python -m benchmr.planners.ompl``; do not edit by hand. tests/planners/test_ompl_parameters.py",
+        "checks that it still matches the wheel.",
+        '"""',
+        "",
+        "DECLARED_PARAMETERS: dict[str, dict[str, tuple[str, bool | int | float, str | None]]] = {",
+    ]
+    for ompl_name, entries in table.items():
+        lines.append(f"    {literal(ompl_name)}: {{" + ("" if entries else "},"))
+        for key, (kind, default, setter) in entries.items():
+            lines.append(f"        {literal(key)}: ({literal(kind)}, {literal(default)}, {literal(setter)}),")
+        if entries:
+            lines.append("    },")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    """Regenerate ``benchmr/planners/ompl_parameters.py`` from the installed wheel."""
+    target = Path(__file__).with_name("ompl_parameters.py")
+    target.write_text(render_parameter_table(generate_parameter_table()))
+    print(f"wrote {target}")
+
+
+if __name__ == "__main__":
+    main()

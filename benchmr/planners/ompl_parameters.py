@@ -1,0 +1,111 @@
+"""The declared parameters of the OMPL planners: (type, OMPL default, typed setter or None).
+
+Generated from the printSettings() of the ompl 2.0.1 wheel by
+``python -m benchmr.planners.ompl``; do not edit by hand. tests/planners/test_ompl_parameters.py
+checks that it still matches the wheel.
+"""
+
+DECLARED_PARAMETERS: dict[str, dict[str, tuple[str, bool | int | float, str | None]]] = {
+    "RRT": {
+        "goal_bias": ("float", 0.05, "setGoalBias"),
+        "intermediate_states": ("bool", False, "setIntermediateStates"),
+        "range": ("float", 0.0, "setRange"),
+    },
+    "RRTConnect": {
+        "intermediate_states": ("bool", False, "setIntermediateStates"),
+        "range": ("float", 0.0, "setRange"),
+    },
+    "RRTstar": {
+        "delay_collision_checking": ("bool", True, "setDelayCC"),
+        "focus_search": ("bool", False, "setFocusSearch"),
+        "goal_bias": ("float", 0.05, "setGoalBias"),
+        "informed_sampling": ("bool", False, "setInformedSampling"),
+        "new_state_rejection": ("bool", False, "setNewStateRejection"),
+        "number_sampling_attempts": ("int", 100, "setNumSamplingAttempts"),
+        "ordered_sampling": ("bool", False, "setOrderedSampling"),
+        "ordering_batch_size": ("int", 1, "setBatchSize"),
+        "prune_threshold": ("float", 0.05, "setPruneThreshold"),
+        "pruned_measure": ("bool", False, "setPrunedMeasure"),
+        "range": ("float", 0.0, "setRange"),
+        "rewire_factor": ("float", 1.1, "setRewireFactor"),
+        "sample_rejection": ("bool", False, "setSampleRejection"),
+        "tree_pruning": ("bool", False, "setTreePruning"),
+        "use_admissible_heuristic": ("bool", True, "setAdmissibleCostToCome"),
+        "use_k_nearest": ("bool", True, "setKNearest"),
+    },
+    "InformedRRTstar": {
+        "delay_collision_checking": ("bool", True, "setDelayCC"),
+        "goal_bias": ("float", 0.05, "setGoalBias"),
+        "number_sampling_attempts": ("int", 100, "setNumSamplingAttempts"),
+        "ordered_sampling": ("bool", False, "setOrderedSampling"),
+        "ordering_batch_size": ("int", 1, "setBatchSize"),
+        "prune_threshold": ("float", 0.05, "setPruneThreshold"),
+        "range": ("float", 0.0, "setRange"),
+        "rewire_factor": ("float", 1.1, "setRewireFactor"),
+        "use_k_nearest": ("bool", True, "setKNearest"),
+    },
+    "SORRTstar": {
+        "delay_collision_checking": ("bool", True, "setDelayCC"),
+        "goal_bias": ("float", 0.05, "setGoalBias"),
+        "number_sampling_attempts": ("int", 100, "setNumSamplingAttempts"),
+        "ordered_sampling": ("bool", True, "setOrderedSampling"),
+        "ordering_batch_size": ("int", 100, "setBatchSize"),
+        "prune_threshold": ("float", 0.05, "setPruneThreshold"),
+        "range": ("float", 0.0, "setRange"),
+        "rewire_factor": ("float", 1.1, "setRewireFactor"),
+        "use_k_nearest": ("bool", True, "setKNearest"),
+    },
+    "BITstar": {
+        "delay_rewiring_to_first_solution": ("bool", False, "setDelayRewiringUntilInitialSolution"),
+        "drop_unconnected_samples_on_prune": ("bool", False, "setDropSamplesOnPrune"),
+        "find_approximate_solutions": ("bool", False, "setConsiderApproximateSolutions"),
+        "prune_threshold_as_fractional_cost_change": ("float", 0.05, "setPruneThresholdFraction"),
+        "rewire_factor": ("float", 1.1, "setRewireFactor"),
+        "samples_per_batch": ("int", 100, "setSamplesPerBatch"),
+        "stop_on_each_solution_improvement": ("bool", False, "setStopOnSolnImprovement"),
+        "use_graph_pruning": ("bool", True, "setPruning"),
+        "use_just_in_time_sampling": ("bool", False, "setJustInTimeSampling"),
+        "use_k_nearest": ("bool", True, "setUseKNearest"),
+        "use_strict_queue_ordering": ("bool", True, "setStrictQueueOrdering"),
+    },
+    "FMT": {
+        "cache_cc": ("bool", True, "setCacheCC"),
+        "extended_fmt": ("bool", True, "setExtendedFMT"),
+        "heuristics": ("bool", False, "setHeuristics"),
+        "num_samples": ("int", 1000, "setNumSamples"),
+        "radius_multiplier": ("float", 1.1, "setRadiusMultiplier"),
+        "use_k_nearest": ("bool", True, "setNearestK"),
+    },
+    "BFMT": {
+        "balanced": ("bool", False, None),
+        "cache_cc": ("bool", True, "setCacheCC"),
+        "extended_fmt": ("bool", True, "setExtendedFMT"),
+        "heuristics": ("bool", True, "setHeuristics"),
+        "nearest_k": ("bool", True, "setNearestK"),
+        "num_samples": ("int", 1000, "setNumSamples"),
+        "optimality": ("bool", True, None),
+        "radius_multiplier": ("float", 1.0, "setRadiusMultiplier"),
+    },
+    "PRM": {
+        "max_nearest_neighbors": ("int", 0, "setMaxNearestNeighbors"),
+    },
+    "PRMstar": {},
+    "KPIECE1": {
+        "border_fraction": ("float", 0.9, "setBorderFraction"),
+        "failed_expansion_score_factor": ("float", 0.5, "setFailedExpansionCellScoreFactor"),
+        "goal_bias": ("float", 0.05, "setGoalBias"),
+        "min_valid_path_fraction": ("float", 0.2, "setMinValidPathFraction"),
+        "range": ("float", 0.0, "setRange"),
+    },
+    "BKPIECE1": {
+        "border_fraction": ("float", 0.9, "setBorderFraction"),
+        "failed_expansion_score_factor": ("float", 0.5, "setFailedExpansionCellScoreFactor"),
+        "min_valid_path_fraction": ("float", 0.5, "setMinValidPathFraction"),
+        "range": ("float", 0.0, "setRange"),
+    },
+    "LBKPIECE1": {
+        "border_fraction": ("float", 0.9, "setBorderFraction"),
+        "min_valid_path_fraction": ("float", 0.5, "setMinValidPathFraction"),
+        "range": ("float", 0.0, "setRange"),
+    },
+}

@@ -1,0 +1,8 @@
+# PRM* (Karaman & Frazzoli 2011): PRM with a growing connection radius; asymptotically optimal.
+# Refused with forward-only Dubins steering (invalid paths). Declares no parameters.
+# params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
+# not strings); only values that differ from the default are set. A misspelt key fails at composition.
+_target_: benchmr.planners.ompl.OmplPlanner
+name: prm_star
+ompl_name: PRMstar
+params: {}
