@@ -10,7 +10,6 @@
   the end runs the report stage over the sweep folder and prints a summary per planner.
 """
 
-from __future__ import annotations
 
 import hashlib
 import json
@@ -20,7 +19,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Optional
 
 from hydra._internal.config_loader_impl import get_overrides_dirname
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
@@ -37,9 +36,12 @@ REPOSITORY = Path(__file__).resolve().parents[2]
 
 @dataclass
 class BenchmrSweeperConf:
+    """The sweeper's config node (``hydra/sweeper=benchmr``). No ``from __future__ import annotations`` in this
+    module: Hydra's plugin scan executes it outside ``sys.modules``, where string annotations break dataclasses."""
+
     _target_: str = "hydra_plugins.benchmr_plugins.sweeper.BenchmrSweeper"
-    max_batch_size: int | None = None
-    params: dict[str, str] | None = None
+    max_batch_size: Optional[int] = None  # noqa: UP045 - OmegaConf structured configs need typing.Optional
+    params: Optional[dict[str, str]] = None  # noqa: UP045
     resume: bool = True  # skip jobs finished by an earlier invocation of the same sweep
     report: bool = True  # run the report stage at the end
 
