@@ -135,11 +135,7 @@ class OmplPlanner(Planner):
         setup = make_setup(problem, f"planner {self.name} ({self.ompl_name})")
         simple_setup = setup.simple_setup
         planner = getattr(og, self.ompl_name)(setup.space_information)
-        declared = declared_parameters(self.ompl_name)
-        for key, value in self.changed_params().items():
-            setter = declared[key].setter
-            assert setter is not None  # the constructor refuses changes to parameters without a setter
-            getattr(planner, setter)(value)
+        self._apply_parameters(planner)
         simple_setup.setPlanner(planner)
         simple_setup.setup()
 
@@ -191,6 +187,39 @@ class OmplPlanner(Planner):
             message=message,
             parameters=_read_back(self.ompl_name, planner.printSettings()),
         )
+
+
+    def _apply_parameters(self, planner: Any) -> None:
+        """Set the changed parameters through their typed setters and check that OMPL holds them.
+
+        Some setters depend on another parameter (BITstar's just-in-time sampling needs ``use_k_nearest`` off),
+        so the ones OMPL did not take are set a second time. A value OMPL still refuses (mutually exclusive
+        options, options without effect in OMPL 2.0) raises ``ValueError``: a silently ignored setting would
+        make the record lie.
+        """
+        declared = declared_parameters(self.ompl_name)
+        pending = self.changed_params()
+        for _ in range(2):
+            for key, value in pending.items():
+                setter = declared[key].setter
+                assert setter is not None  # the constructor refuses changes to parameters without a setter
+                getattr(planner, setter)(value)
+            held = _read_back(self.ompl_name, planner.printSettings())
+            pending = {key: value for key, value in pending.items() if not _same_value(held.get(key), value)}
+            if not pending:
+                return
+        refused = ", ".join(f"{key}={value!r} (it holds {held.get(key)!r})" for key, value in pending.items())
+        raise ValueError(
+            f"planner {self.name} ({self.ompl_name}): OMPL did not accept {refused}; OMPL's log (a warning or an "
+            "error) says why, e.g. mutually exclusive options"
+        )
+
+
+def _same_value(held: Any, wanted: ParameterValue) -> bool:
+    """Whether a read-back value equals the wanted one (printSettings prints 6 significant digits)."""
+    if isinstance(wanted, float) and isinstance(held, float):
+        return math.isclose(held, wanted, rel_tol=1e-5, abs_tol=1e-12)
+    return held == wanted
 
 
 class _ProgressSampler:

@@ -270,3 +270,25 @@ def test_planner_yaml_lists_every_declared_parameter_at_its_default(path: Path) 
     OmegaConf.set_struct(node, True)
     with pytest.raises(ConfigKeyError):
         OmegaConf.merge(node, OmegaConf.from_dotlist(["params.rang=1"]))
+
+
+def test_dependent_parameters_are_set_whatever_their_order() -> None:
+    """BITstar takes just-in-time sampling only once use_k_nearest is off, which sorts after it."""
+    planner = OmplPlanner("BITstar", {"use_just_in_time_sampling": True, "use_k_nearest": False})
+    result, _ = plan_in_child(planner, LinearSteer(), scenario_for(), PathLength(stop_at_first_solution=True), 1.0)
+    assert result.parameters["use_just_in_time_sampling"] is True
+    assert result.parameters["use_k_nearest"] is False
+
+
+def test_parameters_ompl_refuses_fail_the_run() -> None:
+    planner = OmplPlanner("BITstar", {"use_just_in_time_sampling": True})  # refused with k-nearest, the default
+    scenario = scenario_for()
+
+    def target() -> PlanResult:
+        seed_ompl(1, "none")
+        return planner.solve(Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 0.2,
+                                     PLANNING_STEP, 1))
+
+    outcome = run_isolated(target, hard_limit_s=15.0)
+    assert outcome.status == "error"
+    assert "OMPL did not accept use_just_in_time_sampling=True (it holds False)" in outcome.message
