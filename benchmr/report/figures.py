@@ -403,7 +403,7 @@ def paths_figure(data: ReportData) -> Figure:
     for ax in axes[len(scenarios):]:
         ax.set_visible(False)
     distinguishing = [c for c in raw.columns if c.startswith("env.") and varying(raw, c)]
-    for ax, scenario in zip(axes, scenarios, strict=True):
+    for ax, scenario in zip(axes[: len(scenarios)], scenarios, strict=True):
         rows = raw[raw["scenario_id"] == scenario].sort_values(["planner", "seed"])
         first = data.record(rows["record"].iloc[0])
         environment, why = data.environment(first)

@@ -1,0 +1,89 @@
+"""The report stage end to end: generate_report and the benchmr-report command."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from benchmr.records import write_record
+from benchmr.report import FIGURES, generate_report, main
+from benchmr.report.table import collect
+from report.report_records import make_record, write_sweep
+
+
+@pytest.fixture(scope="module")
+def full_report(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """(sweep folder, report folder) of the synthetic sweep with every figure."""
+    sweep = write_sweep(tmp_path_factory.mktemp("full") / "sweep")
+    return sweep, generate_report(sweep)
+
+
+def test_every_figure_applies_to_the_synthetic_sweep(full_report: tuple[Path, Path]) -> None:
+    sweep, folder = full_report
+    assert folder == sweep / "report"
+    for name in FIGURES:
+        png, pdf = folder / f"{name}.png", folder / f"{name}.pdf"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000, name
+        assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 1000, name
+    index = (folder / "index.md").read_text()
+    assert "## Left out" not in index
+    for name in FIGURES:
+        assert f"[{name}.png]({name}.png)" in index
+    assert "13 records read (13 runs, 11 with a smoothed path)" in index
+    assert "Hardware: testhost (test cpu)" in index
+
+
+def test_tables_are_written_and_read_back(full_report: tuple[Path, Path]) -> None:
+    sweep, folder = full_report
+    runs, progress = collect(sweep)
+    back = pd.read_parquet(folder / "runs.parquet")
+    pd.testing.assert_frame_equal(back, runs, check_dtype=False)
+    assert len(pd.read_csv(folder / "runs.csv")) == len(runs) == 24
+    assert len(pd.read_parquet(folder / "progress.parquet")) == len(progress) == 18
+    assert "| rrt_star | smoothed | 6 | 100 |" in (folder / "summary.md").read_text()
+    assert (folder / "summary.tex").read_text().startswith("% benchmr summary")
+
+
+def test_figures_the_data_cannot_support_are_noted_not_drawn(tmp_path: Path) -> None:
+    sweep = tmp_path / "sweep"
+    for seed in (1, 2):
+        write_record(make_record("rrt", 0.1, seed), sweep / f"seed={seed}")
+    folder = generate_report(sweep, figures=["success", "anytime", "metric_vs_parameter"])
+    index = (folder / "index.md").read_text()
+    assert (folder / "success.png").is_file()
+    assert not (folder / "anytime.png").exists() and not (folder / "metric_vs_parameter.pdf").exists()
+    left_out = index.split("## Left out", 1)[1]
+    assert "**anytime**: no anytime progress" in left_out
+    assert "**metric_vs_parameter**: no numeric environment parameter varies" in left_out
+    assert not (folder / "summary.md").exists()  # not asked for
+
+
+def test_unknown_figure_names_are_refused_with_the_valid_ones(sweep: Path) -> None:
+    with pytest.raises(ValueError, match=r"unknown name 'sucess'; valid names are: success, distributions"):
+        generate_report(sweep, figures=["sucess"])
+
+
+def test_main_end_to_end(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    output = tmp_path / "out"
+    assert main([str(sweep), "--figures", "success,summary", "--output", str(output)]) == 0
+    printed = capsys.readouterr().out
+    assert "rrt_star" in printed and f"report: {output / 'index.md'}" in printed
+    assert sorted(p.name for p in output.iterdir()) == sorted(
+        ["index.md", "progress.csv", "progress.parquet", "runs.csv", "runs.parquet", "success.pdf", "success.png",
+         "summary.md", "summary.tex"])
+    assert not (sweep / "report").exists()
+
+
+def test_main_fails_clearly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([str(tmp_path / "absent")]) == 1
+    assert "no such sweep folder" in capsys.readouterr().err
+    record = make_record("rrt", 0.1, 1)
+    record["schema_version"] = 2
+    path = tmp_path / "old" / "job" / "record.json"
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps(record))
+    assert main([str(tmp_path / "old")]) == 1
+    assert f"{path}: schema_version 2" in capsys.readouterr().err

@@ -1,0 +1,181 @@
+"""Records → tables: counts and means of the synthetic sweep (see conftest.py), skipping and errors, summaries."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from benchmr.records import METRIC_BLOCK, RecordError, write_record
+from benchmr.report.figures import step_values
+from benchmr.report.table import (
+    ReportWarning,
+    collect,
+    collect_records,
+    swept_parameters,
+    variant_view,
+    write_tables,
+)
+from benchmr.report.tables import console_summary, latex_escape, summary_latex, summary_markdown, summary_statistics
+from report.report_records import REFERENCE, make_record
+
+
+def test_one_row_per_run_and_variant(sweep: Path) -> None:
+    runs, progress = collect(sweep)
+    raw = runs[runs["variant"] == "raw"]
+    smoothed = runs[runs["variant"] == "smoothed"]
+    assert len(raw) == 13  # 2 planners x 2 ratios x 3 seeds + 1 invalid scenario
+    assert len(smoothed) == 11  # every run that found a path (one rrt run failed, the invalid one has none)
+    assert raw["run_id"].is_unique and smoothed["run_id"].is_unique
+    assert set(smoothed["run_id"]) <= set(raw["run_id"])
+    assert raw["status"].value_counts().to_dict() == {"solved": 10, "failed": 1, "approximate": 1,
+                                                     "invalid_scenario": 1}
+    assert len(progress) == 6 * 3  # the six rrt_star runs, three improvements each
+    assert list(progress.columns[:7]) == ["run_id", "planner", "steer", "env", "seed", "time", "best_cost"]
+    assert set(progress["planner"]) == {"rrt_star"}
+
+
+def test_columns_names_parameters_metrics_and_provenance(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    for column in ("run_id", "status", "seed", "time_limit", "env", "robot", "planner", "steer", "smoother",
+                   "objective", "env.obstacle_ratio", "env.width", "steer.turning_radius", "reference_length",
+                   "reference_ratio", "host", "cpu", *METRIC_BLOCK):
+        assert column in runs.columns, column
+    assert "env.start" not in runs.columns  # lists are left out: scalars only
+    assert set(runs["host"]) == {"testhost"} and set(runs["cpu"]) == {"test cpu"}
+    assert set(runs["smoother"]) == {"shortcut"}
+
+
+def test_means_match_the_generator(sweep: Path) -> None:
+    runs, progress = collect(sweep)
+    raw = runs[(runs["variant"] == "raw") & runs["found"].fillna(False)]
+    lengths = raw.groupby("planner")["path_length"].mean()
+    assert lengths["rrt"] == pytest.approx((61 + 62 + 63 + 61 + 62) / 5)
+    assert lengths["rrt_star"] == pytest.approx(52.0)
+    smoothed = runs[runs["variant"] == "smoothed"].groupby("planner")["path_length"].mean()
+    assert smoothed["rrt"] == pytest.approx(lengths["rrt"] - 5)
+    row = runs[(runs["run_id"] == "rrt-0.1-1-run") & (runs["variant"] == "raw")].iloc[0]
+    assert row["reference_ratio"] == pytest.approx(61 / REFERENCE)
+    assert row["found"] and not row["collision_free"]
+    assert progress.groupby("seed")["best_cost"].min().to_dict() == {1: 51.0, 2: 52.0, 3: 53.0}
+    assert runs["cusps"].dtype == "Int64" and runs["found"].dtype == "boolean"
+
+
+def test_scenario_id_groups_runs_of_one_scenario(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    raw = runs[runs["variant"] == "raw"]
+    # env.seed follows the run's seed here, so each (ratio, seed) is its own map, shared by both planners
+    per_scenario = raw.groupby("scenario_id")["planner"].apply(lambda p: tuple(sorted(p)))
+    assert len(per_scenario) == 2 * 3 + 1
+    assert (per_scenario == ("rrt", "rrt_star")).sum() == 6
+
+
+def test_hidden_folders_and_temporary_files_are_ignored_and_torn_files_skipped(sweep: Path) -> None:
+    hidden = sweep / ".hydra" / "record.json"
+    hidden.parent.mkdir()
+    hidden.write_text("{ not json")
+    (sweep / "env.obstacle_ratio=0.1,planner=rrt" / "seed=1" / ".record-abc.tmp").write_text("{")
+    torn = sweep / "torn" / "record.json"
+    torn.parent.mkdir()
+    torn.write_text(json.dumps(make_record("rrt", 0.1, 7))[:200])
+    with pytest.warns(ReportWarning, match=re.escape(str(torn))) as caught:
+        found = collect_records(sweep)
+    assert [path for path, _ in found.skipped] == [torn]
+    assert not any(".hydra" in str(w.message) for w in caught)
+    assert found.record_count == 13
+
+
+def test_unknown_schema_version_names_the_file(tmp_path: Path) -> None:
+    record = make_record("rrt", 0.1, 1)
+    record["schema_version"] = 99
+    path = tmp_path / "job" / "record.json"
+    path.parent.mkdir()
+    path.write_text(json.dumps(record))
+    with pytest.raises(RecordError, match=re.escape(str(path)) + ".*schema_version 99"):
+        collect(tmp_path)
+
+
+def test_missing_or_empty_folder_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError, match="no such sweep folder"):
+        collect(tmp_path / "absent")
+    with pytest.raises(ValueError, match=r"no readable record\.json"):
+        collect(tmp_path)
+
+
+def test_mixed_parameter_types_still_write_parquet(tmp_path: Path) -> None:
+    for seed, value in ((1, 3), (2, "three")):
+        record = make_record("rrt", 0.1, seed)
+        record["components"]["planner"]["params"]["range"] = value
+        record["components"]["planner"]["params"]["nested"] = {"depth": seed}
+        write_record(record, tmp_path / "sweep" / f"seed={seed}")
+    runs, progress = collect(tmp_path / "sweep")
+    assert sorted(runs["planner.range"].unique()) == ["3", "three"]
+    assert sorted(runs["planner.nested.depth"].unique()) == [1, 2]
+    written = write_tables(runs, progress, tmp_path / "report")
+    assert all(p.stat().st_size > 0 for p in written)
+    back = pd.read_parquet(tmp_path / "report" / "runs.parquet")
+    assert len(back) == len(runs) and back["found"].dtype == "boolean"
+
+
+def test_smoothed_view_counts_runs_without_a_smoothed_path_as_not_found(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    view = variant_view(runs, "smoothed")
+    assert len(view) == 12  # every counted run: the invalid scenario is left out
+    assert view["found"].sum() == 11
+    failed = view[view["run_id"] == "rrt-0.2-3-run"].iloc[0]
+    assert not failed["found"] and math.isnan(failed["path_length"])
+
+
+def test_swept_parameters_leave_out_seeds(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    assert swept_parameters(runs) == ["env.obstacle_ratio"]
+
+
+def test_step_values_hold_the_best_cost_until_it_improves() -> None:
+    grid = np.array([0.0, 0.1, 0.3, 0.5, 1.0])
+    values = step_values(np.array([0.5, 0.1, 0.9]), np.array([55.0, 70.0, 50.0]), grid)
+    np.testing.assert_array_equal(values, [np.inf, 70.0, 70.0, 55.0, 50.0])
+    np.testing.assert_array_equal(step_values(np.array([0.1, 0.2]), np.array([70.0, 80.0]), grid[2:]),
+                                  [70.0, 70.0, 70.0])
+    assert np.isinf(step_values(np.array([]), np.array([]), grid)).all()
+
+
+def test_summary_statistics_by_planner_and_variant(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    stats = summary_statistics(runs).set_index(["planner", "variant"])
+    assert stats.loc[("rrt", "raw"), "runs"] == 6
+    assert stats.loc[("rrt", "raw"), "found"] == pytest.approx(500 / 6)
+    assert stats.loc[("rrt", "raw"), "collision_free"] == pytest.approx(400 / 6)
+    assert stats.loc[("rrt", "smoothed"), "collision_free"] == pytest.approx(500 / 6)
+    assert stats.loc[("rrt_star", "raw"), "exact"] == pytest.approx(500 / 6)
+    assert stats.loc[("rrt", "raw"), "planning_time_mean"] == pytest.approx(0.02)
+    assert stats.loc[("rrt", "smoothed"), "planning_time_mean"] == pytest.approx(0.018 + 0.005)
+    assert stats.loc[("rrt", "raw"), "path_length_mean"] == pytest.approx(61.8)
+    assert stats.loc[("rrt", "raw"), "path_length_std"] == pytest.approx(np.std([61, 62, 63, 61, 62], ddof=1))
+    assert stats.loc[("rrt_star", "raw"), "cusps_mean"] == 0
+
+
+def test_summary_texts(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    markdown = summary_markdown(runs)
+    assert "| rrt | raw | 6 | 83 | 83 | 67 | 0.020 ± 0.009 | 61.80 ± 0.84 |" in markdown
+    latex = summary_latex(runs)
+    assert r"rrt\_star & raw & $6$ & $100$ & $83$ & $100$ & $1.000 \pm 0.000$ & $52.00 \pm 0.89$" in latex
+    assert latex.count(r"\\") == 1 + 4  # heading and four rows
+    assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
+
+
+def test_console_summary_one_line_per_planner(sweep: Path) -> None:
+    text = console_summary(collect(sweep)[0])
+    lines = text.splitlines()
+    assert lines[0].split() == ["planner", "runs", "found", "%", "exact", "%", "free", "%", "median", "length", "m",
+                                "median", "time", "s"]
+    assert lines[2].split() == ["rrt", "6", "83", "83", "67", "62.00", "0.020"]
+    assert lines[3].split() == ["rrt_star", "6", "100", "83", "100", "52.00", "1.000"]
+    assert "1 run(s) with status invalid_scenario or error not counted" in lines[-1]
+    assert len(lines) == 5
