@@ -9,15 +9,17 @@ through a pipe, and must therefore be plain data (numpy arrays, dicts, dataclass
 from __future__ import annotations
 
 import contextlib
+import faulthandler
 import multiprocessing
 import os
 import pickle
 import signal
+import tempfile
 import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Generic, Literal, TypeVar
+from typing import BinaryIO, Generic, Literal, TypeVar
 
 T = TypeVar("T")
 
@@ -44,7 +46,10 @@ class Isolated(Generic[T]):
     wall_time_s: float = 0.0
 
 
-def _child(target: Callable[[], object], connection: multiprocessing.connection.Connection) -> None:
+def _child(target: Callable[[], object], connection: multiprocessing.connection.Connection,
+           crash_log: BinaryIO) -> None:
+    # A fatal signal writes the Python stack into crash_log (read by the parent), not onto the terminal.
+    faulthandler.enable(file=crash_log, all_threads=False)
     try:
         outcome: tuple[str, object] = ("ok", target())
     except BaseException as exc:  # report every failure, including SystemExit and KeyboardInterrupt
@@ -62,11 +67,32 @@ def _child(target: Callable[[], object], connection: multiprocessing.connection.
 def run_isolated(target: Callable[[], T], hard_limit_s: float) -> Isolated[T]:
     """Call ``target()`` in a forked child and wait at most ``hard_limit_s`` seconds for its result."""
     context = multiprocessing.get_context("fork")
-    receiver, sender = context.Pipe(duplex=False)
-    started = time.perf_counter()
-    process = context.Process(target=_child, args=(target, sender), daemon=True)
-    process.start()
-    sender.close()
+    with tempfile.TemporaryFile() as crash_log:
+        receiver, sender = context.Pipe(duplex=False)
+        started = time.perf_counter()
+        process = context.Process(target=_child, args=(target, sender, crash_log), daemon=True)
+        process.start()
+        sender.close()
+        payload, timed_out = _wait(process, receiver, hard_limit_s)
+        elapsed = time.perf_counter() - started
+        exitcode = process.exitcode
+        if timed_out:
+            return Isolated("timeout", message=f"no result within the hard limit of {hard_limit_s:.2f} s; killed",
+                            exitcode=exitcode, wall_time_s=elapsed)
+        if payload is None:
+            crash_log.seek(0)
+            stack = crash_log.read().decode(errors="replace").strip()
+            message = _describe_exit(exitcode) + (f"\n{stack}" if stack else "")
+            return Isolated("crashed", message=message, exitcode=exitcode, wall_time_s=elapsed)
+    kind, value = pickle.loads(payload)
+    if kind == "error":
+        return Isolated("error", message=str(value), exitcode=exitcode, wall_time_s=elapsed)
+    return Isolated("ok", value=value, exitcode=exitcode, wall_time_s=elapsed)  # type: ignore[arg-type]
+
+
+def _wait(process: multiprocessing.process.BaseProcess, receiver: multiprocessing.connection.Connection,
+          hard_limit_s: float) -> tuple[bytes | None, bool]:
+    """The child's pickled result (``None`` if it died first) and whether the hard limit ran out; reaps it."""
     payload: bytes | None = None
     timed_out = False
     try:
@@ -85,17 +111,7 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float) -> Isolated[T]:
         if process.is_alive():
             _kill(process)
             process.join()
-    elapsed = time.perf_counter() - started
-    exitcode = process.exitcode
-    if timed_out:
-        return Isolated("timeout", message=f"no result within the hard limit of {hard_limit_s:.2f} s; killed",
-                        exitcode=exitcode, wall_time_s=elapsed)
-    if payload is None:
-        return Isolated("crashed", message=_describe_exit(exitcode), exitcode=exitcode, wall_time_s=elapsed)
-    kind, value = pickle.loads(payload)
-    if kind == "error":
-        return Isolated("error", message=str(value), exitcode=exitcode, wall_time_s=elapsed)
-    return Isolated("ok", value=value, exitcode=exitcode, wall_time_s=elapsed)  # type: ignore[arg-type]
+    return payload, timed_out
 
 
 def _kill(process: multiprocessing.process.BaseProcess) -> None:
