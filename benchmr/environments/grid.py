@@ -14,8 +14,9 @@ Conventions (units: metres and radians):
   as free for it (the map edge is not an obstacle; a border must be occupied cells). Without any occupied
   cell it is ``inf`` everywhere.
 
-Both collision tests are numba kernels over one packed float64 array (see :func:`_pack_model`), so a
-single-pose test costs one cheap dispatch.
+The vectorised tests (``are_free``) and the footprint's exact single-pose test are numba kernels over one
+packed float64 array (see :func:`_pack_model`); single-pose tests first try a per-cell byte table in plain
+Python (a point's occupancy; a footprint's exact quick accept and reject), which is cheaper than a numba call.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numba import njit
 from scipy.ndimage import distance_transform_edt
+from shapely.geometry import Point, Polygon
 
 from benchmr.environments.base import Bounds, CollisionChecker, Environment
 from benchmr.geometry import Pose, as_path
@@ -267,26 +269,50 @@ def _pack_model(grid: GridEnvironment, footprint: np.ndarray | None) -> np.ndarr
 
 def _strictly_inside(vertices: np.ndarray, x: float, y: float) -> bool:
     """Whether (x, y) lies strictly inside the polygon (not on or near its boundary)."""
-    from shapely.geometry import Point, Polygon
-
     polygon = Polygon(vertices)
     return bool(polygon.contains(Point(x, y)) and polygon.exterior.distance(Point(x, y)) > 1e-9)
 
 
+def _cell_table(values: np.ndarray) -> bytes:
+    """One byte per cell, row-major with stride W + 1; the last row and column are repeated once more.
+
+    The repetition makes an index that rounding pushed to W (or H), for a coordinate just below the map's far
+    edge, read the edge cell, so the lookup needs no clamping.
+    """
+    padded = np.pad(np.asarray(values, dtype=np.uint8), ((0, 1), (0, 1)), mode="edge")
+    return padded.tobytes()
+
+
 class GridPointChecker(CollisionChecker):
-    """Exact test of a point robot on a :class:`GridEnvironment`: free iff inside the map on a free cell."""
+    """Exact test of a point robot on a :class:`GridEnvironment`: free iff inside the map on a free cell.
+
+    The single-pose test is a byte lookup in plain Python: numba's call overhead (~0.25 µs) is larger than the
+    whole test. :meth:`are_free` is a numba loop with the same arithmetic, so both agree bit for bit.
+    """
 
     def __init__(self, grid: GridEnvironment) -> None:
         super().__init__()
         self.grid = grid
         self._model = _pack_model(grid, None)
+        self._blocked = _cell_table(grid.occupied)
+        self._stride = grid.width_cells + 1
+        self._inverse_cell = 1.0 / grid.cell_size
+        self._x_max = grid.width_cells * grid.cell_size
+        self._y_max = grid.height_cells * grid.cell_size
 
     def _is_free(self, x: float, y: float, yaw: float) -> bool:
-        return _point_free(x, y, self._model)
+        if 0.0 <= x < self._x_max and 0.0 <= y < self._y_max:
+            inverse = self._inverse_cell
+            return not self._blocked[int(y * inverse) * self._stride + int(x * inverse)]
+        return False
 
     def are_free(self, states: np.ndarray) -> np.ndarray:
         path = np.require(as_path(states), dtype=np.float64, requirements=["C", "W"])
         return _points_free(path, self._model)
+
+
+#: codes of the footprint checker's per-cell table
+_UNDECIDED, _SAFE, _BLOCKED = 0, 1, 2
 
 
 class GridFootprintChecker(CollisionChecker):
@@ -295,6 +321,11 @@ class GridFootprintChecker(CollisionChecker):
     The footprint (body frame, m; any simple polygon) is rotated by yaw and translated to (x, y). It is free iff
     all its vertices lie in the closed map box and its interior meets no occupied cell's interior; contact of
     zero area counts as free.
+
+    A single-pose test first looks up the cell of (x, y) in a table: *safe* cells, where the distance field
+    guarantees that the circumscribed disk of any pose in the cell stays inside the map and off every occupied
+    cell, answer free; occupied cells answer in collision when the body origin lies strictly inside the
+    footprint. Both answers are exact; every other pose goes to the numba kernel.
     """
 
     def __init__(self, grid: GridEnvironment, footprint: np.ndarray) -> None:
@@ -307,8 +338,38 @@ class GridFootprintChecker(CollisionChecker):
         self.grid = grid
         self.footprint = vertices
         self._model = _pack_model(grid, vertices)
+        radius = self._model[_RADIUS]  # cells
+        height, width = grid.occupied.shape
+        columns = np.arange(width)[None, :]
+        rows = np.arange(height)[:, None]
+        # any point p of a cell is within the half-diagonal of its centre, and any point of an occupied cell
+        # within the half-diagonal of that cell's centre: the disk of radius R about p misses every occupied cell
+        # if d - 2·half_diagonal >= R; the cell's whole square keeps the disk inside the map
+        safe = (
+            (grid.distance_field_cells - 2.0 * _HALF_DIAGONAL >= radius)
+            & (columns >= radius)
+            & (columns + 1 <= width - radius)
+            & (rows >= radius)
+            & (rows + 1 <= height - radius)
+        )
+        codes = np.full((height, width), _UNDECIDED, dtype=np.uint8)
+        codes[safe] = _SAFE
+        if self._model[_ORIGIN_INSIDE]:
+            codes[grid.occupied] = _BLOCKED
+        self._codes = _cell_table(codes)
+        self._stride = width + 1
+        self._inverse_cell = 1.0 / grid.cell_size
+        self._x_max = width * grid.cell_size
+        self._y_max = height * grid.cell_size
 
     def _is_free(self, x: float, y: float, yaw: float) -> bool:
+        if 0.0 <= x < self._x_max and 0.0 <= y < self._y_max:
+            inverse = self._inverse_cell
+            code = self._codes[int(y * inverse) * self._stride + int(x * inverse)]
+            if code == _SAFE:
+                return math.isfinite(yaw)
+            if code == _BLOCKED:
+                return False
         return _footprint_free(x, y, yaw, self._model)
 
     def are_free(self, states: np.ndarray) -> np.ndarray:
@@ -329,8 +390,9 @@ def _point_free(x: float, y: float, model: np.ndarray) -> bool:
     cell_size = model[_CELL_SIZE]
     if not (x >= 0.0 and y >= 0.0 and x < width * cell_size and y < height * cell_size):
         return False
-    i = min(int(x / cell_size), width - 1)
-    j = min(int(y / cell_size), height - 1)
+    inverse = 1.0 / cell_size
+    i = min(int(x * inverse), width - 1)
+    j = min(int(y * inverse), height - 1)
     offset = _HEADER + 2 * int(model[_VERTICES])
     return model[offset + j * width + i] != 0.0
 

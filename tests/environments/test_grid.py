@@ -11,6 +11,7 @@ import shapely
 
 from benchmr.environments.base import Bounds
 from benchmr.environments.grid import GridEnvironment, GridFootprintChecker, GridPointChecker
+from benchmr.environments.random_indoor import RandomIndoorGrid
 from benchmr.geometry import Pose
 from benchmr.robots import Robot, polygon_robot
 
@@ -282,23 +283,32 @@ def _shapely_free(env: GridEnvironment, footprint: np.ndarray, states: np.ndarra
     return inside & (area <= 0.0), area
 
 
+def _test_map(kind: str) -> GridEnvironment:
+    """A 30 × 30 map of 0.7 m cells: scattered obstacle cells, or open rooms (corridors 7 cells wide)."""
+    if kind == "scattered":
+        return GridEnvironment(np.random.default_rng(11).random((30, 30)) < 0.04, cell_size=0.7)
+    return RandomIndoorGrid(width=30, height=30, cell_size=0.7, corridor_radius=3, branches=12, seed=2)
+
+
+@pytest.mark.parametrize("kind", ["scattered", "rooms"])
 @pytest.mark.parametrize("shape", ["car", "non_convex"])
-def test_footprint_agrees_with_shapely(car: Robot, shape: str) -> None:
-    rng = np.random.default_rng(11)
-    env = GridEnvironment(rng.random((30, 30)) < 0.04, cell_size=0.7)
+def test_footprint_agrees_with_shapely(car: Robot, shape: str, kind: str) -> None:
+    env = _test_map(kind)
     arrow = polygon_robot("arrow", [[-1.0, -0.8], [1.6, 0.0], [-1.0, 0.8], [-0.3, 0.0]])
     robot = car if shape == "car" else arrow
     assert robot.footprint is not None
+    rng = np.random.default_rng(12)
     states = np.column_stack(
-        [rng.uniform(0.0, 21.0, 4000), rng.uniform(0.0, 21.0, 4000), rng.uniform(-math.pi, math.pi, 4000)]
+        [rng.uniform(-0.5, 21.5, 4000), rng.uniform(-0.5, 21.5, 4000), rng.uniform(-math.pi, math.pi, 4000)]
     )
     expected, area = _shapely_free(env, robot.footprint, states)
-    got = env.collision_checker(robot).are_free(states)
-    disagree = got != expected
-    # only slivers of (numerically) zero area may go either way
-    assert not np.any(disagree & (area > 1e-9)), states[disagree & (area > 1e-9)][:5]
-    assert disagree.sum() <= 2
-    assert 0.1 < got.mean() < 0.9
+    checker = env.collision_checker(robot)
+    for got in (checker.are_free(states), np.array([checker.is_free(*state) for state in states.tolist()])):
+        disagree = got != expected
+        # only slivers of (numerically) zero area may go either way
+        assert not np.any(disagree & (area > 1e-9)), states[disagree & (area > 1e-9)][:5]
+        assert disagree.sum() <= 2
+        assert 0.1 < got.mean() < 0.9
 
 
 # -- distance field and clearance -------------------------------------------------------------------------
