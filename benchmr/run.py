@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import ompl.base
+import ompl.geometric  # noqa: F401
 from omegaconf import DictConfig, OmegaConf
 
 from benchmr import metrics
@@ -24,6 +26,7 @@ from benchmr.components import GROUPS, ConfigError, build
 from benchmr.geometry import Pose
 from benchmr.isolation import run_isolated
 from benchmr.objectives.base import Objective
+from benchmr.ompl_setup import seed_ompl
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
     empty_metrics,
@@ -160,8 +163,6 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
 def _plan_in_child(scenario: Scenario, components: Components, time_limit: float, motion_step: float,
                    seed: int) -> ChildResult:
     """Everything that touches the planning backend: runs in the forked child only."""
-    from benchmr.ompl_setup import seed_ompl
-
     clock = time.perf_counter()
 
     seed_ompl(seed)

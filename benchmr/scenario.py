@@ -44,7 +44,7 @@ class Scenario:
         for label, pose in (("start", self.start), ("goal", self.goal)):
             if not all(math.isfinite(v) for v in pose):
                 return f"{label} pose {tuple(pose)} is not finite"
-            if not bool(self.collision_checker.are_free(np.array([pose], dtype=float))[0]):
+            if not self.collision_checker.is_free(pose.x, pose.y, pose.yaw):
                 where = f"({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f})"
                 return f"{label} pose {where} is in collision or outside the map for robot {self.robot.name!r}"
         return None
