@@ -100,10 +100,12 @@ class RandomIndoorGrid(GridEnvironment):
             "branches": branches,
             "seed": seed,
             "border": bool(border),
-            "start": None if start is None else [float(v) for v in start],
-            "goal": None if goal is None else [float(v) for v in goal],
+            "start": None,
+            "goal": None,
         }
         super().__init__(occupied, cell_size, start=start, goal=goal, name=name, parameters=parameters)
+        self.parameters["start"] = None if self._start is None else list(self._start)
+        self.parameters["goal"] = None if self._goal is None else list(self._goal)
         #: the tree's nodes as ``(N, 3)`` rows ``(x m, y m, yaw rad)`` at cell centres, the root first
         self.nodes = np.array(
             [((i + 0.5) * self.cell_size, (j + 0.5) * self.cell_size, yaw) for i, j, yaw in nodes], dtype=float

@@ -82,12 +82,14 @@ class RandomOutdoorGrid(GridEnvironment):
             "obstacle_ratio": obstacle_ratio,
             "border": bool(border),
             "seed": seed,
-            "start": None if start is None else [float(v) for v in start],
-            "goal": None if goal is None else [float(v) for v in goal],
+            "start": None,
+            "goal": None,
             "start_yaw": float(start_yaw),
             "goal_yaw": float(goal_yaw),
         }
         super().__init__(occupied, cell_size, start=start, goal=goal, name=name, parameters=parameters)
+        self.parameters["start"] = None if self._start is None else list(self._start)
+        self.parameters["goal"] = None if self._goal is None else list(self._goal)
         self.start_yaw = float(start_yaw)
         self.goal_yaw = float(goal_yaw)
         self._pose_sequence = pose_sequence

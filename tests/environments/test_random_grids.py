@@ -101,6 +101,7 @@ def test_outdoor_overrides_and_hopeless_maps(point: Robot) -> None:
         ({"cell_size": 0.0}, "cell_size"),
         ({"start_yaw": math.inf}, "start_yaw"),
         ({"goal": [1.0]}, "env.goal"),
+        ({"start": "abc"}, "env.start"),
     ],
 )
 def test_outdoor_bad_parameters(kwargs: dict, message: str) -> None:
@@ -177,6 +178,7 @@ def test_indoor_start_goal_is_the_farthest_free_pair(seed: int, point: Robot, ca
 def test_indoor_overrides(point: Robot) -> None:
     env = RandomIndoorGrid(seed=1, start=[25.5, 25.5, 0.0], goal=[30.5, 25.5, 1.0])
     assert env.start_goal(point) == (Pose(25.5, 25.5, 0.0), Pose(30.5, 25.5, 1.0))
+    assert env.describe()["parameters"]["goal"] == [30.5, 25.5, 1.0]
 
 
 @pytest.mark.parametrize(
@@ -188,6 +190,7 @@ def test_indoor_overrides(point: Robot) -> None:
         ({"branches": 0}, "branches"),
         ({"seed": "a"}, "seed"),
         ({"width": 2}, "width"),
+        ({"goal": [0.0, None]}, "env.goal"),
     ],
 )
 def test_indoor_bad_parameters(kwargs: dict, message: str) -> None:
