@@ -139,14 +139,15 @@ class OmplPlanner(Planner):
         simple_setup.setPlanner(planner)
         simple_setup.setup()
 
-        best_cost: Callable[[], float] | None = None
-        if self.ompl_name in BEST_COST_PLANNERS:
-            best_cost = lambda: planner.bestCost().value()  # noqa: E731
+        def best_cost() -> float:
+            return float(planner.bestCost().value())
+
         # One check before the clock: the first call of a numba checker may compile it, which must not eat the
         # planning time. The counters then start from zero for the solve.
         problem.checker.is_free(*problem.scenario.start)
         problem.checker.reset_counters()
-        sampler = _ProgressSampler(problem.time_limit, best_cost, PROGRESS_PERIOD_S)
+        sampler = _ProgressSampler(problem.time_limit, best_cost if self.ompl_name in BEST_COST_PLANNERS else None,
+                                   PROGRESS_PERIOD_S)
         if self.ompl_name in CPP_TERMINATION_PLANNERS:
             termination = ob.timedPlannerTerminationCondition(problem.time_limit)  # its clock starts here
         else:
@@ -171,8 +172,8 @@ class OmplPlanner(Planner):
                 difference = simple_setup.getProblemDefinition().getSolutionDifference()
                 message += f"; approximate solution, {difference:.4g} from the goal (state-space distance)"
         progress = list(sampler.progress)
-        if self.optimizing and cost is not None and math.isfinite(cost):
-            progress.append((planning_time, cost))
+        if self.optimizing and status == "exact" and cost is not None and math.isfinite(cost):
+            progress.append((planning_time, cost))  # the final best cost
         planner_data = ob.PlannerData(setup.space_information)
         planner.getPlannerData(planner_data)
         return PlanResult(
@@ -187,7 +188,6 @@ class OmplPlanner(Planner):
             message=message,
             parameters=_read_back(self.ompl_name, planner.printSettings()),
         )
-
 
     def _apply_parameters(self, planner: Any) -> None:
         """Set the changed parameters through their typed setters and check that OMPL holds them.
