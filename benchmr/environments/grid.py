@@ -116,6 +116,8 @@ class GridEnvironment(Environment):
             if not np.issubdtype(grid.dtype, np.number):
                 raise ValueError(f"env {name!r}: occupied must be a boolean array, got dtype {grid.dtype}")
             grid = grid != 0
+        if isinstance(cell_size, bool) or not isinstance(cell_size, int | float | np.integer | np.floating):
+            raise ValueError(f"env {name!r}: cell_size must be a finite number > 0 (m), got {cell_size!r}")
         cell_size = float(cell_size)
         if not (math.isfinite(cell_size) and cell_size > 0):
             raise ValueError(f"env {name!r}: cell_size must be a finite number > 0 (m), got {cell_size}")

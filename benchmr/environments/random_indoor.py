@@ -95,7 +95,7 @@ class RandomIndoorGrid(GridEnvironment):
         parameters = {
             "width": width,
             "height": height,
-            "cell_size": float(cell_size),
+            "cell_size": cell_size,
             "corridor_radius": radius,
             "branches": branches,
             "seed": seed,
@@ -104,6 +104,7 @@ class RandomIndoorGrid(GridEnvironment):
             "goal": None,
         }
         super().__init__(occupied, cell_size, start=start, goal=goal, name=name, parameters=parameters)
+        self.parameters["cell_size"] = self.cell_size
         self.parameters["start"] = None if self._start is None else list(self._start)
         self.parameters["goal"] = None if self._goal is None else list(self._goal)
         #: the tree's nodes as ``(N, 3)`` rows ``(x m, y m, yaw rad)`` at cell centres, the root first

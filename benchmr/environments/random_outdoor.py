@@ -78,7 +78,7 @@ class RandomOutdoorGrid(GridEnvironment):
         parameters = {
             "width": width,
             "height": height,
-            "cell_size": float(cell_size),
+            "cell_size": cell_size,
             "obstacle_ratio": obstacle_ratio,
             "border": bool(border),
             "seed": seed,
@@ -88,6 +88,7 @@ class RandomOutdoorGrid(GridEnvironment):
             "goal_yaw": float(goal_yaw),
         }
         super().__init__(occupied, cell_size, start=start, goal=goal, name=name, parameters=parameters)
+        self.parameters["cell_size"] = self.cell_size
         self.parameters["start"] = None if self._start is None else list(self._start)
         self.parameters["goal"] = None if self._goal is None else list(self._goal)
         self.start_yaw = float(start_yaw)

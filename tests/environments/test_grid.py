@@ -71,6 +71,8 @@ def test_integer_occupancy_is_accepted_and_copied() -> None:
         (np.zeros((3, 3), dtype=bool), 0.0, "cell_size"),
         (np.zeros((3, 3), dtype=bool), -1.0, "cell_size"),
         (np.zeros((3, 3), dtype=bool), math.nan, "cell_size"),
+        (np.zeros((3, 3), dtype=bool), None, "cell_size"),
+        (np.zeros((3, 3), dtype=bool), "1.0", "cell_size"),
         (np.array([["a", "b"]]), 1.0, "boolean"),
     ],
 )
