@@ -40,6 +40,7 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
         existing = _existing_record(folder, compute_run_id(identity_config(run_cfg)))
         if existing is not None and cfg.control.skip_existing:
             records.append(existing)
+            _sweep_progress(len(plan))
             continue
         record = run(run_cfg, choices, folder)
         records.append(record)
@@ -83,7 +84,7 @@ def default_sweep_dir(arguments: list[str]) -> str:
         key, _, value = argument.lstrip("+~").partition("=")
         if key == "sweep":
             name = value
-        elif not argument.startswith("-") and not key.startswith(("hydra.", "control.")):
+        elif not argument.startswith("-") and not key.startswith(("hydra.", "hydra/", "control.", "report.")):
             others.append(argument)
     if others or name == "cli":
         name += "-" + hashlib.sha256("\n".join(sorted(others)).encode()).hexdigest()[:8]

@@ -104,8 +104,10 @@ class BenchmrSweeper(BasicSweeper):
                         print(f"[benchmr] job {' '.join(job)} failed: {result._return_value!r}", file=sys.stderr)
                 returns.append(results)
         print(f"[benchmr] sweep finished in {time.time() - started:.1f} s ({failures} failed jobs)", flush=True)
-        if self.report:
+        if self.report and (todo or not (sweep_dir / "report" / "index.md").is_file()):
             self._report(sweep_dir)
+        elif self.report:
+            print(f"[benchmr] nothing new to report: {sweep_dir / 'report'} is up to date", flush=True)
         return returns
 
     def _job_dir(self, sweep_dir: Path, job: list[str], parser: OverridesParser) -> Path:
@@ -121,13 +123,17 @@ class BenchmrSweeper(BasicSweeper):
             data = json.loads(marker.read_text())
         except (OSError, json.JSONDecodeError):
             return False
-        return data.get("fingerprint") == fingerprint and data.get("overrides") == sorted(job)
+        if data.get("fingerprint") != fingerprint or data.get("overrides") != sorted(job):
+            return False
+        records = data.get("records") or []
+        return bool(records) and all((marker.parent / record).is_file() for record in records)
 
     def _mark_finished(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str) -> None:
         folder = self._job_dir(sweep_dir, job, parser)
         if folder.is_dir():
+            records = sorted(str(path.relative_to(folder)) for path in folder.rglob("record.json"))
             temporary = folder / (MARKER + ".tmp")
-            temporary.write_text(json.dumps({"fingerprint": fingerprint, "overrides": sorted(job)}))
+            temporary.write_text(json.dumps({"fingerprint": fingerprint, "overrides": sorted(job), "records": records}))
             os.replace(temporary, folder / MARKER)
 
     def _report(self, sweep_dir: Path) -> None:
