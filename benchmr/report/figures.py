@@ -79,24 +79,24 @@ class ReportData:
     def environment(self, record: dict[str, Any]) -> tuple[Environment | None, str]:
         """The environment a record ran in, rebuilt from its config, or ``(None, why it could not be)``."""
         config = record["config"]
-        key = json.dumps({group: config.get(group) for group in ("env", "robot", "goal_tolerance")},
-                         sort_keys=True, default=str)
+        key = json.dumps(config.get("env"), sort_keys=True, default=str)
         if key not in self._environments:
             self._environments[key] = _rebuild_environment(record)
         return self._environments[key]
 
 
 def _rebuild_environment(record: dict[str, Any]) -> tuple[Environment | None, str]:
+    """Build the record's environment from its ``config.env`` node, as :func:`benchmr.run.compose_scenario` does
+    (the start and goal are taken from the record, so the robot and the start/goal search are not needed)."""
     from omegaconf import OmegaConf
 
-    from benchmr.run import compose_scenario
+    from benchmr.components import build
 
-    choices = {group: block["name"] for group, block in record["components"].items()}
     try:
-        scenario = compose_scenario(OmegaConf.create(record["config"]), choices)
+        environment = build(OmegaConf.create(record["config"]["env"]), "env", record["components"]["env"]["name"])
     except Exception as exc:  # any failure to rebuild only costs the map backdrop
         return None, f"{type(exc).__name__}: {exc}"
-    return scenario.environment, ""
+    return environment, ""
 
 
 FigureFunction = Callable[[ReportData], Figure]
@@ -126,17 +126,20 @@ def _found(frame: pd.DataFrame) -> pd.DataFrame:
 
 def success_figure(data: ReportData) -> Figure:
     """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
-    aggregate figure); a second panel for the smoothed paths when smoothers ran."""
+    aggregate figure); a second panel for the smoothed paths of the runs configured with a smoother."""
     raw = _require_runs(data)
     keys = comparison_columns(raw)
-    variants = ["raw"] + (["smoothed"] if (data.runs["variant"] == "smoothed").any() else [])
-    groups = sorted(_groups(raw, keys))
-    figure = Figure(figsize=(max(5.0, 1.2 * len(groups) + 2.0) * len(variants), 4.2), layout="constrained")
-    axes = figure.subplots(1, len(variants), squeeze=False)[0]
+    views = {"raw": raw}
+    if (data.runs["variant"] == "smoothed").any():
+        views["smoothed"] = variant_view(data.runs, "smoothed")
+    width_groups = max(len(_groups(view, keys)) for view in views.values())
+    figure = Figure(figsize=(max(5.0, 1.2 * width_groups + 2.0) * len(views), 4.2), layout="constrained")
+    axes = figure.subplots(1, len(views), squeeze=False)[0]
     measures = {"found": "found", "exact": "exact", "collision_free": "collision-free"}
     width = 0.8 / len(measures)
-    for ax, variant in zip(axes, variants, strict=True):
-        frames = _groups(variant_view(data.runs, variant), keys)
+    for ax, (variant, view) in zip(axes, views.items(), strict=True):
+        frames = _groups(view, keys)
+        groups = sorted(frames)
         for j, (column, label) in enumerate(measures.items()):
             shares = [100.0 * _both(frames[group], "found", column).mean() for group in groups]
             positions = np.arange(len(groups)) + (j - (len(measures) - 1) / 2) * width
@@ -144,10 +147,11 @@ def success_figure(data: ReportData) -> Figure:
             ax.bar_label(bars, fmt="%.0f", fontsize=7)
         ax.set_xticks(np.arange(len(groups)),
                       [f"{_group_label(g)}\n(n={len(frames[g])})" for g in groups], rotation=30, ha="right")
-        ax.set_ylim(0, 110)
+        ax.set_ylim(0, 125)
+        ax.set_yticks(range(0, 101, 20))
         ax.set_ylabel("share of runs (%)")
         ax.set_title(f"{variant} paths")
-        ax.legend(loc="lower right", fontsize=8)
+        ax.legend(loc="upper center", ncols=len(measures), fontsize=8)
     excluded = len(data.runs[data.runs["variant"] == "raw"]) - len(raw)
     if excluded:
         data.notes.append(f"{excluded} run(s) with status invalid_scenario or error are left out of the shares")
@@ -195,7 +199,9 @@ def _boxes(ax: Axes, frame: pd.DataFrame, metric: str, planners: list[str], vari
         if not values:
             continue
         parts = ax.boxplot(values, positions=positions, widths=width * 0.9, patch_artist=True, manage_ticks=False,
-                           flierprops={"markersize": 2}, medianprops={"color": "black"})
+                           flierprops={"markersize": 2}, medianprops={"color": "black"}, showmeans=True,
+                           meanprops={"marker": "^", "markerfacecolor": "green", "markeredgecolor": "green",
+                                      "markersize": 4})
         for patch, colour in zip(parts["boxes"], colour_list, strict=True):
             patch.set_facecolor(colour)
             patch.set_alpha(1.0 if variant == "raw" else 0.45)
@@ -206,8 +212,9 @@ def _boxes(ax: Axes, frame: pd.DataFrame, metric: str, planners: list[str], vari
 
 
 def distributions_figure(data: ReportData) -> Figure:
-    """Box plots of the path metrics and planning time per planner, faceted by what the sweep varies, raw and
-    smoothed side by side when smoothers ran (the smoothed planning time includes the smoothing time)."""
+    """Box plots (median black, mean green) of the path metrics and planning time per planner, faceted by what
+    the sweep varies, raw and smoothed side by side when smoothers ran (the smoothed planning time includes the
+    smoothing time)."""
     raw = _require_runs(data)
     rows = counted(data.runs)
     if _found(raw).empty:
@@ -242,7 +249,7 @@ def distributions_figure(data: ReportData) -> Figure:
             axes[k // ncols, k % ncols].set_visible(False)
     else:  # one row per metric, one column per value of the facet
         figure = Figure(figsize=(column_width * len(facet_values), 2.1 * len(metrics) + 0.6), layout="constrained")
-        axes = figure.subplots(len(metrics), len(facet_values), squeeze=False, sharey="row")
+        axes = figure.subplots(len(metrics), len(facet_values), squeeze=False)
         for col, value in enumerate(facet_values):
             subset = rows[rows[facet] == value]
             for row, (metric, label) in enumerate(metrics):

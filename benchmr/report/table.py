@@ -30,6 +30,8 @@ from benchmr.records import METRIC_BLOCK, RECORD_FILE, RecordError, read_record
 #: success shares and of the summary tables, but kept in the runs table
 EXCLUDED_STATUSES = ("invalid_scenario", "error")
 
+#: the smoother name of a run without smoothing
+NO_SMOOTHER = "none"
 #: the progress table's columns
 PROGRESS_COLUMNS = ("run_id", "planner", "steer", "env", "seed", "time", "best_cost", "scenario_id")
 
@@ -239,12 +241,14 @@ def counted(runs: pd.DataFrame) -> pd.DataFrame:
 def variant_view(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
     """One row per counted run with the metrics of ``variant``; a run without that variant counts as not found.
 
-    For ``"smoothed"``, a run whose smoother did not run (no path to smooth) keeps its identity columns, with
-    ``found``, ``exact`` and ``collision_free`` False and the other metrics missing.
+    For ``"smoothed"``: the runs configured with a smoother (``smoother != "none"``); one whose smoother did not
+    run (no path to smooth) keeps its identity columns, with ``found``, ``exact`` and ``collision_free`` False
+    and the other metrics missing.
     """
     raw = counted(runs[runs["variant"] == "raw"])
     if variant == "raw":
         return raw.copy()
+    raw = raw[raw["smoother"] != NO_SMOOTHER]
     chosen = counted(runs[runs["variant"] == variant]).set_index("run_id")
     view = raw.set_index("run_id").copy()
     metrics = [*METRIC_BLOCK, "reference_ratio"]
