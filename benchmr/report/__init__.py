@@ -18,8 +18,9 @@ if TYPE_CHECKING:
 __all__ = ["FIGURES", "collect", "console_summary", "generate_report", "main"]
 
 
-def generate_report(sweep_dir: str | Path, figures: Sequence[str] | None = None,
-                    output: str | Path | None = None) -> Path:
+def generate_report(
+    sweep_dir: str | Path, figures: Sequence[str] | None = None, output: str | Path | None = None
+) -> Path:
     """Write the report of the sweep in ``sweep_dir`` (see :func:`benchmr.report.generate.generate_report`)."""
     from benchmr.report.generate import generate_report as generate
 

@@ -45,8 +45,7 @@ DISTRIBUTION_METRICS = {
     "planning_time": "planning time (s)",
 }
 #: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11)
-PARAMETER_METRICS = {"cusps": "cusps", "path_length": "path length (m)",
-                     "normalized_curvature": "normalized curvature"}
+PARAMETER_METRICS = {"cusps": "cusps", "path_length": "path length (m)", "normalized_curvature": "normalized curvature"}
 MAX_FACETS = 6
 MAX_MAP_PANELS = 4
 RUNS_PER_PLANNER_DRAWN = 3
@@ -145,8 +144,12 @@ def success_figure(data: ReportData) -> Figure:
             positions = np.arange(len(groups)) + (j - (len(measures) - 1) / 2) * width
             bars = ax.bar(positions, shares, width=width, label=label, color=f"C{j}")
             ax.bar_label(bars, fmt="%.0f", fontsize=7)
-        ax.set_xticks(np.arange(len(groups)),
-                      [f"{_group_label(g)}\n(n={len(frames[g])})" for g in groups], rotation=30, ha="right")
+        ax.set_xticks(
+            np.arange(len(groups)),
+            [f"{_group_label(g)}\n(n={len(frames[g])})" for g in groups],
+            rotation=30,
+            ha="right",
+        )
         ax.set_ylim(0, 125)
         ax.set_yticks(range(0, 101, 20))
         ax.set_ylabel("share of runs (%)")
@@ -180,8 +183,14 @@ def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
     return (varied[0] if varied else None), varied[1:]
 
 
-def _boxes(ax: Axes, frame: pd.DataFrame, metric: str, planners: list[str], variants: list[str],
-           colours: dict[str, tuple[float, ...]]) -> None:
+def _boxes(
+    ax: Axes,
+    frame: pd.DataFrame,
+    metric: str,
+    planners: list[str],
+    variants: list[str],
+    colours: dict[str, tuple[float, ...]],
+) -> None:
     width = 0.8 / len(variants)
     for j, variant in enumerate(variants):
         rows = frame[frame["variant"] == variant]
@@ -198,10 +207,17 @@ def _boxes(ax: Axes, frame: pd.DataFrame, metric: str, planners: list[str], vari
             colour_list.append(colours[planner])
         if not values:
             continue
-        parts = ax.boxplot(values, positions=positions, widths=width * 0.9, patch_artist=True, manage_ticks=False,
-                           flierprops={"markersize": 2}, medianprops={"color": "black"}, showmeans=True,
-                           meanprops={"marker": "^", "markerfacecolor": "green", "markeredgecolor": "green",
-                                      "markersize": 4})
+        parts = ax.boxplot(
+            values,
+            positions=positions,
+            widths=width * 0.9,
+            patch_artist=True,
+            manage_ticks=False,
+            flierprops={"markersize": 2},
+            medianprops={"color": "black"},
+            showmeans=True,
+            meanprops={"marker": "^", "markerfacecolor": "green", "markeredgecolor": "green", "markersize": 4},
+        )
         for patch, colour in zip(parts["boxes"], colour_list, strict=True):
             patch.set_facecolor(colour)
             patch.set_alpha(1.0 if variant == "raw" else 0.45)
@@ -228,8 +244,9 @@ def distributions_figure(data: ReportData) -> Figure:
     if facet is not None:
         facet_values = sorted(rows[facet].dropna().unique(), key=str)
         if len(facet_values) > MAX_FACETS:
-            data.notes.append(f"distributions: only the first {MAX_FACETS} of {len(facet_values)} values of "
-                              f"{facet} are drawn")
+            data.notes.append(
+                f"distributions: only the first {MAX_FACETS} of {len(facet_values)} values of {facet} are drawn"
+            )
             facet_values = facet_values[:MAX_FACETS]
     if pooled:
         data.notes.append(f"distributions: faceted by {facet}; pooled over {', '.join(pooled)}")
@@ -262,9 +279,15 @@ def distributions_figure(data: ReportData) -> Figure:
                 if row < len(metrics) - 1:
                     ax.tick_params(labelbottom=False)
     if len(variants) > 1:
-        figure.legend(handles=[Patch(facecolor="grey", label="raw"),
-                               Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed")],
-                      loc="outside upper right", ncols=2, fontsize=8)
+        figure.legend(
+            handles=[
+                Patch(facecolor="grey", label="raw"),
+                Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed"),
+            ],
+            loc="outside upper right",
+            ncols=2,
+            fontsize=8,
+        )
     return figure
 
 
@@ -356,16 +379,25 @@ def time_split_figure(data: ReportData) -> Figure:
     labels = [_group_label(g) for g in groups]
     totals = np.add(np.add(collision, steering), rest)
     scale = np.where(totals > 0, 100.0 / np.where(totals > 0, totals, 1.0), 0.0)
-    for ax, factor, unit in ((absolute, np.ones(len(groups)), "mean time (s)"),
-                             (relative, scale, "share of the mean planning time (%)")):
+    for ax, factor, unit in (
+        (absolute, np.ones(len(groups)), "mean time (s)"),
+        (relative, scale, "share of the mean planning time (%)"),
+    ):
         parts = [np.multiply(collision, factor), np.multiply(steering, factor), np.multiply(rest, factor)]
         ax.bar(positions, parts[0], label="collision checking", color="C3")
         ax.bar(positions, parts[1], bottom=parts[0], label="steering", color="C1")
         ax.bar(positions, parts[2], bottom=parts[0] + parts[1], label="rest of planning", color="C7")
         for i, label in enumerate(labels):
             if label in unmeasured:
-                ax.annotate("steering\nnot measured", (positions[i], parts[0][i]), xytext=(0, 3),
-                            textcoords="offset points", ha="center", va="bottom", fontsize=7)
+                ax.annotate(
+                    "steering\nnot measured",
+                    (positions[i], parts[0][i]),
+                    xytext=(0, 3),
+                    textcoords="offset points",
+                    ha="center",
+                    va="bottom",
+                    fontsize=7,
+                )
         ax.set_xticks(positions, labels, rotation=30, ha="right")
         ax.set_ylabel(unit)
     absolute.legend(fontsize=8)
@@ -378,8 +410,13 @@ def time_split_figure(data: ReportData) -> Figure:
 
 def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str, label: str) -> None:
     x, y, yaw = (float(v) for v in pose)
-    ax.annotate("", xy=(x + length * math.cos(yaw), y + length * math.sin(yaw)), xytext=(x, y),
-                arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 2.0}, zorder=5)
+    ax.annotate(
+        "",
+        xy=(x + length * math.cos(yaw), y + length * math.sin(yaw)),
+        xytext=(x, y),
+        arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 2.0},
+        zorder=5,
+    )
     ax.plot([x], [y], "o", color=colour, markersize=4, label=label, zorder=5)
 
 
@@ -407,7 +444,7 @@ def paths_figure(data: ReportData) -> Figure:
     nrows = math.ceil(len(scenarios) / ncols)
     figure = Figure(figsize=(5.5 * ncols, 5.5 * nrows), layout="constrained")
     axes = figure.subplots(nrows, ncols, squeeze=False).ravel()
-    for ax in axes[len(scenarios):]:
+    for ax in axes[len(scenarios) :]:
         ax.set_visible(False)
     distinguishing = [c for c in raw.columns if c.startswith("env.") and varying(raw, c)]
     for ax, scenario in zip(axes[: len(scenarios)], scenarios, strict=True):
@@ -420,8 +457,9 @@ def paths_figure(data: ReportData) -> Figure:
             ax.set_xlim(bounds.x_min, bounds.x_max)
             ax.set_ylim(bounds.y_min, bounds.y_max)
         else:
-            data.notes.append(f"paths: the map of scenario {scenario} could not be rebuilt ({why}); paths are "
-                              f"drawn without it")
+            data.notes.append(
+                f"paths: the map of scenario {scenario} could not be rebuilt ({why}); paths are drawn without it"
+            )
         size = _extent(first)
         for planner, group in rows.groupby("planner"):
             for k, relative in enumerate(group["record"].iloc[:RUNS_PER_PLANNER_DRAWN]):
@@ -429,12 +467,20 @@ def paths_figure(data: ReportData) -> Figure:
                 trajectory = np.asarray(record["paths"]["raw"]["trajectory"], dtype=float)
                 if len(trajectory) < 2:
                     continue
-                ax.plot(trajectory[:, 0], trajectory[:, 1], color=colours[planner], linewidth=1.4 if k == 0 else 0.8,
-                        alpha=1.0 if k == 0 else 0.6, label=planner if k == 0 else None, zorder=3)
+                ax.plot(
+                    trajectory[:, 0],
+                    trajectory[:, 1],
+                    color=colours[planner],
+                    linewidth=1.4 if k == 0 else 0.8,
+                    alpha=1.0 if k == 0 else 0.6,
+                    label=planner if k == 0 else None,
+                    zorder=3,
+                )
                 smoothed = np.asarray(record["paths"]["smoothed"]["trajectory"], dtype=float)
                 if k == 0 and len(smoothed) >= 2:
-                    ax.plot(smoothed[:, 0], smoothed[:, 1], color=colours[planner], linestyle="--", linewidth=1.0,
-                            zorder=3)
+                    ax.plot(
+                        smoothed[:, 0], smoothed[:, 1], color=colours[planner], linestyle="--", linewidth=1.0, zorder=3
+                    )
                 footprint = record["scenario"]["robot"].get("footprint")
                 if k == 0 and footprint:
                     _footprints(ax, trajectory, np.asarray(footprint, dtype=float), colours[planner])
@@ -481,15 +527,28 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
             shift = (i - (len(planners) - 1) / 2) * 0.01 * spread
             exact_mask = _both(rows, "found", "exact")
             share = exact_mask.groupby(rows[parameter]).mean() * 100.0
-            axes[row, 0].plot(share.index.astype(float) + shift, share.to_numpy(), "o-", color=colours[planner],
-                              label=planner, markersize=4)
+            axes[row, 0].plot(
+                share.index.astype(float) + shift,
+                share.to_numpy(),
+                "o-",
+                color=colours[planner],
+                label=planner,
+                markersize=4,
+            )
             exact_rows = rows[exact_mask]
             for col, metric in enumerate(PARAMETER_METRICS, start=1):
                 stats = exact_rows[metric].astype(float).groupby(exact_rows[parameter]).agg(["mean", "std"])
                 if stats.empty:
                     continue
-                axes[row, col].errorbar(stats.index.astype(float) + shift, stats["mean"], yerr=stats["std"].fillna(0),
-                                        fmt="o-", color=colours[planner], capsize=3, markersize=4)
+                axes[row, col].errorbar(
+                    stats.index.astype(float) + shift,
+                    stats["mean"],
+                    yerr=stats["std"].fillna(0),
+                    fmt="o-",
+                    color=colours[planner],
+                    capsize=3,
+                    markersize=4,
+                )
         for col, label in enumerate(columns.values()):
             axes[row, col].set_xlabel(parameter)
             axes[row, col].set_ylabel(label, fontsize=8)
@@ -513,8 +572,13 @@ def reference_ratio_figure(data: ReportData) -> Figure:
     ax.axhline(1.0, color="black", linewidth=0.8, linestyle=":")
     ax.set_ylabel("path length / reference length")
     if len(variants) > 1:
-        ax.legend(handles=[Patch(facecolor="grey", label="raw"),
-                           Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed")], fontsize=8)
+        ax.legend(
+            handles=[
+                Patch(facecolor="grey", label="raw"),
+                Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed"),
+            ],
+            fontsize=8,
+        )
     return figure
 
 

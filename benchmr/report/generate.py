@@ -24,13 +24,16 @@ def report_items(figures: Sequence[str] | None) -> list[str]:
     names = [str(name).strip() for name in figures if str(name).strip()]
     unknown = [name for name in names if name not in FIGURES and name not in TABLES]
     if unknown:
-        raise ValueError(f"report.figures: unknown name{'s' if len(unknown) > 1 else ''} "
-                         f"{', '.join(map(repr, unknown))}; valid names are: {', '.join([*FIGURES, *TABLES])}")
+        raise ValueError(
+            f"report.figures: unknown name{'s' if len(unknown) > 1 else ''} "
+            f"{', '.join(map(repr, unknown))}; valid names are: {', '.join([*FIGURES, *TABLES])}"
+        )
     return list(dict.fromkeys(names))
 
 
-def generate_report(sweep_dir: str | Path, figures: Sequence[str] | None = None,
-                    output: str | Path | None = None) -> Path:
+def generate_report(
+    sweep_dir: str | Path, figures: Sequence[str] | None = None, output: str | Path | None = None
+) -> Path:
     """Read every record below ``sweep_dir`` and write the report; return the report folder.
 
     Args:
@@ -62,6 +65,8 @@ def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[
             figure = FIGURES[name](data)
         except FigureSkipped as skipped:
             left_out[name] = str(skipped)
+            for stale in (folder / f"{name}.png", folder / f"{name}.pdf"):  # from an earlier report of this sweep
+                stale.unlink(missing_ok=True)
             continue
         written += save_figure(figure, folder, name)
         drawn[name] = data.notes
@@ -69,16 +74,22 @@ def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[
     return folder, collection
 
 
-def _index(root: Path, collection: Collection, written: list[Path], drawn: dict[str, list[str]],
-           left_out: dict[str, str]) -> str:
+def _index(
+    root: Path, collection: Collection, written: list[Path], drawn: dict[str, list[str]], left_out: dict[str, str]
+) -> str:
     runs = collection.runs
     raw = runs[runs["variant"] == "raw"]
     statuses = raw["status"].value_counts().sort_index()
-    lines = [f"# Report of {root}", "",
-             f"{collection.record_count} records read ({len(raw)} runs, "
-             f"{int((runs['variant'] == 'smoothed').sum())} with a smoothed path); statuses: "
-             + ", ".join(f"{status} {count}" for status, count in statuses.items()) + ".",
-             f"Runs with status {' or '.join(EXCLUDED_STATUSES)} are left out of the shares and the summary.", ""]
+    lines = [
+        f"# Report of {root}",
+        "",
+        f"{collection.record_count} records read ({len(raw)} runs, "
+        f"{int((runs['variant'] == 'smoothed').sum())} with a smoothed path); statuses: "
+        + ", ".join(f"{status} {count}" for status, count in statuses.items())
+        + ".",
+        f"Runs with status {' or '.join(EXCLUDED_STATUSES)} are left out of the shares and the summary.",
+        "",
+    ]
     hosts = sorted(raw["host"].dropna().astype(str).unique())
     cpus = sorted(raw["cpu"].dropna().astype(str).unique())
     lines += [f"Hardware: {', '.join(hosts) or 'unknown host'} ({'; '.join(cpus) or 'unknown CPU'}).", ""]
@@ -107,8 +118,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """``benchmr-report SWEEP_DIR [--figures a,b] [--output DIR]``: write the report and print a summary."""
     parser = argparse.ArgumentParser(prog="benchmr-report", description="Tables and figures from a sweep's records.")
     parser.add_argument("sweep_dir", type=Path, help="the sweep folder (job folders with record.json files)")
-    parser.add_argument("--figures", default=None,
-                        help=f"comma-separated names (default: all that apply): {', '.join([*FIGURES, *TABLES])}")
+    parser.add_argument(
+        "--figures",
+        default=None,
+        help=f"comma-separated names (default: all that apply): {', '.join([*FIGURES, *TABLES])}",
+    )
     parser.add_argument("--output", type=Path, default=None, help="the report folder (default SWEEP_DIR/report)")
     arguments = parser.parse_args(argv)
     figures = None if arguments.figures is None else arguments.figures.split(",")

@@ -81,8 +81,9 @@ def collect_records(sweep_dir: str | Path) -> Collection:
     """Like :func:`collect`, also returning how many records were read and which files were skipped, and why."""
     root = Path(sweep_dir)
     if not root.is_dir():
-        raise FileNotFoundError(f"{root}: no such sweep folder (expected a folder holding job folders with "
-                                f"{RECORD_FILE} files)")
+        raise FileNotFoundError(
+            f"{root}: no such sweep folder (expected a folder holding job folders with {RECORD_FILE} files)"
+        )
     rows: list[dict[str, Any]] = []
     progress: list[dict[str, Any]] = []
     skipped: list[tuple[Path, str]] = []
@@ -92,8 +93,7 @@ def collect_records(sweep_dir: str | Path) -> Collection:
             record = read_record(path)
         except RecordError as exc:
             if isinstance(exc.__cause__, OSError | json.JSONDecodeError):
-                warnings.warn(f"{path}: skipped, not a readable record ({exc.__cause__})", ReportWarning,
-                              stacklevel=2)
+                warnings.warn(f"{path}: skipped, not a readable record ({exc.__cause__})", ReportWarning, stacklevel=2)
                 skipped.append((path, str(exc.__cause__)))
                 continue
             raise
@@ -102,18 +102,26 @@ def collect_records(sweep_dir: str | Path) -> Collection:
         rows.extend(flatten_record(record, relative))
         progress.extend(progress_rows(record))
     if count == 0:
-        raise ValueError(f"{root}: no readable {RECORD_FILE} below this folder"
-                         + (f" ({len(skipped)} unreadable file(s) skipped)" if skipped else ""))
-    return Collection(runs=_typed_runs(pd.DataFrame.from_records(rows)),
-                      progress=_typed_progress(pd.DataFrame.from_records(progress, columns=list(PROGRESS_COLUMNS))),
-                      record_count=count, skipped=skipped)
+        raise ValueError(
+            f"{root}: no readable {RECORD_FILE} below this folder"
+            + (f" ({len(skipped)} unreadable file(s) skipped)" if skipped else "")
+        )
+    return Collection(
+        runs=_typed_runs(pd.DataFrame.from_records(rows)),
+        progress=_typed_progress(pd.DataFrame.from_records(progress, columns=list(PROGRESS_COLUMNS))),
+        record_count=count,
+        skipped=skipped,
+    )
 
 
 def scenario_id(record: Mapping[str, Any]) -> str:
     """A short hash of the environment config and the start/goal poses: equal for runs of the same scenario."""
     scenario = record.get("scenario") or {}
-    key = {"env": (record.get("config") or {}).get("env"),
-           "start": _rounded(scenario.get("start")), "goal": _rounded(scenario.get("goal"))}
+    key = {
+        "env": (record.get("config") or {}).get("env"),
+        "start": _rounded(scenario.get("start")),
+        "goal": _rounded(scenario.get("goal")),
+    }
     return hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:10]
 
 
@@ -140,16 +148,18 @@ def flatten_record(record: Mapping[str, Any], relative_path: str = "") -> list[d
         base.update(_flat_scalars((components.get(group) or {}).get("params") or {}, group))
     base["reference_length"] = reference
     base["scenario_id"] = scenario_id(record)
-    base.update({
-        "host": provenance.get("host"),
-        "cpu": provenance.get("cpu_model"),
-        "git_revision": provenance.get("git_revision"),
-        "benchmr_version": provenance.get("benchmr_version"),
-        "ompl_version": provenance.get("ompl_version"),
-        "start_time": provenance.get("start_time"),
-        "wall_time": provenance.get("wall_time"),
-        "record": relative_path,
-    })
+    base.update(
+        {
+            "host": provenance.get("host"),
+            "cpu": provenance.get("cpu_model"),
+            "git_revision": provenance.get("git_revision"),
+            "benchmr_version": provenance.get("benchmr_version"),
+            "ompl_version": provenance.get("ompl_version"),
+            "start_time": provenance.get("start_time"),
+            "wall_time": provenance.get("wall_time"),
+            "record": relative_path,
+        }
+    )
     rows = []
     for variant in ("raw", "smoothed"):
         block = record["metrics"][variant]
@@ -177,19 +187,42 @@ def _flat_scalars(params: Mapping[str, Any], prefix: str) -> dict[str, Any]:
 def progress_rows(record: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The anytime progress of one record as rows of :data:`PROGRESS_COLUMNS`."""
     components = record["components"]
-    identity = {"run_id": record["run_id"], "planner": components["planner"]["name"],
-                "steer": components["steer"]["name"], "env": components["env"]["name"], "seed": record["seed"]}
+    identity = {
+        "run_id": record["run_id"],
+        "planner": components["planner"]["name"],
+        "steer": components["steer"]["name"],
+        "env": components["env"]["name"],
+        "seed": record["seed"],
+    }
     sid = scenario_id(record)
-    return [{**identity, "time": float(entry["time"]),
-             "best_cost": np.nan if entry["best_cost"] is None else float(entry["best_cost"]), "scenario_id": sid}
-            for entry in record["progress"]]
+    return [
+        {
+            **identity,
+            "time": float(entry["time"]),
+            "best_cost": np.nan if entry["best_cost"] is None else float(entry["best_cost"]),
+            "scenario_id": sid,
+        }
+        for entry in record["progress"]
+    ]
 
 
 def _typed_runs(runs: pd.DataFrame) -> pd.DataFrame:
     leading = ["run_id", "variant", "status", "seed", "time_limit", *GROUPS]
     metric_columns = list(METRIC_BLOCK)
-    tail = ["reference_length", "reference_ratio", "scenario_id", "host", "cpu", "git_revision",
-            "benchmr_version", "ompl_version", "start_time", "wall_time", "message", "record"]
+    tail = [
+        "reference_length",
+        "reference_ratio",
+        "scenario_id",
+        "host",
+        "cpu",
+        "git_revision",
+        "benchmr_version",
+        "ompl_version",
+        "start_time",
+        "wall_time",
+        "message",
+        "record",
+    ]
     params = sorted(c for c in runs.columns if c not in {*leading, *metric_columns, *tail})
     runs = runs[leading + params + metric_columns + tail].copy()
     for column in BOOL_METRICS:

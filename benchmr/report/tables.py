@@ -98,8 +98,18 @@ def summary_markdown(runs: pd.DataFrame) -> str:
 
 def latex_escape(text: str) -> str:
     """Escape LaTeX's special characters in plain text."""
-    replacements = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
-                    "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+    replacements = {
+        "\\": r"\textbackslash{}",
+        "&": r"\&",
+        "%": r"\%",
+        "$": r"\$",
+        "#": r"\#",
+        "_": r"\_",
+        "{": r"\{",
+        "}": r"\}",
+        "~": r"\textasciitilde{}",
+        "^": r"\textasciicircum{}",
+    }
     return "".join(replacements.get(ch, ch) for ch in text)
 
 
@@ -107,12 +117,16 @@ def summary_latex(runs: pd.DataFrame) -> str:
     """The summary as a LaTeX ``tabular`` (booktabs rules), mean ± std in math mode."""
     keys = summary_keys(runs)
     headings = [latex_escape(h) for h in _headings(keys)]
-    lines = [r"% benchmr summary: needs \usepackage{booktabs}",
-             r"\begin{tabular}{" + "l" * len(keys) + "r" * (len(headings) - len(keys)) + "}", r"\toprule",
-             " & ".join(headings) + r" \\", r"\midrule"]
+    lines = [
+        r"% benchmr summary: needs \usepackage{booktabs}",
+        r"\begin{tabular}{" + "l" * len(keys) + "r" * (len(headings) - len(keys)) + "}",
+        r"\toprule",
+        " & ".join(headings) + r" \\",
+        r"\midrule",
+    ]
     for cells in _formatted(summary_statistics(runs), keys, r" \pm "):
-        text = [latex_escape(c) for c in cells[:len(keys)]]
-        text += [c if c == "–" else f"${c}$" for c in cells[len(keys):]]
+        text = [latex_escape(c) for c in cells[: len(keys)]]
+        text += [c if c == "–" else f"${c}$" for c in cells[len(keys) :]]
         lines.append(" & ".join(text).replace("–", "--") + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(lines) + "\n"
@@ -129,20 +143,31 @@ def console_summary(runs: pd.DataFrame) -> str:
         found = group["found"].fillna(False).astype(bool)
         lengths = group.loc[found, "path_length"].astype(float).dropna()
         times = group["planning_time"].astype(float).dropna()
-        rows.append([*map(str, key if isinstance(key, tuple) else (key,)), str(len(group)),
-                     f"{100 * found.mean():.0f}",
-                     f"{100 * (found & group['exact'].fillna(False).astype(bool)).mean():.0f}",
-                     f"{100 * (found & group['collision_free'].fillna(False).astype(bool)).mean():.0f}",
-                     f"{lengths.median():.2f}" if len(lengths) else "-",
-                     f"{times.median():.3f}" if len(times) else "-"])
+        rows.append(
+            [
+                *map(str, key if isinstance(key, tuple) else (key,)),
+                str(len(group)),
+                f"{100 * found.mean():.0f}",
+                f"{100 * (found & group['exact'].fillna(False).astype(bool)).mean():.0f}",
+                f"{100 * (found & group['collision_free'].fillna(False).astype(bool)).mean():.0f}",
+                f"{lengths.median():.2f}" if len(lengths) else "-",
+                f"{times.median():.3f}" if len(times) else "-",
+            ]
+        )
     excluded = int((runs["variant"] == "raw").sum()) - len(raw)
     widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(headings)]
-    lines = ["  ".join(h.ljust(w) if i < len(keys) else h.rjust(w) for i, (h, w) in enumerate(zip(headings, widths,
-                                                                                                   strict=True)))]
+    lines = [
+        "  ".join(
+            h.ljust(w) if i < len(keys) else h.rjust(w) for i, (h, w) in enumerate(zip(headings, widths, strict=True))
+        )
+    ]
     lines.append("  ".join("-" * w for w in widths))
     for row in rows:
-        lines.append("  ".join(c.ljust(w) if i < len(keys) else c.rjust(w)
-                               for i, (c, w) in enumerate(zip(row, widths, strict=True))))
+        lines.append(
+            "  ".join(
+                c.ljust(w) if i < len(keys) else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths, strict=True))
+            )
+        )
     if not rows:
         lines.append("(no run counts: every run ended invalid_scenario or error)")
     if excluded:

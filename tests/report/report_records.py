@@ -55,14 +55,28 @@ def _block(planner: str, ratio: float, seed: int, smoothed: bool) -> dict[str, A
     block = empty_metrics(found=flags["found"])
     if flags["found"]:
         length = (60.0 if planner == "rrt" else 50.0) + seed - (5.0 if smoothed else 0.0)
-        block.update(exact=flags["exact"], collision_free=True if smoothed else flags["collision_free"],
-                     path_length=length, max_curvature=0.1 * seed, normalized_curvature=ratio * seed,
-                     aol=0.01 * seed, cusps=(seed % 2) if planner == "rrt" else 0,
-                     mean_clearance=2.0 + ratio, min_clearance=0.5, max_clearance=5.0)
+        block.update(
+            exact=flags["exact"],
+            collision_free=True if smoothed else flags["collision_free"],
+            path_length=length,
+            max_curvature=0.1 * seed,
+            normalized_curvature=ratio * seed,
+            aol=0.01 * seed,
+            cusps=(seed % 2) if planner == "rrt" else 0,
+            mean_clearance=2.0 + ratio,
+            min_clearance=0.5,
+            max_clearance=5.0,
+        )
     measured = planner == "rrt" and not smoothed
-    block.update(planning_time=planning_time, smoothing_time=0.005 if smoothed else None, nodes=100 * seed,
-                 collision_checks=1000 * seed, collision_time=0.3 * planning_time,
-                 steer_calls=50 * seed if measured else None, steer_time=0.1 * planning_time if measured else None)
+    block.update(
+        planning_time=planning_time,
+        smoothing_time=0.005 if smoothed else None,
+        nodes=100 * seed,
+        collision_checks=1000 * seed,
+        collision_time=0.3 * planning_time,
+        steer_calls=50 * seed if measured else None,
+        steer_time=0.1 * planning_time if measured else None,
+    )
     assert set(block) == set(METRIC_BLOCK)
     return block
 
@@ -70,8 +84,16 @@ def _block(planner: str, ratio: float, seed: int, smoothed: bool) -> dict[str, A
 def make_record(planner: str, ratio: float, seed: int, status: str | None = None) -> dict[str, Any]:
     """One schema-valid synthetic record (see the module docstring)."""
     flags = outcome(planner, ratio, seed)
-    env_params = {"width": 48, "height": 48, "cell_size": 1.0, "obstacle_ratio": ratio, "border": True,
-                  "seed": seed, "start": START, "goal": GOAL}
+    env_params = {
+        "width": 48,
+        "height": 48,
+        "cell_size": 1.0,
+        "obstacle_ratio": ratio,
+        "border": True,
+        "seed": seed,
+        "start": START,
+        "goal": GOAL,
+    }
     config = {
         "env": {"_target_": "benchmr.environments.random_outdoor.RandomOutdoorGrid", **env_params},
         "robot": {"_target_": "benchmr.robots.polygon_robot", "name": "box", "footprint": FOOTPRINT},
@@ -79,17 +101,37 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
         "steer": {"_target_": "benchmr.steering.ompl_spaces.dubins", "turning_radius": 4.0},
         "smoother": {"_target_": "benchmr.smoothers.ompl.shortcut"},
         "objective": {"_target_": "benchmr.objectives.path_length"},
-        "seed": seed, "time_limit": 1.0, "goal_tolerance": {"position": 0.1, "heading": 0.1},
+        "seed": seed,
+        "time_limit": 1.0,
+        "goal_tolerance": {"position": 0.1, "heading": 0.1},
     }
-    components = {group: {"name": name, "target": config[group]["_target_"],
-                          "params": {k: v for k, v in config[group].items() if k != "_target_"}}
-                  for group, name in (("env", "random_outdoor"), ("robot", "box"), ("planner", planner),
-                                      ("steer", "dubins"), ("smoother", "shortcut"), ("objective", "path_length"))}
+    components = {
+        group: {
+            "name": name,
+            "target": config[group]["_target_"],
+            "params": {k: v for k, v in config[group].items() if k != "_target_"},
+        }
+        for group, name in (
+            ("env", "random_outdoor"),
+            ("robot", "box"),
+            ("planner", planner),
+            ("steer", "dubins"),
+            ("smoother", "shortcut"),
+            ("objective", "path_length"),
+        )
+    }
     invalid = status == "invalid_scenario"
     raw = empty_metrics() if invalid else _block(planner, ratio, seed, smoothed=False)
     smoothed = _block(planner, ratio, seed, smoothed=True) if flags["found"] and not invalid else None
-    progress = ([{"time": 0.1, "best_cost": 70.0 + seed}, {"time": 0.5, "best_cost": 55.0 + seed},
-                 {"time": 0.9, "best_cost": 50.0 + seed}] if planner == "rrt_star" and flags["found"] else [])
+    progress = (
+        [
+            {"time": 0.1, "best_cost": 70.0 + seed},
+            {"time": 0.5, "best_cost": 55.0 + seed},
+            {"time": 0.9, "best_cost": 50.0 + seed},
+        ]
+        if planner == "rrt_star" and flags["found"]
+        else []
+    )
     path = _trajectory((1.0 + seed) * (1 if planner == "rrt" else -1)) if flags["found"] and not invalid else []
     record = {
         "schema_version": 1,
@@ -100,19 +142,33 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
         "time_limit": 1.0,
         "components": components,
         "scenario": {
-            "start": START, "goal": GOAL, "goal_tolerance": {"position": 0.1, "heading": 0.1},
+            "start": START,
+            "goal": GOAL,
+            "goal_tolerance": {"position": 0.1, "heading": 0.1},
             "environment": {"kind": "grid", "name": "random_outdoor", "width_m": 48.0, "height_m": 48.0},
             "robot": {"name": "box", "footprint": FOOTPRINT, "turning_radius": 4.0},
-            "reference_length": REFERENCE, "motion_check_step": 0.5, "dense_check_step": 0.1,
+            "reference_length": REFERENCE,
+            "motion_check_step": 0.5,
+            "dense_check_step": 0.1,
         },
         "metrics": {"raw": raw, "smoothed": smoothed},
         "planner_parameters": {"range": 1.0},
         "progress": [] if invalid else progress,
-        "paths": {"raw": {"waypoints": path[::4], "trajectory": path},
-                  "smoothed": {"waypoints": path[::4] if smoothed else [], "trajectory": path if smoothed else []}},
-        "provenance": {"benchmr_version": "0.1.0", "ompl_version": "2.0.1", "python_version": "3.12",
-                       "git_revision": None, "host": "testhost", "cpu_model": "test cpu",
-                       "start_time": "2026-01-01T00:00:00+00:00", "wall_time": 1.5, "isolation_time": 0.01},
+        "paths": {
+            "raw": {"waypoints": path[::4], "trajectory": path},
+            "smoothed": {"waypoints": path[::4] if smoothed else [], "trajectory": path if smoothed else []},
+        },
+        "provenance": {
+            "benchmr_version": "0.1.0",
+            "ompl_version": "2.0.1",
+            "python_version": "3.12",
+            "git_revision": None,
+            "host": "testhost",
+            "cpu_model": "test cpu",
+            "start_time": "2026-01-01T00:00:00+00:00",
+            "wall_time": 1.5,
+            "isolation_time": 0.01,
+        },
         "config": config,
     }
     validate_record(record)
@@ -126,6 +182,7 @@ def write_sweep(root: Path) -> Path:
             job = root / f"env.obstacle_ratio={ratio},planner={planner}"
             for seed in SEEDS:
                 write_record(make_record(planner, ratio, seed), job / f"seed={seed}")
-    write_record(make_record("rrt", 0.2, 4, status="invalid_scenario"), root / "env.obstacle_ratio=0.2,planner=rrt"
-                 / "seed=4")
+    write_record(
+        make_record("rrt", 0.2, 4, status="invalid_scenario"), root / "env.obstacle_ratio=0.2,planner=rrt" / "seed=4"
+    )
     return root

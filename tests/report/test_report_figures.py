@@ -22,8 +22,7 @@ def data(sweep: Path) -> ReportData:
 
 def _subset(data: ReportData, runs: pd.DataFrame, progress: pd.DataFrame | None = None) -> ReportData:
     kept = data.progress[data.progress["run_id"].isin(runs["run_id"])] if progress is None else progress
-    return ReportData(runs=runs.reset_index(drop=True), progress=kept.reset_index(drop=True),
-                      sweep_dir=data.sweep_dir)
+    return ReportData(runs=runs.reset_index(drop=True), progress=kept.reset_index(drop=True), sweep_dir=data.sweep_dir)
 
 
 def _skip_reason(name: str, data: ReportData) -> str:
@@ -33,8 +32,15 @@ def _skip_reason(name: str, data: ReportData) -> str:
 
 
 def test_the_registry_names_every_figure() -> None:
-    assert list(FIGURES) == ["success", "distributions", "anytime", "time_split", "paths", "metric_vs_parameter",
-                             "reference_ratio"]
+    assert list(FIGURES) == [
+        "success",
+        "distributions",
+        "anytime",
+        "time_split",
+        "paths",
+        "metric_vs_parameter",
+        "reference_ratio",
+    ]
 
 
 def test_facet_is_what_the_sweep_varies(data: ReportData) -> None:
@@ -47,8 +53,9 @@ def test_facet_is_what_the_sweep_varies(data: ReportData) -> None:
 
 def test_one_planner_and_nothing_varied_leaves_out_the_comparisons(data: ReportData) -> None:
     runs = data.runs
-    alone = _subset(data, runs[(runs["planner"] == "rrt") & (runs["variant"] == "raw")
-                               & (runs["env.obstacle_ratio"] == 0.1)])
+    alone = _subset(
+        data, runs[(runs["planner"] == "rrt") & (runs["variant"] == "raw") & (runs["env.obstacle_ratio"] == 0.1)]
+    )
     assert "one planner only" in _skip_reason("distributions", alone)
     assert "no anytime progress" in _skip_reason("anytime", alone)
     assert "no numeric environment parameter varies" in _skip_reason("metric_vs_parameter", alone)
@@ -88,6 +95,7 @@ def test_paths_draw_the_rebuilt_map_and_cache_it(data: ReportData) -> None:
     figure = FIGURES["paths"](data)
     assert not any("could not be rebuilt" in note for note in data.notes), data.notes
     assert len(figure.axes[0].images) == 1  # the occupancy grid drawn under the paths
+    assert len(figure.axes[0].patches) >= 10  # the robot's footprint along the first run's path
     record = data.record("env.obstacle_ratio=0.1,planner=rrt/seed=2/record.json")
     first, _ = data.environment(record)
     again, _ = data.environment(record)

@@ -63,12 +63,12 @@ def test_golden_counts_and_means(tables: tuple[pd.DataFrame, pd.DataFrame]) -> N
     assert len(progress) == 15 and set(progress["planner"]) == {"rrt_star"}
     lengths = raw.groupby(["planner", "steer"])["path_length"].mean()
     assert lengths["rrt", "dubins"] == pytest.approx((72.163873 + 132.841547 + 76.042471 + 83.998925) / 4, abs=1e-5)
-    assert lengths["rrt_star", "dubins"] == pytest.approx((69.948007 + 58.384705 + 76.042471 + 77.783296) / 4,
-                                                          abs=1e-5)
+    assert lengths["rrt_star", "dubins"] == pytest.approx((69.948007 + 58.384705 + 76.042471 + 77.783296) / 4, abs=1e-5)
     berlin = raw[raw["env"] == "berlin_0_256"]
     assert len(berlin) == 2 and berlin["reference_length"].between(368.0, 370.0).all()  # the .scen file's optimum
     assert berlin["reference_ratio"].tolist() == pytest.approx(
-        (berlin["path_length"] / berlin["reference_length"]).tolist())
+        (berlin["path_length"] / berlin["reference_length"]).tolist()
+    )
     assert "| rrt | dubins | shortcut | raw | 4 | 100 | 50 | 25 |" in summary_markdown(runs)
 
 

@@ -51,6 +51,9 @@ def test_figures_the_data_cannot_support_are_noted_not_drawn(tmp_path: Path) -> 
     sweep = tmp_path / "sweep"
     for seed in (1, 2):
         write_record(make_record("rrt", 0.1, seed), sweep / f"seed={seed}")
+    stale = sweep / "report" / "anytime.png"  # left by an earlier report, when the figure applied
+    stale.parent.mkdir(parents=True)
+    stale.write_bytes(b"old")
     folder = generate_report(sweep, figures=["success", "anytime", "metric_vs_parameter"])
     index = (folder / "index.md").read_text()
     assert (folder / "success.png").is_file()
@@ -72,8 +75,18 @@ def test_main_end_to_end(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     printed = capsys.readouterr().out
     assert "rrt_star" in printed and f"report: {output / 'index.md'}" in printed
     assert sorted(p.name for p in output.iterdir()) == sorted(
-        ["index.md", "progress.csv", "progress.parquet", "runs.csv", "runs.parquet", "success.pdf", "success.png",
-         "summary.md", "summary.tex"])
+        [
+            "index.md",
+            "progress.csv",
+            "progress.parquet",
+            "runs.csv",
+            "runs.parquet",
+            "success.pdf",
+            "success.png",
+            "summary.md",
+            "summary.tex",
+        ]
+    )
     assert not (sweep / "report").exists()
 
 

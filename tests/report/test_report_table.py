@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmr.records import METRIC_BLOCK, RecordError, write_record
+from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, write_record
 from benchmr.report.figures import step_values
 from benchmr.report.table import (
     ReportWarning,
@@ -33,8 +33,12 @@ def test_one_row_per_run_and_variant(sweep: Path) -> None:
     assert len(smoothed) == 11  # every run that found a path (one rrt run failed, the invalid one has none)
     assert raw["run_id"].is_unique and smoothed["run_id"].is_unique
     assert set(smoothed["run_id"]) <= set(raw["run_id"])
-    assert raw["status"].value_counts().to_dict() == {"solved": 10, "failed": 1, "approximate": 1,
-                                                     "invalid_scenario": 1}
+    assert raw["status"].value_counts().to_dict() == {
+        "solved": 10,
+        "failed": 1,
+        "approximate": 1,
+        "invalid_scenario": 1,
+    }
     assert len(progress) == 6 * 3  # the six rrt_star runs, three improvements each
     assert list(progress.columns[:7]) == ["run_id", "planner", "steer", "env", "seed", "time", "best_cost"]
     assert set(progress["planner"]) == {"rrt_star"}
@@ -42,9 +46,26 @@ def test_one_row_per_run_and_variant(sweep: Path) -> None:
 
 def test_columns_names_parameters_metrics_and_provenance(sweep: Path) -> None:
     runs, _ = collect(sweep)
-    for column in ("run_id", "status", "seed", "time_limit", "env", "robot", "planner", "steer", "smoother",
-                   "objective", "env.obstacle_ratio", "env.width", "steer.turning_radius", "reference_length",
-                   "reference_ratio", "host", "cpu", *METRIC_BLOCK):
+    for column in (
+        "run_id",
+        "status",
+        "seed",
+        "time_limit",
+        "env",
+        "robot",
+        "planner",
+        "steer",
+        "smoother",
+        "objective",
+        "env.obstacle_ratio",
+        "env.width",
+        "steer.turning_radius",
+        "reference_length",
+        "reference_ratio",
+        "host",
+        "cpu",
+        *METRIC_BLOCK,
+    ):
         assert column in runs.columns, column
     assert "env.start" not in runs.columns  # lists are left out: scalars only
     assert set(runs["host"]) == {"testhost"} and set(runs["cpu"]) == {"test cpu"}
@@ -140,8 +161,9 @@ def test_step_values_hold_the_best_cost_until_it_improves() -> None:
     grid = np.array([0.0, 0.1, 0.3, 0.5, 1.0])
     values = step_values(np.array([0.5, 0.1, 0.9]), np.array([55.0, 70.0, 50.0]), grid)
     np.testing.assert_array_equal(values, [np.inf, 70.0, 70.0, 55.0, 50.0])
-    np.testing.assert_array_equal(step_values(np.array([0.1, 0.2]), np.array([70.0, 80.0]), grid[2:]),
-                                  [70.0, 70.0, 70.0])
+    np.testing.assert_array_equal(
+        step_values(np.array([0.1, 0.2]), np.array([70.0, 80.0]), grid[2:]), [70.0, 70.0, 70.0]
+    )
     assert np.isinf(step_values(np.array([]), np.array([]), grid)).all()
 
 
@@ -173,9 +195,41 @@ def test_summary_texts(sweep: Path) -> None:
 def test_console_summary_one_line_per_planner(sweep: Path) -> None:
     text = console_summary(collect(sweep)[0])
     lines = text.splitlines()
-    assert lines[0].split() == ["planner", "runs", "found", "%", "exact", "%", "free", "%", "median", "length", "m",
-                                "median", "time", "s"]
+    assert lines[0].split() == [
+        "planner",
+        "runs",
+        "found",
+        "%",
+        "exact",
+        "%",
+        "free",
+        "%",
+        "median",
+        "length",
+        "m",
+        "median",
+        "time",
+        "s",
+    ]
     assert lines[2].split() == ["rrt", "6", "83", "83", "67", "62.00", "0.020"]
     assert lines[3].split() == ["rrt_star", "6", "100", "83", "100", "52.00", "1.000"]
     assert "1 run(s) with status invalid_scenario or error not counted" in lines[-1]
     assert len(lines) == 5
+
+
+def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
+    record = make_record("rrt", 0.1, 5)
+    record.update(
+        status="error",
+        message="env=random_outdoor: unknown key 'obstacle_ration'",
+        scenario={},
+        metrics={"raw": empty_metrics(), "smoothed": None},
+        progress=[],
+        paths={"raw": {"waypoints": [], "trajectory": []}, "smoothed": {"waypoints": [], "trajectory": []}},
+    )
+    write_record(record, sweep / "broken")
+    runs, _ = collect(sweep)
+    row = runs[runs["run_id"] == record["run_id"]]
+    assert len(row) == 1 and row["status"].iloc[0] == "error" and pd.isna(row["reference_length"].iloc[0])
+    assert record["run_id"] not in set(variant_view(runs, "raw")["run_id"])
+    assert "2 run(s) with status invalid_scenario or error not counted" in console_summary(runs)
