@@ -165,7 +165,7 @@ def _plan_in_child(scenario: Scenario, components: Components, time_limit: float
     """Everything that touches the planning backend: runs in the forked child only."""
     clock = time.perf_counter()
 
-    seed_ompl(seed)
+    seed_ompl(seed, log_level="error")
     checker = scenario.collision_checker
     problem = Problem(scenario=scenario, steer=components.steer, checker=checker, objective=components.objective,
                       time_limit=time_limit, motion_check_step=motion_step, seed=seed)

@@ -34,9 +34,7 @@ control:
 report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
   figures: null
 
-hydra:
-  launcher:
-    n_jobs: -1             # joblib workers for sweeps; -1: one per core
+hydra:                     # sweeps run on joblib workers, one per core (hydra.launcher.n_jobs=N to change)
   run:
     dir: outputs/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}-${hydra.runtime.choices.planner}-${hydra.runtime.choices.steer}
   sweep:

@@ -31,7 +31,7 @@ class Problem:
         objective: the cost to minimise and the early-stop rule.
         time_limit: wall-clock budget of the planner (s).
         motion_check_step: spacing (m) of collision checks along each motion during planning.
-        seed: the run's seed (OMPL is seeded with it before any OMPL object exists).
+        seed: the run's seed (OMPL is seeded with seed + 1, as it cannot use 0, before any OMPL object exists).
     """
 
     scenario: Scenario
