@@ -43,7 +43,7 @@ from benchmr.steering.base import SteerFunction
 #: Bench-MR evaluates its metrics on the path interpolated to this many states (``PathGeometric::interpolate``)
 EVALUATION_STATES = 500
 #: config keys that control how a run is executed but not what it computes: left out of the run id
-RUN_CONTROL_KEYS = ("control", "report")
+RUN_CONTROL_KEYS = ("control", "report", "show")
 
 
 @dataclass

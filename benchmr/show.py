@@ -1,7 +1,7 @@
 """Pictures of a scenario: the environment, start and goal poses, the robot's footprint and optional paths.
 
     benchmr-show env=moving_ai env.scenario=-2 robot=car
-    benchmr-show env=intel_lab +show.output=/tmp/intel.png
+    benchmr-show env=intel_lab show.output=/tmp/intel.png
 
 ``benchmr-show`` composes the same config as ``benchmr``, builds the scenario (no planning) and writes
 ``scenario.png`` into the Hydra output folder, or to ``show.output`` when given; it prints the file's path.

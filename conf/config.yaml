@@ -31,6 +31,8 @@ control:
   seeds: null              # a list of seeds to run one after the other in this job (one record each)
   skip_existing: true      # skip a run whose record (same run id) already exists
   quiet: false             # no per-run summary line
+show:                      # benchmr-show: where to write the scenario picture (null: scenario.png in the output folder)
+  output: null
 report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
   figures: null
 
@@ -45,4 +47,5 @@ hydra:                     # sweeps run on joblib workers, one per core (hydra.l
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep, control.seeds, control.skip_existing, control.quiet, report.figures, hydra.launcher.n_jobs]
+        exclude_keys: [sweep, control.seeds, control.skip_existing, control.quiet, report.figures, show.output,
+                       hydra.launcher.n_jobs]

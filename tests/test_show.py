@@ -69,7 +69,7 @@ def test_benchmr_show_output_override(
     monkeypatch.setattr(
         sys,
         "argv",
-        ["benchmr-show", "env=intel_lab", "robot=car", f"+show.output={target}", f"hydra.run.dir={tmp_path / 'run'}"],
+        ["benchmr-show", "env=intel_lab", "robot=car", f"show.output={target}", f"hydra.run.dir={tmp_path / 'run'}"],
     )
     main()
     _assert_png(target)
