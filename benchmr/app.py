@@ -19,19 +19,34 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, open_dict
 
-from benchmr.components import CONF_DIR, GROUPS
+from benchmr.components import CONF_DIR, GROUPS, ConfigError
 from benchmr.records import RECORD_FILE
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import identity_config, run
 
 
-def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[dict[str, Any]]:
-    """Run the job's runs: one per seed of ``control.seeds`` (or the single ``seed``), one record each."""
+def job_seeds(cfg: DictConfig) -> list[int] | None:
+    """The seeds this job runs one after the other, or ``None`` for the single run of ``seed``.
+
+    ``control.seeds`` lists them (a single number is a list of one); else ``control.runs=N`` gives N seeds
+    counted up from ``seed`` (as Bench-MR's ``benchmark.runs``).
+    """
     seeds = cfg.control.seeds
-    if seeds is None:
-        plan = [(int(cfg.seed), output_dir)]
-    else:
-        plan = [(int(seed), output_dir / f"seed={int(seed)}") for seed in seeds]
+    if seeds is not None:
+        values = [seeds] if isinstance(seeds, int) else list(seeds)
+        if not values or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in values):
+            raise ConfigError(f"control.seeds: expected a list of integers >= 0, got {seeds!r}")
+        return [int(v) for v in values]
+    runs = cfg.control.runs
+    if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
+        raise ConfigError(f"control.runs: expected an integer >= 1, got {runs!r}")
+    return None if runs == 1 else list(range(int(cfg.seed), int(cfg.seed) + runs))
+
+
+def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[dict[str, Any]]:
+    """Run the job's runs: one per seed (see :func:`job_seeds`), one record each."""
+    seeds = job_seeds(cfg)
+    plan = [(int(cfg.seed), output_dir)] if seeds is None else [(seed, output_dir / f"seed={seed}") for seed in seeds]
     records = []
     for seed, folder in plan:
         run_cfg = cfg.copy()
@@ -121,7 +136,11 @@ def summary_line(record: dict[str, Any], path: Path) -> str:
 def _hydra_main(cfg: DictConfig) -> None:
     hydra_cfg = HydraConfig.get()
     choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
-    run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
+    try:
+        run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
+    except ConfigError as exc:
+        print(f"benchmr: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 def main() -> None:

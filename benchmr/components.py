@@ -67,11 +67,30 @@ def check_keys(node: DictConfig, group: str, choice: str | None = None) -> None:
         raise ConfigError(f"{where}: missing required key{'s' if len(absent) > 1 else ''}: {', '.join(absent)}")
 
 
+def _has_nested_target(value: Any) -> bool:
+    if isinstance(value, dict):
+        return any(k == "_target_" or _has_nested_target(v) for k, v in value.items())
+    if isinstance(value, list):
+        return any(_has_nested_target(v) for v in value)
+    return False
+
+
 def build(node: DictConfig, group: str, choice: str | None = None) -> Any:
-    """Check the keys of ``node`` and instantiate it; any failure becomes a :class:`ConfigError` naming the file."""
+    """Check the keys of ``node`` and instantiate it; any failure becomes a :class:`ConfigError` naming the file.
+
+    A flat node (no nested ``_target_``) is called directly with its resolved keys, which is what Hydra's
+    ``instantiate`` would do, at a fraction of its cost (runs build their components once per seed).
+    """
     check_keys(node, group, choice)
     try:
-        return instantiate(node, _convert_="all")
+        plain = OmegaConf.to_container(node, resolve=True)
+        assert isinstance(plain, dict)
+        arguments = {k: v for k, v in plain.items() if k != "_target_"}
+        if any(k.startswith("_") and k.endswith("_") for k in arguments) or _has_nested_target(arguments):
+            return instantiate(node, _convert_="all")
+        return _target(plain, _source(group, choice))(**arguments)
+    except ConfigError:
+        raise
     except Exception as exc:
         cause: BaseException = exc
         while cause.__cause__ is not None and type(cause).__name__ == "InstantiationException":

@@ -116,15 +116,18 @@ def path_rows(states: np.ndarray | None, decimals: int = 6) -> list[list[float]]
 
 
 def write_record(record: Mapping[str, Any], folder: Path) -> Path:
-    """Validate and write ``record`` as ``folder/record.json`` atomically; return the path."""
-    plain = to_plain(record)
+    """Validate and write ``record`` (plain data, see :func:`to_plain`) as ``folder/record.json`` atomically.
+
+    Returns the path. The file is compact JSON (``python -m json.tool record.json`` shows it indented).
+    """
+    plain = record
     validate_record(plain)
     folder.mkdir(parents=True, exist_ok=True)
     target = folder / RECORD_FILE
     descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".record-", suffix=".tmp")
     try:
         with os.fdopen(descriptor, "w") as stream:
-            json.dump(plain, stream, indent=1, allow_nan=False)
+            stream.write(json.dumps(plain, separators=(",", ":"), allow_nan=False))
             stream.write("\n")
             stream.flush()
             os.fsync(stream.fileno())

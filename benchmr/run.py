@@ -278,6 +278,8 @@ def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path,
     record["status"] = status
     record["message"] = message
     record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time)
+    paths = record.pop("paths")  # already plain rows (see path_rows): spare them the recursive conversion
     plain = to_plain(record)
+    plain["paths"] = paths
     write_record(plain, output_dir)
     return plain

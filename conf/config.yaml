@@ -29,6 +29,7 @@ experiment:               # set by an experiment file in sweeps/ (part of the ru
 # How a run is executed, not what it computes: left out of the run id.
 control:
   seeds: null              # a list of seeds to run one after the other in this job (one record each)
+  runs: 1                  # without seeds: run this many seeds, counted up from `seed`, in this job
   skip_existing: true      # skip a run whose record (same run id) already exists
   quiet: false             # no per-run summary line
 show:                      # benchmr-show: where to write the scenario picture (null: scenario.png in the output folder)
@@ -47,5 +48,5 @@ hydra:                     # sweeps run on joblib workers, one per core (hydra.l
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep, control.seeds, control.skip_existing, control.quiet, report.figures, show.output,
+        exclude_keys: [sweep, control.seeds, control.runs, control.skip_existing, control.quiet, report.figures, show.output,
                        hydra.launcher.n_jobs]
