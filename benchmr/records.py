@@ -237,7 +237,7 @@ def provenance(start_time: datetime, wall_time: float, isolation_time: float | N
     """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601."""
     return {
         **_static_provenance(),
-        "start_time": start_time.astimezone(UTC).isoformat(timespec="seconds"),
+        "start_time": start_time.astimezone(UTC).isoformat(timespec="milliseconds"),
         "wall_time": wall_time,
         "isolation_time": isolation_time,
     }

@@ -118,7 +118,7 @@ def test_to_plain_makes_json_safe_data() -> None:
 
 def test_provenance_names_the_machine() -> None:
     info = provenance(datetime(2026, 1, 2, 3, 4, 5, tzinfo=UTC), 1.0, 0.01)
-    assert info["start_time"] == "2026-01-02T03:04:05+00:00"
+    assert info["start_time"] == "2026-01-02T03:04:05.000+00:00"
     assert info["python_version"].count(".") == 2
     assert info["ompl_version"]
     assert info["host"] and info["cpu_model"]
