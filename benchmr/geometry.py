@@ -7,6 +7,7 @@ wrapped to [-pi, pi). A path is an ``(N, 3)`` float array of ``(x, y, yaw)`` row
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -38,3 +39,21 @@ def as_path(states: object) -> np.ndarray:
     if array.ndim != 2 or array.shape[1] != 3:
         raise ValueError(f"a path must be a list of [x, y, yaw] rows, got an array of shape {array.shape}")
     return np.ascontiguousarray(array)
+
+
+def parse_pose(value: Sequence[float] | Pose | None, key: str) -> Pose | None:
+    """Parse an optional ``[x, y, yaw]`` (m, m, rad), or ``[x, y]`` with yaw 0, into a :class:`Pose`.
+
+    Raises ``ValueError`` naming ``key`` and what was expected.
+    """
+    if value is None:
+        return None
+    try:
+        numbers = [float(v) for v in value]
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"{key}: expected [x, y, yaw] in metres and radians, got {value!r}") from error
+    if len(numbers) not in (2, 3) or not all(math.isfinite(v) for v in numbers):
+        raise ValueError(f"{key}: expected [x, y, yaw] of finite numbers (m, m, rad), got {value!r}")
+    if len(numbers) == 2:
+        numbers.append(0.0)
+    return Pose(*numbers)

@@ -5,8 +5,10 @@ Units: metres and radians. The world frame has x to the right and y up.
 
 from __future__ import annotations
 
+import math
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -36,6 +38,21 @@ class Bounds:
     @property
     def height(self) -> float:
         return self.y_max - self.y_min
+
+
+def parse_bounds(value: Sequence[float] | Bounds | None, key: str) -> Bounds | None:
+    """Parse optional bounds ``[x_min, y_min, x_max, y_max]`` (m); raise ``ValueError`` naming ``key``."""
+    if value is None or isinstance(value, Bounds):
+        return value
+    try:
+        numbers = [float(v) for v in value]
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"{key}: expected [x_min, y_min, x_max, y_max] in metres, got {value!r}") from error
+    if len(numbers) != 4 or not all(math.isfinite(v) for v in numbers):
+        raise ValueError(f"{key}: expected [x_min, y_min, x_max, y_max] of four finite numbers, got {value!r}")
+    if not (numbers[0] < numbers[2] and numbers[1] < numbers[3]):
+        raise ValueError(f"{key}: needs x_min < x_max and y_min < y_max, got {value!r}")
+    return Bounds(*numbers)
 
 
 class CollisionChecker(ABC):

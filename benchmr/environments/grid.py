@@ -32,7 +32,7 @@ from scipy.ndimage import distance_transform_edt
 from shapely.geometry import Point, Polygon
 
 from benchmr.environments.base import Bounds, CollisionChecker, Environment
-from benchmr.geometry import Pose, as_path
+from benchmr.geometry import Pose, as_path, parse_pose
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -51,21 +51,6 @@ _HEADER = 6
 # index j·W + i; 0 exactly for occupied cells, >= 1 for free ones).
 
 _HALF_DIAGONAL = math.sqrt(0.5)  # half the diagonal of a cell, in cells
-
-
-def _as_pose(value: Sequence[float] | None, key: str) -> Pose | None:
-    """Parse an optional ``[x, y]`` or ``[x, y, yaw]`` (m, m, rad) into a :class:`Pose`."""
-    if value is None:
-        return None
-    try:
-        numbers = [float(v) for v in value]
-    except (TypeError, ValueError) as error:
-        raise ValueError(f"{key}: expected [x, y, yaw] in metres and radians, got {value!r}") from error
-    if len(numbers) not in (2, 3) or not all(math.isfinite(v) for v in numbers):
-        raise ValueError(f"{key}: expected [x, y, yaw] of finite numbers (m, m, rad), got {value!r}")
-    if len(numbers) == 2:
-        numbers.append(0.0)
-    return Pose(*numbers)
 
 
 def validate_seed(seed: int, name: str) -> int:
@@ -126,8 +111,8 @@ class GridEnvironment(Environment):
         self.cell_size = cell_size
         self.name = name
         self.parameters = dict(parameters or {})
-        self._start = _as_pose(start, "env.start")
-        self._goal = _as_pose(goal, "env.goal")
+        self._start = parse_pose(start, "env.start")
+        self._goal = parse_pose(goal, "env.goal")
 
     # -- geometry ---------------------------------------------------------------------------------------
     @property

@@ -33,8 +33,8 @@ import numpy as np
 import shapely
 from numba import njit
 
-from benchmr.environments.base import Bounds, CollisionChecker, Environment
-from benchmr.geometry import Pose, as_path
+from benchmr.environments.base import Bounds, CollisionChecker, Environment, parse_bounds
+from benchmr.geometry import Pose, as_path, parse_pose
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -49,32 +49,6 @@ _HEADER = 11
 _REFERENCE_FRACTION = (0.41421356237, 0.57721566490)
 
 
-def as_pose(value: Sequence[float] | Pose | None, key: str) -> Pose | None:
-    """Parse an optional ``[x, y, yaw]`` (m, m, rad) into a :class:`Pose`; raise ``ValueError`` naming ``key``."""
-    if value is None:
-        return None
-    try:
-        numbers = [float(v) for v in value]
-    except (TypeError, ValueError) as error:
-        raise ValueError(f"{key}: expected [x, y, yaw] in metres and radians, got {value!r}") from error
-    if len(numbers) != 3 or not all(math.isfinite(v) for v in numbers):
-        raise ValueError(f"{key}: expected [x, y, yaw] of three finite numbers (m, m, rad), got {value!r}")
-    return Pose(*numbers)
-
-
-def as_bounds(value: Sequence[float] | Bounds | None, key: str) -> Bounds | None:
-    """Parse optional bounds ``[x_min, y_min, x_max, y_max]`` (m); raise ``ValueError`` naming ``key``."""
-    if value is None or isinstance(value, Bounds):
-        return value
-    try:
-        numbers = [float(v) for v in value]
-    except (TypeError, ValueError) as error:
-        raise ValueError(f"{key}: expected [x_min, y_min, x_max, y_max] in metres, got {value!r}") from error
-    if len(numbers) != 4 or not all(math.isfinite(v) for v in numbers):
-        raise ValueError(f"{key}: expected [x_min, y_min, x_max, y_max] of four finite numbers, got {value!r}")
-    if not (numbers[0] < numbers[2] and numbers[1] < numbers[3]):
-        raise ValueError(f"{key}: needs x_min < x_max and y_min < y_max, got {value!r}")
-    return Bounds(*numbers)
 
 
 def _counter_clockwise(points: np.ndarray) -> np.ndarray:
@@ -539,7 +513,7 @@ class PolygonEnvironment(Environment):
     ) -> None:
         self.name = name
         self.obstacles = validate_obstacles(obstacles, f"env {name!r}")
-        given = as_bounds(bounds, f"env {name!r}: bounds")
+        given = parse_bounds(bounds, f"env {name!r}: bounds")
         if given is None:
             if not self.obstacles:
                 raise ValueError(f"env {name!r}: without obstacles the bounds must be given")
@@ -550,8 +524,8 @@ class PolygonEnvironment(Environment):
         if not (isinstance(resolution, int | float) and resolution > 0 and math.isfinite(resolution)):
             raise ValueError(f"env {name!r}: resolution must be a positive number of metres, got {resolution!r}")
         self._resolution = float(resolution)
-        self.start = as_pose(start, f"env {name!r}: start")
-        self.goal = as_pose(goal, f"env {name!r}: goal")
+        self.start = parse_pose(start, f"env {name!r}: start")
+        self.goal = parse_pose(goal, f"env {name!r}: goal")
         if index_cell_size is not None and not (
             isinstance(index_cell_size, int | float) and index_cell_size > 0 and math.isfinite(index_cell_size)
         ):

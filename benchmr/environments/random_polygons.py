@@ -24,7 +24,9 @@ import numpy as np
 import shapely
 from scipy.spatial import ConvexHull
 
-from benchmr.environments.polygon import PolygonEnvironment, as_bounds, as_pose
+from benchmr.environments.base import parse_bounds
+from benchmr.environments.polygon import PolygonEnvironment
+from benchmr.geometry import parse_pose
 
 PLACEMENTS = ("lattice", "uniform")
 
@@ -102,7 +104,7 @@ class RandomPolygonWorld(PolygonEnvironment):
         name: str = "random_polygons",
     ) -> None:
         seed = _count(seed, "seed", name, 0)
-        box = as_bounds(bounds, f"env {name!r}: bounds")
+        box = parse_bounds(bounds, f"env {name!r}: bounds")
         assert box is not None
         if placement not in PLACEMENTS:
             raise ValueError(f"env {name!r}: placement must be one of {', '.join(PLACEMENTS)}, got {placement!r}")
@@ -120,7 +122,7 @@ class RandomPolygonWorld(PolygonEnvironment):
             "std_height": _positive(std_height, "std_height", name),
         }
         keep_free_radius = _positive(keep_free_radius, "keep_free_radius", name, allow_zero=True)
-        start_pose, goal_pose = as_pose(start, f"env {name!r}: start"), as_pose(goal, f"env {name!r}: goal")
+        start_pose, goal_pose = parse_pose(start, f"env {name!r}: start"), parse_pose(goal, f"env {name!r}: goal")
         assert start_pose is not None and goal_pose is not None
 
         rng = np.random.default_rng(seed)

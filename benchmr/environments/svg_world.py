@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 
 from benchmr.data_files import resolve_data_file
-from benchmr.environments.base import Bounds
-from benchmr.environments.polygon import PolygonEnvironment, as_bounds, as_pose
-from benchmr.geometry import Pose
+from benchmr.environments.base import Bounds, parse_bounds
+from benchmr.environments.polygon import PolygonEnvironment
+from benchmr.geometry import Pose, parse_pose
 from benchmr.svg import load_svg_polygons
 
 
@@ -38,7 +38,7 @@ def parse_poses(poses: Sequence[Any], where: str) -> list[tuple[Pose, Pose]]:
             start, goal = entry
         else:
             raise ValueError(f"{key}: expected {{start: [x, y, yaw], goal: [x, y, yaw]}}, got {entry!r}")
-        start_pose, goal_pose = as_pose(start, f"{key}.start"), as_pose(goal, f"{key}.goal")
+        start_pose, goal_pose = parse_pose(start, f"{key}.start"), parse_pose(goal, f"{key}.goal")
         assert start_pose is not None and goal_pose is not None
         pairs.append((start_pose, goal_pose))
     return pairs
@@ -99,7 +99,7 @@ class SvgWorld(PolygonEnvironment):
                     f"the index of one of the {len(pairs)} pairs in 'poses')"
                 )
             chosen = pairs[int(scenario)]
-        box = as_bounds(bounds, f"{where}: bounds")
+        box = parse_bounds(bounds, f"{where}: bounds")
         if box is None:
             vertices = np.vstack(obstacles)
             lo, hi = vertices.min(axis=0) - margin, vertices.max(axis=0) + margin

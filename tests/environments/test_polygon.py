@@ -208,7 +208,7 @@ def test_bad_obstacles_and_parameters_are_named() -> None:
     with pytest.raises(ValueError, match="bounds: needs x_min < x_max"):
         PolygonEnvironment([SQUARE], bounds=[1, 0, 0, 1], name="bad")
     with pytest.raises(ValueError, match="start: expected"):
-        PolygonEnvironment([SQUARE], start=[1, 2], name="bad")
+        PolygonEnvironment([SQUARE], start=[1, 2, 3, 4], name="bad")
     with pytest.raises(ValueError, match="no default start and goal"):
         PolygonEnvironment([SQUARE], name="bad").start_goal(BOX)
 
