@@ -126,13 +126,13 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
         components = build_components(cfg, choices)
         components.planner.check_compatible(components.steer)
         motion_step = _motion_check_step(cfg, scenario)
+        time_limit = _time_limit(cfg)
     except (ConfigError, ValueError, FileNotFoundError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
     reason = scenario.invalid_reason()
     if reason is not None:
         return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
 
-    time_limit = float(cfg.time_limit)
     outcome = run_isolated(
         lambda: _plan_in_child(scenario, components, time_limit, motion_step, int(cfg.seed)),
         hard_limit_s=time_limit + float(cfg.isolation.grace) + float(cfg.isolation.grace_fraction) * time_limit,
@@ -216,6 +216,17 @@ def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
     return "approximate", plan.message or "the path does not reach the goal within the goal tolerance"
 
 
+def _time_limit(cfg: DictConfig) -> float:
+    value = cfg.get("time_limit")
+    try:
+        seconds = float(value)
+    except (TypeError, ValueError):
+        seconds = float("nan")
+    if not (seconds > 0 and seconds < float("inf")):
+        raise ConfigError(f"time_limit: expected a positive number of seconds, got {value!r}")
+    return seconds
+
+
 def _motion_check_step(cfg: DictConfig, scenario: Scenario) -> float:
     step = cfg.get("motion_check_step")
     if step is None:
@@ -236,8 +247,8 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         "run_id": run_id(config),
         "status": "error",
         "message": "",
-        "seed": int(config.get("seed", 0)),
-        "time_limit": float(config.get("time_limit", 0.0)),
+        "seed": _as_number(config.get("seed"), int),
+        "time_limit": _as_number(config.get("time_limit"), float),
         "components": components,
         "scenario": {},
         "metrics": {"raw": empty_metrics(), "smoothed": None},
@@ -247,6 +258,14 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         "provenance": {},
         "config": config,
     }
+
+
+def _as_number(value: Any, kind: type) -> Any:
+    """``value`` as ``kind`` for the record's header, or 0 when it is not a number (the run then ends as error)."""
+    try:
+        return kind(value)
+    except (TypeError, ValueError, OverflowError):
+        return kind(0)
 
 
 def _scenario_summary(scenario: Scenario, cfg: DictConfig) -> dict[str, Any]:

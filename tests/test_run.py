@@ -94,3 +94,13 @@ def test_bad_component_key_is_an_error_record(compose_run: Composer, tmp_path: P
     record = run(cfg, choices, tmp_path)
     assert record["status"] == "error"
     assert "corridor_with" in record["message"] and "valid keys" in record["message"]
+
+
+@pytest.mark.parametrize("limit", ["-1", "0", "abc"])
+def test_bad_time_limit_is_an_error_record(compose_run: Composer, tmp_path: Path, limit: str) -> None:
+    cfg, choices = compose_run(*QUICK)
+    with open_dict(cfg):
+        cfg.time_limit = limit
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == "error"
+    assert record["message"].startswith("time_limit: expected a positive number of seconds")
