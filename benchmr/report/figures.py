@@ -2,27 +2,35 @@
 
 A figure the data cannot support raises :class:`FigureSkipped` with the reason, and the report notes it in its
 index instead of drawing an empty figure. Figures are built on :class:`matplotlib.figure.Figure` directly (no
-pyplot, no global figure state) and written with the Agg renderer (PNG) and the PDF backend.
+pyplot, no global figure state or seaborn theme), the statistical panels with seaborn drawing onto explicit axes,
+and written with the Agg renderer (PNG) and the PDF backend. The numbers a figure shows come from a table
+function beside it (:func:`success_shares`, :func:`anytime_curves`, :func:`time_split_table`), so that tests can
+check the numbers rather than the pixels.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Sequence
+import textwrap
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
+import seaborn as sns
 from matplotlib import colormaps
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon
+from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
 from benchmr.records import read_record
 from benchmr.report.table import (
-    comparison_columns,
     counted,
     swept_parameters,
     variant_view,
@@ -44,13 +52,21 @@ DISTRIBUTION_METRICS = {
     "cusps": "cusps",
     "planning_time": "planning time (s)",
 }
+#: the metrics drawn with integer ticks
+COUNT_METRICS = ("cusps",)
 #: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11)
 PARAMETER_METRICS = {"cusps": "cusps", "path_length": "path length (m)", "normalized_curvature": "normalized curvature"}
+#: the shares of the ``success`` figure, with their legend labels
+SUCCESS_MEASURES = {"found": "found", "exact": "exact", "collision_free": "collision-free"}
 MAX_FACETS = 6
 MAX_MAP_PANELS = 4
 RUNS_PER_PLANNER_DRAWN = 3
 FOOTPRINTS_PER_PATH = 10
 TIME_GRID_POINTS = 200
+#: resolution of the PNG files (dots per inch); the PDF files are vector graphics
+PNG_DPI = 120
+#: characters per line of a map panel's parameter list
+TITLE_WIDTH = 52
 
 
 class FigureSkipped(Exception):
@@ -101,6 +117,15 @@ def _rebuild_environment(record: dict[str, Any]) -> tuple[Environment | None, st
 FigureFunction = Callable[[ReportData], Figure]
 
 
+@contextmanager
+def quiet_seaborn() -> Iterator[None]:
+    """Silence the deprecation warnings seaborn 0.13 triggers in newer matplotlib (boxplot's ``vert=``)."""
+    with warnings.catch_warnings():
+        for category in (DeprecationWarning, PendingDeprecationWarning):
+            warnings.filterwarnings("ignore", message=r".*\bvert\b", category=category)
+        yield
+
+
 def planner_colours(planners: Sequence[str]) -> dict[str, tuple[float, ...]]:
     """One colour per planner (sorted by name), the same in every figure of a report."""
     names = sorted(set(planners))
@@ -108,8 +133,8 @@ def planner_colours(planners: Sequence[str]) -> dict[str, tuple[float, ...]]:
     return {name: tuple(cmap(i % cmap.N)) for i, name in enumerate(names)}
 
 
-def _labels(frame: pd.DataFrame, columns: list[str]) -> pd.Series:
-    return frame[columns].astype(str).agg(" / ".join, axis=1)
+def _planner_handles(colours: dict[str, tuple[float, ...]]) -> list[Patch]:
+    return [Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=name) for name, colour in colours.items()]
 
 
 def _require_runs(data: ReportData) -> pd.DataFrame:
@@ -123,44 +148,6 @@ def _found(frame: pd.DataFrame) -> pd.DataFrame:
     return frame[frame["found"].fillna(False).astype(bool)]
 
 
-def success_figure(data: ReportData) -> Figure:
-    """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
-    aggregate figure); a second panel for the smoothed paths of the runs configured with a smoother."""
-    raw = _require_runs(data)
-    keys = comparison_columns(raw)
-    views = {"raw": raw}
-    if (data.runs["variant"] == "smoothed").any():
-        views["smoothed"] = variant_view(data.runs, "smoothed")
-    width_groups = max(len(_groups(view, keys)) for view in views.values())
-    figure = Figure(figsize=(max(5.0, 1.2 * width_groups + 2.0) * len(views), 4.2), layout="constrained")
-    axes = figure.subplots(1, len(views), squeeze=False)[0]
-    measures = {"found": "found", "exact": "exact", "collision_free": "collision-free"}
-    width = 0.8 / len(measures)
-    for ax, (variant, view) in zip(axes, views.items(), strict=True):
-        frames = _groups(view, keys)
-        groups = sorted(frames)
-        for j, (column, label) in enumerate(measures.items()):
-            shares = [100.0 * _both(frames[group], "found", column).mean() for group in groups]
-            positions = np.arange(len(groups)) + (j - (len(measures) - 1) / 2) * width
-            bars = ax.bar(positions, shares, width=width, label=label, color=f"C{j}")
-            ax.bar_label(bars, fmt="%.0f", fontsize=7)
-        ax.set_xticks(
-            np.arange(len(groups)),
-            [f"{_group_label(g)}\n(n={len(frames[g])})" for g in groups],
-            rotation=30,
-            ha="right",
-        )
-        ax.set_ylim(0, 125)
-        ax.set_yticks(range(0, 101, 20))
-        ax.set_ylabel("share of runs (%)")
-        ax.set_title(f"{variant} paths")
-        ax.legend(loc="upper center", ncols=len(measures), fontsize=8)
-    excluded = len(data.runs[data.runs["variant"] == "raw"]) - len(raw)
-    if excluded:
-        data.notes.append(f"{excluded} run(s) with status invalid_scenario or error are left out of the shares")
-    return figure
-
-
 def _groups(frame: pd.DataFrame, keys: list[str]) -> dict[tuple[Any, ...], pd.DataFrame]:
     """The rows of ``frame`` by the values of ``keys`` (always tuples)."""
     return {key if isinstance(key, tuple) else (key,): rows for key, rows in frame.groupby(keys)}
@@ -171,8 +158,31 @@ def _both(frame: pd.DataFrame, first: str, second: str) -> pd.Series:
     return frame[first].fillna(False).astype(bool) & frame[second].fillna(False).astype(bool)
 
 
-def _group_label(group: Any) -> str:
-    return " / ".join(map(str, group)) if isinstance(group, tuple) else str(group)
+def _value_text(value: Any) -> str:
+    """A parameter value, short: ``50`` for 50.0, ``0.1`` for 0.1, ``True`` for True."""
+    if isinstance(value, bool | np.bool_):
+        return str(bool(value))
+    if isinstance(value, int | float | np.integer | np.floating):
+        number = float(value)
+        return str(int(number)) if number.is_integer() else f"{number:g}"
+    return str(value)
+
+
+def _tidy_value_axis(ax: Axes, values: np.ndarray, integer: bool = False) -> None:
+    """Readable value ticks: no offset notation, a visible range for a constant metric, integers for counts."""
+    finite = values[np.isfinite(values)]
+    if len(finite) and np.ptp(finite) <= 1e-9 * max(1.0, float(np.abs(finite).max())):
+        centre = float(np.median(finite))
+        if integer:  # integer ticks either side (0 and 1 for a constant 0)
+            ax.set_ylim(*((-0.5, 1.5) if centre == 0.0 else (centre - 1.0, centre + 1.0)))
+        else:
+            half = 0.5 if centre == 0.0 else 0.05 * abs(centre)
+            ax.set_ylim(centre - half, centre + half)
+    formatter = ax.yaxis.get_major_formatter()
+    if isinstance(formatter, ScalarFormatter):
+        formatter.set_useOffset(False)
+    if integer:
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
 
 
 def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
@@ -183,111 +193,219 @@ def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
     return (varied[0] if varied else None), varied[1:]
 
 
-def _boxes(
-    ax: Axes,
-    frame: pd.DataFrame,
-    metric: str,
-    planners: list[str],
-    variants: list[str],
-    colours: dict[str, tuple[float, ...]],
-) -> None:
-    width = 0.8 / len(variants)
-    for j, variant in enumerate(variants):
-        rows = frame[frame["variant"] == variant]
-        values, positions, colour_list = [], [], []
-        for i, planner in enumerate(planners):
-            series = rows.loc[rows["planner"] == planner, metric].astype(float).dropna()
-            if metric == "planning_time" and variant == "smoothed":
-                smoothing = rows.loc[rows["planner"] == planner, "smoothing_time"].astype(float).fillna(0.0)
-                series = (series + smoothing.reindex(series.index)).dropna()
-            if series.empty:
+def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
+    """The numbers of the ``success`` figure: per path variant (raw, and smoothed for the runs configured with a
+    smoother), steer function and planner, the runs that count and the share (%) of them with a path found, an
+    exact path and a collision-free path. Columns: variant, steer, planner, runs, measure, share."""
+    views = [variant_view(runs, "raw")]
+    if (runs["variant"] == "smoothed").any():
+        views.append(variant_view(runs, "smoothed"))
+    rows = []
+    for view in views:
+        for (steer, planner), group in view.groupby(["steer", "planner"], sort=True):
+            for column, label in SUCCESS_MEASURES.items():
+                hit = _both(group, "found", column)
+                rows.append(
+                    {
+                        "variant": group["variant"].iloc[0],
+                        "steer": steer,
+                        "planner": planner,
+                        "runs": len(group),
+                        "measure": label,
+                        "share": 100.0 * float(hit.mean()),
+                    }
+                )
+    return pd.DataFrame(rows, columns=["variant", "steer", "planner", "runs", "measure", "share"])
+
+
+def success_figure(data: ReportData) -> Figure:
+    """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
+    aggregate figure): one panel per steer function (where it varies), a row for the smoothed paths of the runs
+    configured with a smoother."""
+    raw = _require_runs(data)
+    shares = success_shares(data.runs)
+    planners = sorted(raw["planner"].unique())
+    variants = list(dict.fromkeys(shares["variant"]))
+    steers = sorted(shares["steer"].unique()) if varying(raw, "steer") else [None]
+    if len(steers) > MAX_FACETS:
+        data.notes.append(f"success: only the first {MAX_FACETS} of {len(steers)} steer functions are drawn")
+        steers = steers[:MAX_FACETS]
+    width = max(3.2, 0.95 * len(planners) + 1.0)
+    side_by_side = len(steers) == 1  # the variants in a row; otherwise a row per variant
+    nrows, ncols = (1, len(variants)) if side_by_side else (len(variants), len(steers))
+    figure = Figure(figsize=(width * ncols, 3.3 * nrows + 0.4), layout="constrained")
+    grid = figure.subplots(nrows, ncols, squeeze=False, sharey=True)
+    axes = grid.T if side_by_side else grid
+    palette = dict(zip(SUCCESS_MEASURES.values(), sns.color_palette("Blues", 4)[1:], strict=True))
+    for row, variant in enumerate(variants):
+        for col, steer in enumerate(steers):
+            ax = axes[row, col]
+            panel = shares[shares["variant"] == variant]
+            if steer is not None:
+                panel = panel[panel["steer"] == steer]
+            counts = panel.groupby("planner")["runs"].first()
+            if panel.empty:
+                ax.text(
+                    0.5,
+                    0.5,
+                    "no run configured\nwith a smoother",
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="0.4",
+                    transform=ax.transAxes,
+                )
+                ax.set_title(f"{variant} paths" + ("" if steer is None else f", steer {steer}"), fontsize=9)
+                ax.set_xticks([])
                 continue
-            values.append(series.to_numpy())
-            positions.append(i + (j - (len(variants) - 1) / 2) * width)
-            colour_list.append(colours[planner])
-        if not values:
-            continue
-        parts = ax.boxplot(
-            values,
-            positions=positions,
-            widths=width * 0.9,
-            patch_artist=True,
-            manage_ticks=False,
-            flierprops={"markersize": 2},
-            medianprops={"color": "black"},
-            showmeans=True,
-            meanprops={"marker": "^", "markerfacecolor": "green", "markeredgecolor": "green", "markersize": 4},
-        )
-        for patch, colour in zip(parts["boxes"], colour_list, strict=True):
-            patch.set_facecolor(colour)
-            patch.set_alpha(1.0 if variant == "raw" else 0.45)
-            if variant == "smoothed":
-                patch.set_hatch("//")
-    ax.set_xticks(range(len(planners)), planners, rotation=30, ha="right", fontsize=8)
-    ax.set_xlim(-0.6, len(planners) - 0.4)
+            sns.barplot(
+                data=panel,
+                x="planner",
+                y="share",
+                hue="measure",
+                order=planners,
+                hue_order=list(SUCCESS_MEASURES.values()),
+                palette=palette,
+                errorbar=None,
+                edgecolor="black",
+                linewidth=0.5,
+                legend=False,
+                ax=ax,
+            )
+            for container in ax.containers:
+                ax.bar_label(container, fmt="%.0f", fontsize=7, padding=1)
+            ax.set_xticks(
+                range(len(planners)),
+                [f"{p}\n(n={counts[p]})" if p in counts.index else p for p in planners],
+                fontsize=8,
+                rotation=20 if len(planners) > 4 else 0,
+            )
+            ax.set_xlabel("")
+            ax.set_ylabel("share of runs (%)" if ax.get_subplotspec().is_first_col() else "")
+            ax.set_ylim(0, 112)
+            ax.set_yticks(range(0, 101, 20))
+            ax.grid(axis="y", alpha=0.3)
+            ax.set_title(f"{variant} paths" + ("" if steer is None else f", steer {steer}"), fontsize=9)
+    figure.legend(
+        handles=[Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=m) for m, colour in palette.items()],
+        loc="outside upper center",
+        ncols=len(palette),
+        fontsize=8,
+        frameon=False,
+    )
+    excluded = len(data.runs[data.runs["variant"] == "raw"]) - len(raw)
+    if excluded:
+        data.notes.append(f"{excluded} run(s) with status invalid_scenario or error are left out of the shares")
+    return figure
+
+
+def _distribution_rows(runs: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
+    """The counted runs of each path variant, one row per run and variant; the smoothed planning time includes
+    the smoothing time; metrics as floats (seaborn does not take nullable dtypes)."""
+    frames = []
+    for variant in variants:
+        view = variant_view(runs, variant)
+        view = view[view["found"].fillna(False).astype(bool)].copy()
+        for metric in DISTRIBUTION_METRICS:
+            view[metric] = view[metric].astype(float)
+        if variant == "smoothed":
+            view["planning_time"] = view["planning_time"] + view["smoothing_time"].astype(float).fillna(0.0)
+        frames.append(view)
+    return pd.concat(frames, ignore_index=True)
+
+
+def distribution_groups(rows: pd.DataFrame) -> tuple[list[str], list[str]]:
+    """The columns that group the boxes of ``distributions`` along x (what the sweep varies, see
+    :func:`choose_facet`: the first, and the second too when the two make at most :data:`MAX_FACETS`
+    combinations) and the varying columns pooled within a group."""
+    facet, pooled = choose_facet(rows)
+    if facet is None:
+        return [], []
+    levels = [facet]
+    if pooled and len(rows[[facet, pooled[0]]].astype(str).drop_duplicates()) <= MAX_FACETS:
+        levels.append(pooled.pop(0))
+    return levels, pooled
 
 
 def distributions_figure(data: ReportData) -> Figure:
-    """Box plots (median black, mean green) of the path metrics and planning time per planner, faceted by what
-    the sweep varies, raw and smoothed side by side when smoothers ran (the smoothed planning time includes the
-    smoothing time)."""
+    """Box plots (median line, mean triangle) of the path metrics and the planning time of the paths found, one
+    panel per metric, a box per planner, grouped along x by what the sweep varies (steer function, smoother,
+    environment, ...) and by path variant (raw, smoothed) when smoothers ran; the smoothed planning time includes
+    the smoothing time."""
     raw = _require_runs(data)
     rows = counted(data.runs)
     if _found(raw).empty:
         raise FigureSkipped("no run found a path")
-    facet, pooled = choose_facet(rows)
+    levels, pooled = distribution_groups(rows)
     planners = sorted(rows["planner"].unique())
     variants = ["raw"] + (["smoothed"] if (rows["variant"] == "smoothed").any() else [])
-    if len(planners) < 2 and facet is None and len(variants) < 2:
+    if len(planners) < 2 and not levels and len(variants) < 2:
         raise FigureSkipped("one planner only and nothing else varies: no comparison to draw")
-    facet_values: list[Any] = [None]
-    if facet is not None:
-        facet_values = sorted(rows[facet].dropna().unique(), key=str)
-        if len(facet_values) > MAX_FACETS:
-            data.notes.append(
-                f"distributions: only the first {MAX_FACETS} of {len(facet_values)} values of {facet} are drawn"
-            )
-            facet_values = facet_values[:MAX_FACETS]
+    table = _distribution_rows(data.runs, variants)
     if pooled:
-        data.notes.append(f"distributions: faceted by {facet}; pooled over {', '.join(pooled)}")
+        data.notes.append(f"distributions: grouped by {', '.join(levels)}; pooled over {', '.join(pooled)}")
+    if not levels and len(variants) == 1:
+        x, order, xlabel = "planner", planners, ""
+    else:
+        columns = levels + (["variant"] if len(variants) > 1 else [])
+        combos = table[columns].drop_duplicates()
+        combos = combos.sort_values(columns, key=lambda c: c if pd.api.types.is_numeric_dtype(c) else c.astype(str))
+        if len(combos) > MAX_FACETS * len(variants):
+            data.notes.append(
+                f"distributions: only the first {MAX_FACETS * len(variants)} of {len(combos)} groups are drawn"
+            )
+            combos = combos.iloc[: MAX_FACETS * len(variants)]
+        table = table.merge(combos, on=columns)
+        table["group"] = table[columns].apply(lambda row: "\n".join(map(_value_text, row)), axis=1)
+        order = list(combos.apply(lambda row: "\n".join(map(_value_text, row)), axis=1))
+        x, xlabel = "group", " / ".join(levels + (["path"] if len(variants) > 1 else []))
     colours = planner_colours(planners)
-    column_width = max(2.6, 0.45 * len(planners) * len(variants) + 1.0)
+    boxes = len(order) * (len(planners) if x == "group" else 1)
+    panel_width = max(2.8, 0.3 * boxes + 1.2)
+    ncols = 4 if panel_width <= 4.5 else 2 if panel_width <= 9 else 1
     metrics = list(DISTRIBUTION_METRICS.items())
-    if facet is None:  # one panel per metric, four to a row
-        ncols = min(4, len(metrics))
-        nrows = math.ceil(len(metrics) / ncols)
-        figure = Figure(figsize=(column_width * ncols, 2.6 * nrows + 0.4), layout="constrained")
-        axes = figure.subplots(nrows, ncols, squeeze=False)
-        for k, (metric, label) in enumerate(metrics):
-            ax = axes[k // ncols, k % ncols]
-            _boxes(ax, rows, metric, planners, variants, colours)
-            ax.set_ylabel(label, fontsize=8)
-        for k in range(len(metrics), nrows * ncols):
-            axes[k // ncols, k % ncols].set_visible(False)
-    else:  # one row per metric, one column per value of the facet
-        figure = Figure(figsize=(column_width * len(facet_values), 2.1 * len(metrics) + 0.6), layout="constrained")
-        axes = figure.subplots(len(metrics), len(facet_values), squeeze=False)
-        for col, value in enumerate(facet_values):
-            subset = rows[rows[facet] == value]
-            for row, (metric, label) in enumerate(metrics):
-                ax = axes[row, col]
-                _boxes(ax, subset, metric, planners, variants, colours)
-                if col == 0:
-                    ax.set_ylabel(label, fontsize=8)
-                if row == 0:
-                    ax.set_title(f"{facet} = {value}", fontsize=9)
-                if row < len(metrics) - 1:
-                    ax.tick_params(labelbottom=False)
-    if len(variants) > 1:
-        figure.legend(
-            handles=[
-                Patch(facecolor="grey", label="raw"),
-                Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed"),
-            ],
-            loc="outside upper right",
-            ncols=2,
-            fontsize=8,
-        )
+    nrows = math.ceil((len(metrics) + 1) / ncols)  # one slot for the legend
+    figure = Figure(figsize=(panel_width * ncols, 2.7 * nrows), layout="constrained")
+    axes = figure.subplots(nrows, ncols, squeeze=False).ravel()
+    for ax, (metric, label) in zip(axes, metrics, strict=False):
+        with quiet_seaborn():
+            sns.boxplot(
+                data=table,
+                x=x,
+                y=metric,
+                hue="planner",
+                order=order,
+                hue_order=planners,
+                palette=colours,
+                dodge=x == "group",
+                width=0.8,
+                linewidth=0.8,
+                fliersize=2,
+                showmeans=True,
+                meanprops={"marker": "^", "markerfacecolor": "white", "markeredgecolor": "black", "markersize": 4},
+                medianprops={"color": "black"},
+                legend=False,
+                ax=ax,
+            )
+        _tidy_value_axis(ax, table[metric].to_numpy(dtype=float), integer=metric in COUNT_METRICS)
+        ax.set_ylabel(label, fontsize=8)
+        ax.set_xlabel(xlabel, fontsize=8)
+        ax.tick_params(labelsize=7)
+        if x == "planner":
+            ax.tick_params(axis="x", labelrotation=25)
+        ax.grid(axis="y", alpha=0.3)
+    legend_ax = axes[len(metrics)]
+    legend_ax.axis("off")
+    handles: list[Any] = _planner_handles(colours)
+    handles += [
+        Line2D([], [], color="black", label="median"),
+        Line2D([], [], marker="^", linestyle="", markerfacecolor="white", markeredgecolor="black", label="mean"),
+    ]
+    legend_ax.legend(handles=handles, loc="center", fontsize=8, frameon=False, title="planner", title_fontsize=8)
+    for ax in axes[len(metrics) + 1 :]:
+        ax.set_visible(False)
+    if pooled:
+        figure.suptitle(f"pooled over {', '.join(pooled)}", fontsize=9)
     return figure
 
 
@@ -303,9 +421,80 @@ def step_values(times: np.ndarray, costs: np.ndarray, grid: np.ndarray) -> np.nd
     return values
 
 
+def unsolved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[np.ndarray]:
+    """Column-wise quantiles (linear interpolation) of ``values`` where +inf stands for "no solution yet": NaN
+    where a quantile falls on or beyond an unsolved run, exact otherwise (``np.quantile`` itself returns NaN
+    for a quantile that lands exactly on a finite value next to an infinite one, as inf * 0 is NaN)."""
+    sentinel = np.finfo(float).max / 4
+    finite = np.where(np.isfinite(values), values, sentinel)
+    result = np.quantile(finite, list(quantiles), axis=0)
+    return [np.where(q < sentinel * 1e-3, q, np.nan) for q in result]
+
+
+@dataclass
+class AnytimeCurve:
+    """One planner's best cost over time, over its runs: quantiles and the share of runs with a solution.
+
+    ``low``, ``median`` and ``high`` (25th, 50th and 75th percentiles; NaN where more than that share of the runs
+    has no solution yet) are costs, or costs relative to the best final cost of the run's scenario when the runs
+    are of several scenarios; ``solved`` is the share (%) of the runs with a solution at each time of ``grid``.
+    """
+
+    grid: np.ndarray  # s
+    low: np.ndarray
+    median: np.ndarray
+    high: np.ndarray
+    solved: np.ndarray  # %
+    runs: int
+
+
+def anytime_curves(
+    runs: pd.DataFrame, progress: pd.DataFrame, points: int = TIME_GRID_POINTS
+) -> dict[str, AnytimeCurve]:
+    """Per planner of ``progress``, the :class:`AnytimeCurve` over its runs in ``runs`` (one row per run).
+
+    Each run's best cost is a step function on a common time grid from 0 to the latest time limit or progress
+    sample (s); a run without progress counts as unsolved throughout. When the runs are of more than one
+    scenario, each run's cost is divided by the best final cost any run reached in its scenario (so that the
+    runs of different maps can be pooled; 1 is the best cost found).
+    """
+    planners = sorted(progress["planner"].unique())
+    runs = runs[runs["planner"].isin(planners)]
+    by_run = dict(iter(progress.groupby("run_id")))
+    end = max(
+        [float(runs["time_limit"].max()), *(float(by_run[r]["time"].max()) for r in runs["run_id"] if r in by_run)]
+    )
+    grid = np.linspace(0.0, end, points)
+    values = {}
+    for run_id in runs["run_id"]:
+        steps = by_run.get(run_id)
+        values[run_id] = (
+            np.full(grid.shape, np.inf)
+            if steps is None
+            else step_values(steps["time"].to_numpy(), steps["best_cost"].to_numpy(), grid)
+        )
+    if runs["scenario_id"].nunique() > 1:
+        for _, scenario in runs.groupby("scenario_id"):
+            best = min(values[r][-1] for r in scenario["run_id"])
+            if np.isfinite(best) and best > 0:
+                for run_id in scenario["run_id"]:
+                    values[run_id] = values[run_id] / best
+    curves = {}
+    for planner in planners:
+        ids = runs.loc[runs["planner"] == planner, "run_id"]
+        if ids.empty:
+            continue
+        stacked = np.vstack([values[r] for r in ids])
+        low, median, high = unsolved_quantiles(stacked, (0.25, 0.5, 0.75))
+        solved = 100.0 * np.isfinite(stacked).mean(axis=0)
+        curves[planner] = AnytimeCurve(grid, low, median, high, solved, len(ids))
+    return curves
+
+
 def anytime_figure(data: ReportData) -> Figure:
-    """Best cost against time per planner: the median over runs, with the band between the 25th and 75th
-    percentiles; a run without a solution yet counts as infinite cost (the median is drawn where defined)."""
+    """Best cost against time per planner (the median over runs, with the band between the 25th and 75th
+    percentiles; relative to the best cost of each scenario when a panel pools several), and below it the share
+    of runs with a solution; a panel per environment and steer function where they vary."""
     progress = data.progress
     if progress.empty:
         raise FigureSkipped("no anytime progress in the records (no optimizing planner reported its best cost)")
@@ -319,96 +508,168 @@ def anytime_figure(data: ReportData) -> Figure:
         data.notes.append(f"anytime: only the first {MAX_FACETS} of {len(panels)} (env, steer) panels are drawn")
         panels = panels[:MAX_FACETS]
     colours = planner_colours(planners)
-    by_run = dict(iter(progress.groupby("run_id")))
-    figure = Figure(figsize=(5.0 * len(panels), 4.0), layout="constrained")
-    axes = figure.subplots(1, len(panels), squeeze=False)[0]
-    for ax, panel in zip(axes, panels, strict=True):
+    ncols = 2 if len(panels) == 4 else min(3, len(panels))
+    nrows = math.ceil(len(panels) / ncols)
+    figure = Figure(figsize=(4.2 * ncols, 4.3 * nrows + 0.4), layout="constrained")
+    axes = figure.subplots(2 * nrows, ncols, squeeze=False, height_ratios=[2.2, 1.0] * nrows)
+    relative = False
+    for k, panel in enumerate(panels):
+        cost_ax, solved_ax = axes[2 * (k // ncols), k % ncols], axes[2 * (k // ncols) + 1, k % ncols]
         subset = frames[panel]
-        if panel_keys:
-            ax.set_title(", ".join(f"{c} = {v}" for c, v in zip(panel_keys, panel, strict=True)), fontsize=9)
-        grid = np.linspace(0.0, float(subset["time_limit"].max()), TIME_GRID_POINTS)
-        for planner in planners:
-            run_ids = subset.loc[subset["planner"] == planner, "run_id"]
-            if run_ids.empty:
-                continue
-            curves = []
-            for run_id in run_ids:
-                steps = by_run.get(run_id)
-                if steps is None:
-                    curves.append(np.full(grid.shape, np.inf))
-                else:
-                    curves.append(step_values(steps["time"].to_numpy(), steps["best_cost"].to_numpy(), grid))
-            stacked = np.vstack(curves)
-            with np.errstate(invalid="ignore"):
-                low, median, high = np.quantile(stacked, [0.25, 0.5, 0.75], axis=0)
-            low, median, high = (np.where(np.isfinite(v), v, np.nan) for v in (low, median, high))
-            ax.plot(grid, median, color=colours[planner], label=f"{planner} (n={len(curves)})", drawstyle="steps-post")
-            ax.fill_between(grid, low, high, color=colours[planner], alpha=0.2, linewidth=0, step="post")
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("best cost")
-        ax.legend(fontsize=8)
-    figure.suptitle("best cost over time: median over runs, band 25-75 %", fontsize=10)
+        curves = anytime_curves(subset, progress[progress["run_id"].isin(subset["run_id"])])
+        pooled = subset["scenario_id"].nunique() > 1
+        relative |= pooled
+        for planner, curve in curves.items():  # quantiles of step functions: drawn as steps, not re-estimated
+            colour = colours[planner]
+            cost_ax.fill_between(curve.grid, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0, step="post")
+            cost_ax.plot(curve.grid, curve.median, color=colour, linewidth=1.4, drawstyle="steps-post")
+            if np.isfinite(curve.median[-1]):  # the final median as a dot: visible even when reached at the end
+                cost_ax.plot(curve.grid[-1:], curve.median[-1:], "o", color=colour, markersize=4, clip_on=False)
+            solved_ax.plot(curve.grid, curve.solved, color=colour, linewidth=1.4, drawstyle="steps-post")
+        if not any(np.isfinite(curve.median).any() for curve in curves.values()):
+            cost_ax.text(
+                0.5,
+                0.5,
+                "median undefined:\nfewer than half of the runs have a solution",
+                transform=cost_ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=8,
+                color="0.4",
+            )
+        title = ", ".join(f"{c} {v}" for c, v in zip(panel_keys, panel, strict=True))
+        scenarios = subset["scenario_id"].nunique()
+        cost_ax.set_title(
+            f"{title}{' · ' if title else ''}{scenarios} scenario{'s' if scenarios > 1 else ''}", fontsize=9
+        )
+        cost_ax.set_ylabel("best cost / best in scenario" if pooled else "best cost", fontsize=8)
+        cost_ax.set_xlabel("")
+        cost_ax.tick_params(labelbottom=False, labelsize=7)
+        solved_ax.set_ylabel("runs solved (%)", fontsize=8)
+        solved_ax.set_xlabel("time (s)", fontsize=8)
+        solved_ax.set_ylim(-5, 105)
+        solved_ax.set_yticks([0, 50, 100])
+        solved_ax.tick_params(labelsize=7)
+        for ax in (cost_ax, solved_ax):
+            ax.set_xlim(0.0, float(curves[next(iter(curves))].grid[-1]) if curves else 1.0)
+            ax.grid(alpha=0.3)
+    for k in range(len(panels), nrows * ncols):
+        axes[2 * (k // ncols), k % ncols].set_visible(False)
+        axes[2 * (k // ncols) + 1, k % ncols].set_visible(False)
+    counts = raw.groupby("planner").size()
+    figure.legend(
+        handles=[Patch(facecolor=c, label=f"{p} (n={counts.get(p, 0)})") for p, c in colours.items()],
+        loc="outside upper center",
+        ncols=min(len(colours), 5),
+        fontsize=8,
+        frameon=False,
+        title="\n".join(
+            textwrap.wrap(
+                "line: median over runs; band: 25-75 %"
+                + ("; costs relative to the best of each scenario" if relative else ""),
+                width=int(11 * figure.get_figwidth()),
+            )
+        ),
+        title_fontsize=8,
+    )
+    if relative:
+        data.notes.append(
+            "anytime: panels pooling several scenarios show each run's cost over the best final cost in its scenario"
+        )
     return figure
+
+
+def time_split_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """The numbers of ``time_split``: per planner (and steer function where it varies), the mean collision
+    checking, steering and remaining planning time (s) over the runs with a planning time, and whether steering
+    was measured (an unmeasured steering time counts as part of the rest)."""
+    keys = ["planner"] + (["steer"] if varying(runs, "steer") else [])
+    rows = []
+    for key, group in runs[runs["planning_time"].notna()].groupby(keys, sort=True):
+        total = group["planning_time"].astype(float)
+        checks = group["collision_time"].astype(float).fillna(0.0)
+        steer = group["steer_time"].astype(float)
+        measured = bool(steer.notna().any())
+        steer = steer.fillna(0.0)
+        rows.append(
+            {
+                "label": " / ".join(map(str, key if isinstance(key, tuple) else (key,))),
+                "runs": len(group),
+                "collision": checks.mean(),
+                "steering": steer.mean(),
+                "rest": (total - checks - steer).clip(lower=0.0).mean(),
+                "steering_measured": measured,
+            }
+        )
+    return pd.DataFrame(rows, columns=["label", "runs", "collision", "steering", "rest", "steering_measured"])
 
 
 def time_split_figure(data: ReportData) -> Figure:
     """Collision checking, steering (where measured) and the rest of the planning time per planner: stacked
-    bars of the means over runs."""
+    horizontal bars of the means over runs, in seconds and as shares of the mean planning time."""
     raw = _require_runs(data)
-    raw = raw[raw["planning_time"].notna()]
-    if raw.empty:
+    table = time_split_table(raw)
+    if table.empty:
         raise FigureSkipped("no run reports a planning time")
-    keys = comparison_columns(raw)
-    frames = _groups(raw, keys)
-    groups = sorted(frames)
-    collision, steering, rest, unmeasured = [], [], [], []
-    for group in groups:
-        rows = frames[group]
-        total = rows["planning_time"].astype(float)
-        checks = rows["collision_time"].astype(float).fillna(0.0)
-        steer = rows["steer_time"].astype(float)
-        if steer.isna().all():
-            unmeasured.append(_group_label(group))
-        steer = steer.fillna(0.0)
-        collision.append(checks.mean())
-        steering.append(steer.mean())
-        rest.append((total - checks - steer).clip(lower=0.0).mean())
-    figure = Figure(figsize=(2 * max(4.5, 0.9 * len(groups) + 2.0), 4.5), layout="constrained")
-    absolute, relative = figure.subplots(1, 2)
-    positions = np.arange(len(groups))
-    labels = [_group_label(g) for g in groups]
-    totals = np.add(np.add(collision, steering), rest)
-    scale = np.where(totals > 0, 100.0 / np.where(totals > 0, totals, 1.0), 0.0)
-    for ax, factor, unit in (
-        (absolute, np.ones(len(groups)), "mean time (s)"),
-        (relative, scale, "share of the mean planning time (%)"),
+    labels = table["label"].tolist()
+    positions = np.arange(len(table))
+    parts = table[["collision", "steering", "rest"]].to_numpy(dtype=float)
+    totals = parts.sum(axis=1)
+    shares = 100.0 * parts / np.where(totals > 0, totals, 1.0)[:, None]
+    measured = table["steering_measured"].to_numpy(dtype=bool)
+    unmeasured = [label for label, ok in zip(labels, measured, strict=True) if not ok]
+    segments = [("collision checking", "C3"), ("steering", "C1"), ("rest of planning", "0.65")]
+    figure = Figure(figsize=(9.0, 0.32 * len(table) + 1.6), layout="constrained")
+    absolute, relative = figure.subplots(1, 2, sharey=True)
+    for ax, values, unit in (
+        (absolute, parts, "mean time (s)"),
+        (relative, shares, "share of the mean planning time (%)"),
     ):
-        parts = [np.multiply(collision, factor), np.multiply(steering, factor), np.multiply(rest, factor)]
-        ax.bar(positions, parts[0], label="collision checking", color="C3")
-        ax.bar(positions, parts[1], bottom=parts[0], label="steering", color="C1")
-        ax.bar(positions, parts[2], bottom=parts[0] + parts[1], label="rest of planning", color="C7")
-        for i, label in enumerate(labels):
-            if label in unmeasured:
-                ax.annotate(
-                    "steering\nnot measured",
-                    (positions[i], parts[0][i]),
-                    xytext=(0, 3),
-                    textcoords="offset points",
-                    ha="center",
-                    va="bottom",
-                    fontsize=7,
-                )
-        ax.set_xticks(positions, labels, rotation=30, ha="right")
-        ax.set_ylabel(unit)
-    absolute.legend(fontsize=8)
+        left = np.zeros(len(table))
+        for j, (label, colour) in enumerate(segments):
+            if j == 1 and not measured.any():
+                continue
+            ax.barh(
+                positions,
+                values[:, j],
+                left=left,
+                height=0.7,
+                label=label,
+                color=colour,
+                edgecolor="black",
+                linewidth=0.4,
+            )
+            left += values[:, j]
+        ax.set_xlabel(unit, fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(axis="x", alpha=0.3)
+    starred = [f"{label} *" if measured.any() and not ok else label for label, ok in zip(labels, measured, strict=True)]
+    absolute.set_yticks(positions, starred)
+    absolute.invert_yaxis()
+    relative.set_xlim(0, 100)
+    if not unmeasured:
+        note = ""
+    elif not measured.any():
+        note = "steering time not measured for any run: it is part of the rest of planning"
+    else:
+        note = "* steering time not measured (part of the rest of planning)"
+    handles, names = absolute.get_legend_handles_labels()
+    figure.legend(
+        handles,
+        names,
+        loc="outside upper center",
+        ncols=len(names),
+        fontsize=8,
+        frameon=False,
+        title="\n".join(textwrap.wrap(note, 110)) or None,
+        title_fontsize=7,
+    )
     if unmeasured:
-        text = "steering time not measured (counted in the rest) for: " + ", ".join(unmeasured)
-        figure.suptitle(text, fontsize=9)
-        data.notes.append(f"time_split: {text}")
+        data.notes.append(f"time_split: steering time not measured (counted in the rest) for: {', '.join(unmeasured)}")
     return figure
 
 
-def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str, label: str) -> None:
+def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str) -> None:
     x, y, yaw = (float(v) for v in pose)
     ax.annotate(
         "",
@@ -417,7 +678,7 @@ def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str, labe
         arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 2.0},
         zorder=5,
     )
-    ax.plot([x], [y], "o", color=colour, markersize=4, label=label, zorder=5)
+    ax.plot([x], [y], "o", color=colour, markersize=4, zorder=5)
 
 
 def _footprints(ax: Axes, trajectory: np.ndarray, footprint: np.ndarray, colour: tuple[float, ...]) -> None:
@@ -428,27 +689,65 @@ def _footprints(ax: Axes, trajectory: np.ndarray, footprint: np.ndarray, colour:
         ax.add_patch(Polygon(corners, closed=True, fill=False, edgecolor=colour, linewidth=0.7, alpha=0.8))
 
 
+def map_panels(raw: pd.DataFrame, limit: int = MAX_MAP_PANELS) -> list[tuple[str, str | None]]:
+    """The ``(scenario_id, steer)`` panels of the ``paths`` figure (steer ``None`` when it does not vary): the
+    scenarios with the most paths, one of each environment first, times the steer functions, ``limit`` at most."""
+    steers: list[str | None] = sorted(raw["steer"].unique()) if varying(raw, "steer") else [None]
+    steers = steers[:limit]
+    counts = raw.groupby(["env", "scenario_id"]).size().reset_index(name="paths")
+    counts = counts.sort_values(["paths", "env", "scenario_id"], ascending=[False, True, True], kind="stable")
+    firsts = counts.drop_duplicates("env")
+    ordered = [*firsts["scenario_id"], *counts.loc[~counts.index.isin(firsts.index), "scenario_id"]]
+    scenarios = ordered[: max(1, limit // len(steers))]
+    panels = []
+    for scenario in scenarios:
+        for steer in steers:
+            rows = raw[raw["scenario_id"] == scenario]
+            if steer is None or (rows["steer"] == steer).any():
+                panels.append((scenario, steer))
+    return panels
+
+
+def map_title(rows: pd.DataFrame, robot: str, steer: str | None, width: int = TITLE_WIDTH) -> str:
+    """A map panel's title: the environment's name, robot and steer function, then its own (non-null)
+    parameters, wrapped to ``width`` characters a line."""
+    first = rows.iloc[0]
+    params = [
+        f"{c.removeprefix('env.')}={_value_text(first[c])}"
+        for c in rows.columns
+        if c.startswith("env.") and not pd.isna(first[c])
+    ]
+    head = f"{first['env']} · robot {robot}" + (f" · {steer}" if steer is not None else "")
+    return "\n".join([head, *textwrap.wrap(", ".join(params), width=width)])
+
+
 def paths_figure(data: ReportData) -> Figure:
-    """Paths over the environment map, one panel per scenario (a few at most), one colour per planner, with
-    the robot's footprint at intervals along the first run's path and the start and goal poses as arrows."""
+    """Paths over the environment map, one panel per scenario (a few at most; a column per steer function where
+    it varies), one colour per planner, with the robot's footprint at intervals along each planner's first
+    path and the start (green) and goal (red) poses as arrows; smoothed paths dashed."""
     raw = _found(_require_runs(data))
     raw = raw[raw["record"] != ""]
     if raw.empty:
         raise FigureSkipped("no run found a path")
-    order = raw.groupby("scenario_id").size().sort_values(ascending=False, kind="stable")
-    scenarios = list(order.index[:MAX_MAP_PANELS])
-    if len(order) > MAX_MAP_PANELS:
-        data.notes.append(f"paths: {MAX_MAP_PANELS} of {len(order)} scenarios drawn (those with the most paths)")
+    panels = map_panels(raw)
+    scenarios = raw["scenario_id"].nunique()
+    shown = len({scenario for scenario, _ in panels})
+    if shown < scenarios:
+        data.notes.append(f"paths: {shown} of {scenarios} scenarios drawn (one of each environment first)")
     colours = planner_colours(raw["planner"].unique())
-    ncols = min(2, len(scenarios))
-    nrows = math.ceil(len(scenarios) / ncols)
-    figure = Figure(figsize=(5.5 * ncols, 5.5 * nrows), layout="constrained")
+    steer_columns = len({steer for _, steer in panels})
+    ncols = steer_columns if steer_columns > 1 else min(2, len(panels))
+    nrows = math.ceil(len(panels) / ncols)
+    figure = Figure(figsize=(4.6 * ncols, 4.9 * nrows + 0.6), layout="constrained")
     axes = figure.subplots(nrows, ncols, squeeze=False).ravel()
-    for ax in axes[len(scenarios) :]:
+    for ax in axes[len(panels) :]:
         ax.set_visible(False)
-    distinguishing = [c for c in raw.columns if c.startswith("env.") and varying(raw, c)]
-    for ax, scenario in zip(axes[: len(scenarios)], scenarios, strict=True):
-        rows = raw[raw["scenario_id"] == scenario].sort_values(["planner", "seed"])
+    smoothed_drawn = footprints_drawn = several_runs = False
+    for ax, (scenario, steer) in zip(axes, panels, strict=False):
+        rows = raw[raw["scenario_id"] == scenario]
+        if steer is not None:
+            rows = rows[rows["steer"] == steer]
+        rows = rows.sort_values(["planner", "seed"])
         first = data.record(rows["record"].iloc[0])
         environment, why = data.environment(first)
         if environment is not None:
@@ -460,8 +759,8 @@ def paths_figure(data: ReportData) -> Figure:
             data.notes.append(
                 f"paths: the map of scenario {scenario} could not be rebuilt ({why}); paths are drawn without it"
             )
-        size = _extent(first)
         for planner, group in rows.groupby("planner"):
+            several_runs |= len(group) > 1
             for k, relative in enumerate(group["record"].iloc[:RUNS_PER_PLANNER_DRAWN]):
                 record = data.record(relative)
                 trajectory = np.asarray(record["paths"]["raw"]["trajectory"], dtype=float)
@@ -471,28 +770,52 @@ def paths_figure(data: ReportData) -> Figure:
                     trajectory[:, 0],
                     trajectory[:, 1],
                     color=colours[planner],
-                    linewidth=1.4 if k == 0 else 0.8,
-                    alpha=1.0 if k == 0 else 0.6,
-                    label=planner if k == 0 else None,
+                    linewidth=1.5 if k == 0 else 0.8,
+                    alpha=1.0 if k == 0 else 0.55,
                     zorder=3,
                 )
                 smoothed = np.asarray(record["paths"]["smoothed"]["trajectory"], dtype=float)
                 if k == 0 and len(smoothed) >= 2:
+                    smoothed_drawn = True
                     ax.plot(
-                        smoothed[:, 0], smoothed[:, 1], color=colours[planner], linestyle="--", linewidth=1.0, zorder=3
+                        smoothed[:, 0],
+                        smoothed[:, 1],
+                        color=colours[planner],
+                        linestyle="--",
+                        linewidth=1.0,
+                        zorder=3,
                     )
                 footprint = record["scenario"]["robot"].get("footprint")
                 if k == 0 and footprint:
+                    footprints_drawn = True
                     _footprints(ax, trajectory, np.asarray(footprint, dtype=float), colours[planner])
-        arrow = 0.06 * size
-        _draw_pose(ax, first["scenario"]["start"], arrow, "green", "start")
-        _draw_pose(ax, first["scenario"]["goal"], arrow, "red", "goal")
+        arrow = 0.06 * _extent(first)
+        _draw_pose(ax, first["scenario"]["start"], arrow, "green")
+        _draw_pose(ax, first["scenario"]["goal"], arrow, "red")
         ax.set_aspect("equal")
-        details = ", ".join(f"{c.removeprefix('env.')}={rows[c].iloc[0]}" for c in distinguishing)
-        ax.set_title(f"{rows['env'].iloc[0]}" + (f" ({details})" if details else ""), fontsize=9)
-        ax.legend(fontsize=7, loc="best")
-    if (data.runs["variant"] == "smoothed").any():
-        figure.suptitle("solid: raw paths; dashed: smoothed", fontsize=9)
+        ax.tick_params(labelsize=7)
+        robot = str(first["scenario"]["robot"].get("name") or rows["robot"].iloc[0])
+        ax.set_title(map_title(rows, robot, steer), fontsize=8)
+    handles: list[Any] = [Line2D([], [], color=c, linewidth=1.5, label=p) for p, c in colours.items()]
+    handles += [
+        Line2D([], [], color="green", marker=">", linewidth=2.0, label="start"),
+        Line2D([], [], color="red", marker=">", linewidth=2.0, label="goal"),
+    ]
+    if smoothed_drawn:
+        handles.append(Line2D([], [], color="black", linestyle="--", linewidth=1.0, label="smoothed"))
+    if footprints_drawn:
+        handles.append(Patch(fill=False, edgecolor="black", linewidth=0.7, label="robot footprint"))
+    figure.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncols=min(len(handles), 6),
+        fontsize=8,
+        frameon=False,
+        title=f"thick: each planner's first run; thin: up to {RUNS_PER_PLANNER_DRAWN - 1} more seeds"
+        if several_runs
+        else None,
+        title_fontsize=7,
+    )
     return figure
 
 
@@ -505,9 +828,33 @@ def _extent(record: dict[str, Any]) -> float:
     return float(np.ptp(trajectory[:, :2], axis=0).max()) if len(trajectory) else 10.0
 
 
+def parameter_table(raw: pd.DataFrame, parameter: str) -> pd.DataFrame:
+    """The numbers of one row of ``metric_vs_parameter``: per planner and value of ``parameter``, the runs, the
+    exact share (%) and, over the exact solutions, the mean and standard deviation of each path metric of
+    :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without an exact solution)."""
+    rows = raw[raw[parameter].notna()]
+    exact = _both(rows, "found", "exact")
+    entries = []
+    for (planner, value), group in rows.groupby(["planner", parameter], sort=True):
+        hits = group[exact.loc[group.index]]
+        entry: dict[str, Any] = {
+            "planner": planner,
+            parameter: float(value),
+            "runs": len(group),
+            "exact_share": 100.0 * len(hits) / len(group),
+        }
+        for metric in PARAMETER_METRICS:
+            values = hits[metric].astype(float).dropna()
+            entry[f"{metric}_mean"] = values.mean() if len(values) else math.nan
+            entry[f"{metric}_std"] = values.std() if len(values) > 1 else math.nan
+        entries.append(entry)
+    return pd.DataFrame(entries)
+
+
 def metric_vs_parameter_figure(data: ReportData) -> Figure:
     """The exact share and, over exact solutions only, cusps, path length and normalized curvature against each
-    swept numeric environment parameter per planner (mean ± standard deviation), as Bench-MR's Fig. 11."""
+    swept numeric environment parameter per planner (mean ± standard deviation; the planners' points are
+    spread a little along x so that their error bars do not hide each other), as Bench-MR's Fig. 11."""
     raw = _require_runs(data)
     parameters = swept_parameters(raw)
     if not parameters:
@@ -516,69 +863,112 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
         raise FigureSkipped("no run found a path")
     planners = sorted(raw["planner"].unique())
     colours = planner_colours(planners)
-    columns = {"exact": "exact solutions (% of runs)", **PARAMETER_METRICS}
-    figure = Figure(figsize=(4.0 * len(columns), 3.3 * len(parameters)), layout="constrained")
+    table = raw.assign(exact_share=100.0 * _both(raw, "found", "exact").astype(float))
+    for metric in PARAMETER_METRICS:
+        table[metric] = table[metric].astype(float)
+    columns = {"exact_share": "exact solutions (% of runs)", **PARAMETER_METRICS}
+    figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(parameters) + 0.5), layout="constrained")
     axes = figure.subplots(len(parameters), len(columns), squeeze=False)
     for row, parameter in enumerate(parameters):
-        values = np.sort(raw[parameter].dropna().unique().astype(float))
+        values = np.sort(table[parameter].dropna().unique().astype(float))
         spread = float(values[-1] - values[0]) or 1.0
-        for i, planner in enumerate(planners):
-            rows = raw[raw["planner"] == planner]
-            shift = (i - (len(planners) - 1) / 2) * 0.01 * spread
-            exact_mask = _both(rows, "found", "exact")
-            share = exact_mask.groupby(rows[parameter]).mean() * 100.0
-            axes[row, 0].plot(
-                share.index.astype(float) + shift,
-                share.to_numpy(),
-                "o-",
-                color=colours[planner],
-                label=planner,
-                markersize=4,
-            )
-            exact_rows = rows[exact_mask]
-            for col, metric in enumerate(PARAMETER_METRICS, start=1):
-                stats = exact_rows[metric].astype(float).groupby(exact_rows[parameter]).agg(["mean", "std"])
-                if stats.empty:
-                    continue
-                axes[row, col].errorbar(
-                    stats.index.astype(float) + shift,
-                    stats["mean"],
-                    yerr=stats["std"].fillna(0),
-                    fmt="o-",
-                    color=colours[planner],
-                    capsize=3,
-                    markersize=4,
+        offsets = {p: (i - (len(planners) - 1) / 2) * 0.02 * spread for i, p in enumerate(planners)}
+        shifted = table.assign(position=table[parameter].astype(float) + table["planner"].map(offsets))
+        exact = shifted[shifted["exact_share"] > 0]
+        for col, (metric, label) in enumerate(columns.items()):
+            ax = axes[row, col]
+            rows = (shifted if metric == "exact_share" else exact).dropna(subset=["position", metric])
+            if not rows.empty:
+                sns.lineplot(
+                    data=rows,
+                    x="position",
+                    y=metric,
+                    hue="planner",
+                    hue_order=planners,
+                    palette=colours,
+                    errorbar=None if metric == "exact_share" else "sd",
+                    err_style="bars",
+                    err_kws={"capsize": 3, "linewidth": 1.0},
+                    marker="o",
+                    markersize=5,
+                    linewidth=1.2,
+                    legend=False,
+                    ax=ax,
                 )
-        for col, label in enumerate(columns.values()):
-            axes[row, col].set_xlabel(parameter)
-            axes[row, col].set_ylabel(label, fontsize=8)
-        axes[row, 0].set_ylim(-5, 105)
-    axes[0, 0].legend(fontsize=7)
-    figure.suptitle("path metrics over exact solutions only (mean ± std)", fontsize=10)
+            ax.set_xticks(values, [_value_text(v) for v in values])
+            ax.set_xlim(values[0] - 0.08 * spread, values[-1] + 0.08 * spread)
+            ax.set_xlabel(parameter, fontsize=8)
+            ax.set_ylabel(label, fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.3)
+            if metric == "exact_share":
+                ax.set_ylim(-5, 105)
+            else:
+                _tidy_value_axis(ax, rows[metric].to_numpy(dtype=float), integer=metric in COUNT_METRICS)
+    figure.legend(
+        handles=_planner_handles(colours),
+        loc="outside upper center",
+        ncols=min(len(colours), 6),
+        fontsize=8,
+        frameon=False,
+        title="path metrics over exact solutions only (mean ± std)",
+        title_fontsize=8,
+    )
     return figure
 
 
 def reference_ratio_figure(data: ReportData) -> Figure:
     """Path length over the scenario's reference (optimal) length per planner, where records carry one."""
     rows = counted(data.runs)
-    rows = rows[rows["reference_ratio"].notna()]
+    rows = rows[rows["reference_ratio"].notna()].assign(reference_ratio=lambda f: f["reference_ratio"].astype(float))
     if rows.empty:
         raise FigureSkipped("no found path in a scenario with a reference length (e.g. a Moving AI scenario)")
     planners = sorted(rows["planner"].unique())
     variants = [v for v in ("raw", "smoothed") if (rows["variant"] == v).any()]
-    figure = Figure(figsize=(max(5.0, 0.7 * len(planners) * len(variants) + 2.0), 4.0), layout="constrained")
+    figure = Figure(figsize=(max(4.0, 0.7 * len(planners) * len(variants) + 2.0), 3.6), layout="constrained")
     ax = figure.subplots()
-    _boxes(ax, rows, "reference_ratio", planners, variants, planner_colours(planners))
-    ax.axhline(1.0, color="black", linewidth=0.8, linestyle=":")
-    ax.set_ylabel("path length / reference length")
-    if len(variants) > 1:
-        ax.legend(
-            handles=[
-                Patch(facecolor="grey", label="raw"),
-                Patch(facecolor="grey", alpha=0.45, hatch="//", label="smoothed"),
-            ],
-            fontsize=8,
+    two = len(variants) > 1
+    with quiet_seaborn():
+        sns.boxplot(
+            data=rows,
+            x="planner",
+            y="reference_ratio",
+            hue="variant" if two else "planner",
+            order=planners,
+            hue_order=variants if two else planners,
+            palette=dict(zip(variants, sns.color_palette("Blues", 3)[1:], strict=True))
+            if two
+            else planner_colours(planners),
+            dodge=two,
+            width=0.7,
+            linewidth=0.8,
+            fliersize=2,
+            medianprops={"color": "black"},
+            legend=two,
+            ax=ax,
         )
+        sns.stripplot(  # the runs themselves: scenarios with a reference length are often few
+            data=rows,
+            x="planner",
+            y="reference_ratio",
+            hue="variant" if two else None,
+            order=planners,
+            hue_order=variants if two else None,
+            dodge=two,
+            color="black" if not two else None,
+            palette={v: "black" for v in variants} if two else None,
+            size=3,
+            jitter=0.15,
+            legend=False,
+            ax=ax,
+        )
+    ax.axhline(1.0, color="black", linewidth=0.8, linestyle=":")
+    ax.set_xlabel("")
+    ax.set_ylabel("path length / reference length", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(axis="y", alpha=0.3)
+    if two:
+        ax.legend(title="path", fontsize=8, title_fontsize=8)
     return figure
 
 
@@ -595,9 +985,14 @@ FIGURES: dict[str, FigureFunction] = {
 
 
 def save_figure(figure: Figure, folder: Path, name: str) -> list[Path]:
-    """Write ``figure`` as ``<name>.png`` (150 dpi) and ``<name>.pdf`` into ``folder``; return the paths."""
+    """Write ``figure`` as ``<name>.png`` (:data:`PNG_DPI`) and ``<name>.pdf`` into ``folder``; return the paths.
+
+    The layout is computed once, for the PNG; the PDF reuses it (the layout engine is switched off after the
+    first save), which saves a third of the time of writing both.
+    """
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
-    figure.savefig(paths[0], dpi=150)
+    figure.savefig(paths[0], dpi=PNG_DPI)
+    figure.set_layout_engine("none")
     figure.savefig(paths[1])
     return paths

@@ -297,11 +297,6 @@ def varying(runs: pd.DataFrame, column: str) -> bool:
     return column in runs.columns and runs[column].astype(object).fillna("<none>").nunique() > 1
 
 
-def comparison_columns(runs: pd.DataFrame) -> list[str]:
-    """The columns that identify what a sweep compares: the planner, and the steer function if it varies."""
-    return ["planner"] + (["steer"] if varying(runs, "steer") else [])
-
-
 def swept_parameters(runs: pd.DataFrame) -> list[str]:
     """The numeric environment parameters (``env.<key>``) that take more than one value; seeds left out."""
     swept = []

@@ -26,10 +26,12 @@ SHARES = (("found", "found %"), ("exact", "exact %"), ("collision_free", "collis
 
 
 def summary_keys(runs: pd.DataFrame) -> list[str]:
-    """The grouping of the summary: planner, then steer and smoother where they vary, then the path variant
-    where smoothers ran."""
+    """The grouping of the summary: the environment where it varies (as the paper's tables, one block per
+    environment: path lengths of different maps do not pool), the planner, then steer and smoother where they
+    vary, then the path variant where smoothers ran."""
     rows = counted(runs)
-    keys = ["planner"] + [c for c in ("steer", "smoother") if varying(rows, c)]
+    keys = (["env"] if varying(rows, "env") else []) + ["planner"]
+    keys += [c for c in ("steer", "smoother") if varying(rows, c)]
     if (rows["variant"] == "smoothed").any():
         keys.append("variant")
     return keys
@@ -87,13 +89,21 @@ def _headings(keys: list[str]) -> list[str]:
     return [*keys, "runs", *(h for _, h in SHARES), *(h for _, h, _ in SUMMARY_METRICS)]
 
 
+#: what the summary's numbers are, printed under the Markdown table and as a comment above the LaTeX one
+SUMMARY_CAPTION = (
+    "Shares in % of the runs that count (exact and collision-free need a path found); planning time mean ± std "
+    "over those runs (with the smoothing time for smoothed paths), path metrics mean ± std over the paths found."
+)
+
+
 def summary_markdown(runs: pd.DataFrame) -> str:
-    """The summary as a Markdown table (mean ± std)."""
+    """The summary as a Markdown table (mean ± std; numbers right-aligned), with a one-line caption."""
     keys = summary_keys(runs)
     headings = _headings(keys)
-    lines = ["| " + " | ".join(headings) + " |", "|" + "|".join("---" for _ in headings) + "|"]
+    rules = [":---" if i < len(keys) else "---:" for i in range(len(headings))]
+    lines = ["| " + " | ".join(headings) + " |", "| " + " | ".join(rules) + " |"]
     lines += ["| " + " | ".join(cells) + " |" for cells in _formatted(summary_statistics(runs), keys, " ± ")]
-    return "\n".join(lines) + "\n"
+    return "\n".join([*lines, "", SUMMARY_CAPTION]) + "\n"
 
 
 def latex_escape(text: str) -> str:
@@ -114,17 +124,23 @@ def latex_escape(text: str) -> str:
 
 
 def summary_latex(runs: pd.DataFrame) -> str:
-    """The summary as a LaTeX ``tabular`` (booktabs rules), mean ± std in math mode."""
+    """The summary as a LaTeX ``tabular`` (booktabs rules, a rule between environments), mean ± std in math
+    mode."""
     keys = summary_keys(runs)
     headings = [latex_escape(h) for h in _headings(keys)]
     lines = [
         r"% benchmr summary: needs \usepackage{booktabs}",
+        f"% {SUMMARY_CAPTION}",
         r"\begin{tabular}{" + "l" * len(keys) + "r" * (len(headings) - len(keys)) + "}",
         r"\toprule",
         " & ".join(headings) + r" \\",
         r"\midrule",
     ]
+    block = None
     for cells in _formatted(summary_statistics(runs), keys, r" \pm "):
+        if keys[0] == "env" and block is not None and cells[0] != block:
+            lines.append(r"\midrule")  # one block per environment
+        block = cells[0]
         text = [latex_escape(c) for c in cells[: len(keys)]]
         text += [c if c == "–" else f"${c}$" for c in cells[len(keys) :]]
         lines.append(" & ".join(text).replace("–", "--") + r" \\")

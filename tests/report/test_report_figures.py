@@ -2,15 +2,36 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import warnings
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
 from benchmr.records import write_record
-from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, choose_facet
-from benchmr.report.table import collect
+from benchmr.report.figures import (
+    DISTRIBUTION_METRICS,
+    FIGURES,
+    PNG_DPI,
+    FigureSkipped,
+    ReportData,
+    _tidy_value_axis,
+    anytime_curves,
+    choose_facet,
+    distribution_groups,
+    map_panels,
+    map_title,
+    parameter_table,
+    save_figure,
+    success_shares,
+    time_split_table,
+    unsolved_quantiles,
+)
+from benchmr.report.table import collect, variant_view
 from report.report_records import make_record
 
 
@@ -86,9 +107,16 @@ def test_no_reference_length_leaves_out_reference_ratio(data: ReportData) -> Non
 
 
 def test_time_split_says_where_steering_is_not_measured(data: ReportData) -> None:
+    table = time_split_table(variant_view(data.runs, "raw")).set_index("label")
+    assert table.loc["rrt", "runs"] == 6 and table.loc["rrt_star", "runs"] == 6
+    # rrt: planning 0.01 * seed (mean 0.02 s), collision checks 30 %, steering 10 %, measured
+    assert table.loc["rrt", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.006, 0.002, 0.012])
+    assert table.loc["rrt_star", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.3, 0.0, 0.7])
+    assert table["steering_measured"].tolist() == [True, False]
     figure = FIGURES["time_split"](data)
-    assert "steering time not measured (counted in the rest) for: rrt_star" in figure.get_suptitle()
-    assert any("rrt_star" in note for note in data.notes)
+    assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["rrt", "rrt_star *"]
+    assert "* steering time not measured" in figure.legends[0].get_title().get_text()
+    assert data.notes == ["time_split: steering time not measured (counted in the rest) for: rrt_star"]
 
 
 def test_paths_draw_the_rebuilt_map_and_cache_it(data: ReportData) -> None:
@@ -114,7 +142,164 @@ def test_paths_without_a_rebuildable_map_are_drawn_with_a_note(tmp_path: Path) -
 
 
 def test_anytime_counts_runs_without_progress_as_unsolved(data: ReportData) -> None:
+    raw = variant_view(data.runs, "raw")
     progress = data.progress[data.progress["seed"] != 3]  # two of six rrt_star runs lose their progress
-    figure = FIGURES["anytime"](_subset(data, data.runs, progress))
-    labels = [line.get_label() for line in figure.axes[0].lines]
-    assert labels == ["rrt_star (n=6)"]
+    curve = anytime_curves(raw, progress)["rrt_star"]
+    assert curve.runs == 6 and curve.grid[-1] == pytest.approx(1.0)  # the time limit
+    assert curve.solved[curve.grid < 0.1].max() == 0 and curve.solved[-1] == pytest.approx(400 / 6)
+    # six scenarios: costs over each scenario's best final cost; the unsolved runs count as infinite, so the
+    # median lies between two solved runs and the 75th percentile falls on an unsolved one
+    at = int(np.searchsorted(curve.grid, 0.3))
+    assert curve.median[at] == pytest.approx(71 / 51) and np.isnan(curve.high[at])  # seed 1: 71 / 51 > 72 / 52
+    assert curve.low[-1] == pytest.approx(1.0) and curve.median[-1] == pytest.approx(1.0)
+
+
+def test_anytime_of_one_scenario_keeps_the_costs(data: ReportData) -> None:
+    raw = variant_view(data.runs, "raw")
+    one = raw[(raw["env.obstacle_ratio"] == 0.1) & (raw["seed"] == 2)]
+    curve = anytime_curves(one, data.progress)["rrt_star"]
+    assert curve.runs == 1
+    values = dict(zip(np.round(curve.grid, 6), curve.median, strict=True))
+    assert values[0.0] != values[0.0]  # NaN: no solution yet
+    assert curve.median[np.searchsorted(curve.grid, 0.3)] == pytest.approx(72.0)
+    assert curve.median[-1] == pytest.approx(52.0)
+
+
+def test_unsolved_quantiles_are_exact_next_to_infinity() -> None:
+    values = np.array([[1.0, 2.0, 3.0, np.inf, np.inf], [1.0, 2.0, 3.0, 4.0, 5.0]]).T
+    low, median, high = unsolved_quantiles(values, (0.25, 0.5, 0.75))
+    np.testing.assert_array_equal(low, [2.0, 2.0])
+    np.testing.assert_array_equal(median, [3.0, 3.0])  # np.quantile gives NaN here (inf * 0)
+    assert np.isnan(high[0]) and high[1] == 4.0
+    (middle,) = unsolved_quantiles(np.array([[1.0], [2.0], [np.inf], [np.inf]]), (0.5,))
+    assert np.isnan(middle[0])  # halfway to an unsolved run
+
+
+def test_success_shares(data: ReportData) -> None:
+    shares = success_shares(data.runs).set_index(["variant", "planner", "measure"])["share"]
+    assert shares["raw", "rrt", "found"] == pytest.approx(500 / 6)
+    assert shares["raw", "rrt", "collision-free"] == pytest.approx(400 / 6)
+    assert shares["smoothed", "rrt", "collision-free"] == pytest.approx(500 / 6)
+    assert shares["raw", "rrt_star", "exact"] == pytest.approx(500 / 6)
+    assert shares["raw", "rrt_star", "found"] == 100
+    figure = FIGURES["success"](data)
+    heights = sorted(round(p.get_height(), 6) for p in figure.axes[0].patches)
+    expected = shares["raw"].round(6).sort_values().tolist()
+    assert heights == expected  # the bars drawn are the shares
+
+
+def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) -> None:
+    table = parameter_table(variant_view(data.runs, "raw"), "env.obstacle_ratio").set_index(
+        ["planner", "env.obstacle_ratio"]
+    )
+    assert table.loc[("rrt", 0.2), "runs"] == 3 and table.loc[("rrt", 0.2), "exact_share"] == pytest.approx(200 / 3)
+    assert table.loc[("rrt", 0.2), "path_length_mean"] == pytest.approx(61.5)  # seeds 1 and 2; seed 3 failed
+    assert table.loc[("rrt_star", 0.2), "path_length_mean"] == pytest.approx(52.0)  # seeds 1 and 3 exact
+    assert table.loc[("rrt_star", 0.2), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))
+    figure = FIGURES["metric_vs_parameter"](data)
+    path_length = figure.axes[2]
+    assert path_length.get_ylabel() == "path length (m)"
+    drawn = np.concatenate([line.get_ydata() for line in path_length.lines])
+    for (planner, ratio), row in table.iterrows():
+        for value in (row["path_length_mean"], row["path_length_mean"] + row["path_length_std"]):
+            assert np.isclose(drawn, value).any(), (planner, ratio, value)
+
+
+def test_distributions_group_by_the_first_two_varied_columns(data: ReportData) -> None:
+    assert distribution_groups(data.runs) == (["env.obstacle_ratio"], [])
+    runs = data.runs.copy()
+    runs.loc[runs["seed"] == 1, "steer"] = "reeds_shepp"
+    assert distribution_groups(runs) == (["steer", "env.obstacle_ratio"], [])
+    runs.loc[runs["seed"] == 2, "robot"] = "car"
+    assert distribution_groups(runs) == (["steer", "env.obstacle_ratio"], ["robot"])
+
+
+def test_distributions_silence_seaborn_deprecations(data: ReportData) -> None:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        figure = FIGURES["distributions"](data)
+    assert not [w for w in caught if "vert" in str(w.message)], [str(w.message) for w in caught]
+    labels = [ax.get_ylabel() for ax in figure.axes if ax.get_visible() and ax.get_ylabel()]
+    assert labels == list(DISTRIBUTION_METRICS.values())
+    assert [t.get_text() for t in figure.axes[0].get_xticklabels()] == [
+        "0.1\nraw",
+        "0.1\nsmoothed",
+        "0.2\nraw",
+        "0.2\nsmoothed",
+    ]
+
+
+def test_constant_metrics_get_a_readable_axis() -> None:
+    ax = Figure().subplots()
+    ax.plot([0, 1], [0.25 + 1e-14, 0.25 + 2e-14])
+    _tidy_value_axis(ax, np.array([0.25 + 1e-14, 0.25 + 2e-14]))
+    low, high = ax.get_ylim()
+    assert low < 0.25 < high and high - low == pytest.approx(0.025)
+    assert not ax.yaxis.get_major_formatter().get_useOffset()
+    counts = Figure().subplots()
+    _tidy_value_axis(counts, np.zeros(4), integer=True)
+    assert counts.get_ylim() == (-0.5, 1.5)
+
+
+def test_map_panels_show_each_environment_first() -> None:
+    raw = pd.DataFrame(
+        {
+            "env": ["indoor"] * 6 + ["outdoor"] * 2,
+            "scenario_id": ["a", "a", "a", "a", "b", "b", "c", "c"],
+            "steer": ["dubins", "reeds_shepp"] * 4,
+        }
+    )
+    assert map_panels(raw) == [("a", "dubins"), ("a", "reeds_shepp"), ("c", "dubins"), ("c", "reeds_shepp")]
+    assert map_panels(raw.assign(steer="dubins")) == [("a", None), ("c", None), ("b", None)]
+    assert map_panels(raw, limit=1) == [("a", "dubins")]
+
+
+def test_map_titles_list_only_the_environments_own_parameters() -> None:
+    rows = pd.DataFrame(
+        {
+            "env": ["random_indoor"],
+            "env.branches": [50.0],
+            "env.corridor_radius": [5.0],
+            "env.obstacle_ratio": [np.nan],  # another environment's parameter
+            "env.goal_yaw": [np.nan],
+            "env.seed": [2],
+            "env.border": [True],
+        }
+    )
+    title = map_title(rows, "point", "dubins")
+    assert title == "random_indoor · robot point · dubins\nbranches=50, corridor_radius=5, seed=2, border=True"
+    wide = rows.assign(**{f"env.parameter_{i}": [0.125 * i] for i in range(12)})
+    lines = map_title(wide, "point", None, width=40).splitlines()
+    assert lines[0] == "random_indoor · robot point" and len(lines) > 3
+    assert all(len(line) <= 40 for line in lines[1:]) and "nan" not in " ".join(lines)
+
+
+def test_paths_legend_is_outside_the_maps(data: ReportData) -> None:
+    figure = FIGURES["paths"](data)
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    (legend,) = figure.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "rrt",
+        "rrt_star",
+        "start",
+        "goal",
+        "smoothed",
+        "robot footprint",
+    ]
+
+
+def test_save_figure_writes_png_at_its_resolution_and_a_pdf(tmp_path: Path) -> None:
+    figure = Figure(figsize=(3.0, 2.0), layout="constrained")
+    figure.subplots().plot([0, 1], [0, 1])
+    png, pdf = save_figure(figure, tmp_path / "out", "line")
+    header = png.read_bytes()
+    assert header[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
+    assert (width, height) == (3 * PNG_DPI, 2 * PNG_DPI)
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+
+
+def test_importing_the_report_package_stays_light() -> None:
+    code = "import sys, benchmr.report; print(sorted({'pandas', 'matplotlib', 'seaborn'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

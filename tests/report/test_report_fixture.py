@@ -12,7 +12,7 @@ import pytest
 from benchmr.records import METRIC_BLOCK
 from benchmr.report import generate_report
 from benchmr.report.table import collect, record_files
-from benchmr.report.tables import summary_markdown
+from benchmr.report.tables import summary_keys, summary_latex, summary_markdown
 
 FIXTURE = Path(__file__).resolve().parents[1] / "data" / "records"
 
@@ -69,7 +69,25 @@ def test_golden_counts_and_means(tables: tuple[pd.DataFrame, pd.DataFrame]) -> N
     assert berlin["reference_ratio"].tolist() == pytest.approx(
         (berlin["path_length"] / berlin["reference_length"]).tolist()
     )
-    assert "| rrt | dubins | shortcut | raw | 4 | 100 | 50 | 25 |" in summary_markdown(runs)
+    assert "| random_outdoor | rrt | dubins | shortcut | raw | 4 | 100 | 50 | 25 |" in summary_markdown(runs)
+
+
+def test_summary_has_a_block_per_environment(tables: tuple[pd.DataFrame, pd.DataFrame]) -> None:
+    runs, _ = tables
+    assert summary_keys(runs) == ["env", "planner", "steer", "smoother", "variant"]
+    lines = summary_markdown(runs).splitlines()
+    assert (
+        lines[1]
+        == "| :--- | :--- | :--- | :--- | :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+    )
+    envs = [line.split(" | ")[0].removeprefix("| ") for line in lines[2:] if line.startswith("| ")]
+    assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 4  # berlin: no smoother; outdoor: raw and smoothed
+    assert lines[-1].startswith("Shares in % of the runs that count")
+    latex = summary_latex(runs).splitlines()
+    body = latex[latex.index(r"\midrule") + 1 : latex.index(r"\bottomrule")]
+    assert [line.split(" & ")[0] for line in body] == ["berlin\\_0\\_256"] * 2 + [r"\midrule"] + [
+        "random\\_outdoor"
+    ] * 4
 
 
 def test_maps_and_reference_lengths_of_real_records(tmp_path: Path) -> None:
