@@ -14,7 +14,8 @@ defaults:
 
 seed: 0                    # drives the environment generator (env.seed) and the planner's sampling
 time_limit: 1.0            # s, the planner's budget
-motion_check_step: null    # m between collision checks along a motion while planning; null: half a grid cell
+motion_check_step: null    # m between collision checks along a motion while planning; null: the environment's
+                           # default (a tenth of a grid cell; half the resolution, 0.1 m, in polygon worlds)
 goal_tolerance:            # a path is exact when its last pose is this close to the goal
   position: 0.1            # m
   heading: 0.1             # rad

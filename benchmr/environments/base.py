@@ -108,7 +108,7 @@ class Environment(ABC):
 
     @property
     def motion_check_step(self) -> float:
-        """Default spacing (m) of the planners' motion validation: half a cell."""
+        """Default spacing (m) of the planners' motion validation: half the resolution (grids use less)."""
         return 0.5 * self.resolution
 
     @property

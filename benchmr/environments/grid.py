@@ -131,6 +131,16 @@ class GridEnvironment(Environment):
     def resolution(self) -> float:
         return self.cell_size
 
+    @property
+    def motion_check_step(self) -> float:
+        """Default spacing (m) of the planners' motion checks on grids: a tenth of a cell.
+
+        At half a cell, a motion passing a single occupied cell can clip its corner between two checks: on
+        50 × 50 random outdoor grids (point robot, Reeds-Shepp, 20 seeds) only 35 % of RRT's and RRT*'s paths
+        survived the dense re-check; at a tenth of a cell 95 % did (``motion_check_step=0.5`` to compare).
+        """
+        return 0.1 * self.cell_size
+
     def cell_centre(self, column: int, row: int) -> tuple[float, float]:
         """The centre (m) of the cell at ``(column, row)``."""
         return ((column + 0.5) * self.cell_size, (row + 0.5) * self.cell_size)
