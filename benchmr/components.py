@@ -11,7 +11,7 @@ import importlib
 import inspect
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
@@ -47,8 +47,7 @@ def _target(node: Mapping[str, Any], where: str) -> Any:
 def check_keys(node: DictConfig, group: str, choice: str | None = None) -> None:
     """Raise :class:`ConfigError` if ``node`` has a key its ``_target_`` does not accept, or lacks a required one."""
     where = _source(group, choice)
-    plain = OmegaConf.to_container(node, resolve=False)
-    assert isinstance(plain, dict)
+    plain = cast(dict[str, Any], OmegaConf.to_container(node, resolve=False))
     target = _target(plain, where)
     signature = inspect.signature(target)
     parameters = signature.parameters
@@ -83,8 +82,7 @@ def build(node: DictConfig, group: str, choice: str | None = None) -> Any:
     """
     check_keys(node, group, choice)
     try:
-        plain = OmegaConf.to_container(node, resolve=True)
-        assert isinstance(plain, dict)
+        plain = cast(dict[str, Any], OmegaConf.to_container(node, resolve=True))
         arguments = {k: v for k, v in plain.items() if k != "_target_"}
         if any(k.startswith("_") and k.endswith("_") for k in arguments) or _has_nested_target(arguments):
             return instantiate(node, _convert_="all")

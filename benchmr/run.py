@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import ompl.base
@@ -104,8 +104,7 @@ def build_components(cfg: DictConfig, choices: dict[str, str] | None = None) -> 
 
 def identity_config(cfg: DictConfig) -> dict[str, Any]:
     """The resolved config that defines what a run computes (run-control keys left out)."""
-    plain = OmegaConf.to_container(cfg, resolve=True)
-    assert isinstance(plain, dict)
+    plain = cast(dict[str, Any], OmegaConf.to_container(cfg, resolve=True))
     return {k: v for k, v in plain.items() if k not in RUN_CONTROL_KEYS and k != "hydra"}
 
 

@@ -117,9 +117,10 @@ def parse_path_data(d: str, where: str = "path") -> list[np.ndarray]:
         elif command in "Zz":
             raise SvgError(f"{where}: numbers after a close command (Z/z) in path data {d!r}")
         arity = 1 if command in "HhVv" else 2
-        values = tokens[index : index + arity]
-        if len(values) < arity or not all(isinstance(v, float) for v in values):
+        operands = tokens[index : index + arity]
+        if len(operands) < arity or not all(isinstance(v, float) for v in operands):
             raise SvgError(f"{where}: command {command!r} needs {arity} number(s) in path data {d!r}")
+        values = [float(v) for v in operands]
         index += arity
         relative = command.islower()
         if command in "Mm":

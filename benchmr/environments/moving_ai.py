@@ -118,9 +118,10 @@ def read_map(path: str | Path) -> MovingAiMap:
     terrain = np.array([list(row) for row in rows], dtype="U1").reshape(height, width)
     known = np.isin(terrain, list(TERRAIN_PASSABLE))
     if not known.all():
-        row, col = (int(v) for v in np.argwhere(~known)[0])
+        bad_row, bad_col = (int(v) for v in np.argwhere(~known)[0])
         raise ValueError(
-            f"{path}: line {row + 5}, column {col + 1}: unknown terrain character {str(terrain[row, col])!r} "
+            f"{path}: line {bad_row + 5}, column {bad_col + 1}: unknown terrain character "
+            f"{str(terrain[bad_row, bad_col])!r} "
             f"(expected one of {' '.join(TERRAIN_PASSABLE)})"
         )
     passable_chars = [char for char, passable in TERRAIN_PASSABLE.items() if passable]

@@ -126,14 +126,23 @@ def quiet_seaborn() -> Iterator[None]:
         yield
 
 
-def planner_colours(planners: Sequence[str]) -> dict[str, tuple[float, ...]]:
+#: an RGBA colour
+Colour = tuple[float, float, float, float]
+
+
+def planner_colours(planners: Sequence[str]) -> dict[str, Colour]:
     """One colour per planner (sorted by name), the same in every figure of a report."""
     names = sorted(set(planners))
     cmap = colormaps["tab10" if len(names) <= 10 else "tab20"]
-    return {name: tuple(cmap(i % cmap.N)) for i, name in enumerate(names)}
+    return {name: _rgba(cmap(i % cmap.N)) for i, name in enumerate(names)}
 
 
-def _planner_handles(colours: dict[str, tuple[float, ...]]) -> list[Patch]:
+def _rgba(value: Sequence[float]) -> Colour:
+    red, green, blue, alpha = (float(v) for v in value)
+    return (red, green, blue, alpha)
+
+
+def _planner_handles(colours: dict[str, Colour]) -> list[Patch]:
     return [Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=name) for name, colour in colours.items()]
 
 
@@ -681,7 +690,7 @@ def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str) -> N
     ax.plot([x], [y], "o", color=colour, markersize=4, zorder=5)
 
 
-def _footprints(ax: Axes, trajectory: np.ndarray, footprint: np.ndarray, colour: tuple[float, ...]) -> None:
+def _footprints(ax: Axes, trajectory: np.ndarray, footprint: np.ndarray, colour: Colour) -> None:
     step = max(1, len(trajectory) // FOOTPRINTS_PER_PATH)
     for x, y, yaw in trajectory[::step]:
         c, s = math.cos(yaw), math.sin(yaw)
