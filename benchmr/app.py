@@ -148,7 +148,10 @@ def main() -> None:
     arguments = sys.argv[1:]
     multirun = any(a in ("-m", "--multirun") for a in arguments)
     if multirun and not any(a.startswith("hydra.sweep.dir=") for a in arguments):
-        sys.argv.append(f"hydra.sweep.dir={default_sweep_dir(arguments)}")
+        # beside the other overrides, so that Hydra's argument parser reads it with them
+        overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]
+        position = overrides[-1] + 2 if overrides else len(sys.argv)
+        sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
     _hydra_main()
     sys.stdout.flush()
 
