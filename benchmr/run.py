@@ -154,6 +154,9 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
                     {"waypoints": [], "trajectory": []},
     }
     status, message = _status(plan, record["metrics"]["raw"])
+    if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
+        step = scenario.environment.dense_check_step
+        message += f"; the path collides when re-checked densely (poses at most {step:g} m apart)"
     if child.smoothed is not None and child.smoothed.message:
         message = f"{message}; smoother: {child.smoothed.message}" if message else f"smoother: {child.smoothed.message}"
     return _finish(record, status, message, output_dir, started_at, clock, isolation_time)

@@ -39,6 +39,9 @@ report:                    # what the report stage draws at the end of a sweep (
   figures: null
 
 hydra:                     # sweeps run on joblib workers, one per core (hydra.launcher.n_jobs=N to change)
+  hydra_logging:
+    root:
+      level: WARNING       # benchmr prints its own plan and progress lines instead of one line per job
   run:
     dir: outputs/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}-${hydra.runtime.choices.planner}-${hydra.runtime.choices.steer}
   sweep:
