@@ -17,6 +17,7 @@ from typing import Any
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
@@ -53,9 +54,11 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
         with open_dict(run_cfg):
             run_cfg.seed = seed
         existing = _existing_record(folder, compute_run_id(identity_config(run_cfg)))
-        if existing is not None and cfg.control.skip_existing:
+        # A record of the same run id is kept, unless it is an error (a configuration or input problem, cheap to
+        # retry once fixed outside the config, e.g. a missing map file).
+        if existing is not None and cfg.control.skip_existing and existing.get("status") != "error":
             records.append(existing)
-            _sweep_progress(len(plan))
+            _sweep_progress(len(plan), skipped=True)
             continue
         record = run(run_cfg, choices, folder)
         records.append(record)
@@ -64,21 +67,25 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
     return records
 
 
-def _sweep_progress(runs_per_job: int) -> str:
-    """Count this run in the sweep's progress file and describe the sweep's progress (empty outside a sweep)."""
+def _sweep_progress(runs_per_job: int, skipped: bool = False) -> str:
+    """Count this run in the sweep's progress file and describe the sweep's progress (empty outside a sweep).
+
+    The file holds one byte a run (``.`` ran, ``s`` skipped: its record existed); the ETA uses the runs that ran.
+    """
     sweep_dir = os.environ.get("BENCHMR_SWEEP_DIR")
     if not sweep_dir:
         return ""
     progress = Path(sweep_dir) / ".progress"
     descriptor = os.open(progress, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
     try:
-        os.write(descriptor, b".")
+        os.write(descriptor, b"s" if skipped else b".")
     finally:
         os.close(descriptor)
-    done = progress.stat().st_size
+    marks = progress.read_bytes()
+    done, ran = len(marks), marks.count(b".")
     total = max(done, int(os.environ.get("BENCHMR_SWEEP_JOBS", "1")) * runs_per_job)
     elapsed = time.time() - float(os.environ.get("BENCHMR_SWEEP_START", time.time()))
-    eta = elapsed / done * (total - done) if done else 0.0
+    eta = elapsed / ran * (total - done) if ran else 0.0
     return f"  [{done}/{total} runs, {_clock(elapsed)} elapsed, ETA {_clock(eta)}]"
 
 
@@ -126,6 +133,11 @@ def summary_line(record: dict[str, Any], path: Path) -> str:
     if raw.get("found"):
         parts.append(f"length {raw['path_length']:.2f} m, {raw['planning_time']:.3f} s,"
                      f" cusps {raw['cusps']}, collision-free {raw['collision_free']}")
+        smoothed = record["metrics"]["smoothed"]
+        if smoothed and smoothed.get("found"):
+            parts.append(f"| {names['smoother']['name']}: {smoothed['path_length']:.2f} m in "
+                         f"{smoothed['smoothing_time']:.3f} s, cusps {smoothed['cusps']}, "
+                         f"collision-free {smoothed['collision_free']}")
     elif record["message"]:
         parts.append(f"- {record['message'].splitlines()[0]}")
     parts.append(f"-> {path}")
@@ -137,10 +149,12 @@ def _hydra_main(cfg: DictConfig) -> None:
     hydra_cfg = HydraConfig.get()
     choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
     try:
-        run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
+        records = run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
     except ConfigError as exc:
         print(f"benchmr: {exc}", file=sys.stderr)
         raise SystemExit(2) from None
+    if hydra_cfg.mode == RunMode.RUN and any(record["status"] == "error" for record in records):
+        raise SystemExit(2)  # a single run with a configuration or input error: scripts see it (sweeps go on)
 
 
 def main() -> None:
@@ -152,7 +166,12 @@ def main() -> None:
         overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]
         position = overrides[-1] + 2 if overrides else len(sys.argv)
         sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
-    _hydra_main()
+    try:
+        _hydra_main()
+    except KeyboardInterrupt:
+        print("\nbenchmr: interrupted. Every finished run's record is kept; run the same command again to resume.",
+              file=sys.stderr)
+        raise SystemExit(130) from None
     sys.stdout.flush()
 
 

@@ -126,6 +126,7 @@ def write_record(record: Mapping[str, Any], folder: Path) -> Path:
     target = folder / RECORD_FILE
     descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".record-", suffix=".tmp")
     try:
+        os.fchmod(descriptor, 0o644)  # mkstemp creates 0600; records are shared (cluster file systems)
         with os.fdopen(descriptor, "w") as stream:
             stream.write(json.dumps(plain, separators=(",", ":"), allow_nan=False))
             stream.write("\n")

@@ -36,3 +36,28 @@ def test_one_run_from_the_command_line(tmp_path: Path) -> None:
     record = json.loads((tmp_path / "run" / "record.json").read_text())
     assert record["status"] in ("solved", "approximate", "failed")
     assert record["components"]["steer"]["params"]["turning_radius"] == 4.0
+
+
+def test_single_run_with_an_error_exits_2_and_keeps_its_record(tmp_path: Path) -> None:
+    result = benchmr("env=random_outdoor", "robot=point", "planner=rrt", "time_limit=-1", "hydra.run.dir=run",
+                     cwd=tmp_path)
+    assert result.returncode == 2
+    assert "[error]" in result.stdout and "time_limit" in result.stdout
+    assert json.loads((tmp_path / "run" / "record.json").read_text())["status"] == "error"
+
+
+def test_error_records_are_retried_others_kept(compose_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    from benchmr.app import run_job
+
+    cfg, choices = compose_run("env=random_outdoor", "env.width=20", "env.height=20", "robot=point", "planner=rrt",
+                               "steer=linear", "time_limit=0.2", "control.seeds=[0,1]", "control.quiet=true")
+    first = run_job(cfg, choices, tmp_path)
+    error_path = tmp_path / "seed=1" / "record.json"
+    broken = json.loads(error_path.read_text())
+    broken["status"] = "error"
+    error_path.write_text(json.dumps(broken))
+    kept = (tmp_path / "seed=0" / "record.json").stat().st_mtime_ns
+    second = run_job(cfg, choices, tmp_path)
+    assert (tmp_path / "seed=0" / "record.json").stat().st_mtime_ns == kept
+    assert second[0] == first[0]
+    assert second[1]["status"] != "error"

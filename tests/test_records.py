@@ -52,6 +52,7 @@ def test_minimal_record_is_valid_and_round_trips(tmp_path: Path) -> None:
     assert path.name == "record.json"
     assert read_record(path) == json.loads(json.dumps(record))
     assert not [p for p in tmp_path.iterdir() if p.name != "record.json"], "no temporary file may be left"
+    assert path.stat().st_mode & 0o777 == 0o644
 
 
 @pytest.mark.parametrize("field", sorted(RECORD_FIELDS))

@@ -53,6 +53,9 @@ def test_smoother_adds_a_second_metric_block(compose_run: Composer, tmp_path: Pa
     # tenth of a cell decides collision_free and may catch a clipped corner: it must be reported, either way.
     assert isinstance(smoothed["collision_free"], bool)
     assert len(record["paths"]["smoothed"]["waypoints"]) <= len(record["paths"]["raw"]["waypoints"])
+    from benchmr.app import summary_line
+
+    assert f"simplify_max: {smoothed['path_length']:.2f} m" in summary_line(record, tmp_path / "record.json")
 
 
 @pytest.mark.parametrize(("planner", "status", "words"), [

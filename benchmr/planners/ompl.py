@@ -40,6 +40,10 @@ CPP_TERMINATION_PLANNERS = frozenset({"PRM", "PRMstar"})
 #: (forward-only Dubins) distance; an OMPL limitation measured in the wheel notes (§2)
 REVERSE_EDGE_PLANNERS = frozenset({"BFMT", "PRM", "PRMstar", "BKPIECE1", "LBKPIECE1"})
 #: planners that give valid paths with forward-only Dubins steering
+#: planners whose rewiring picks neighbours by the distance in one direction only: with an asymmetric steer
+#: function (forward-only Dubins) they keep their first solution (measured: random_indoor, point, 2 s, no
+#: improvement for RRTstar, InformedRRTstar and SORRTstar; BITstar improves)
+ONE_WAY_REWIRING_PLANNERS = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar"})
 FORWARD_ONLY_PLANNERS = ("RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "KPIECE1")
 #: spacing (s) of the anytime best-cost samples
 PROGRESS_PERIOD_S = 0.05
@@ -161,6 +165,9 @@ class OmplPlanner(Planner):
         waypoints = np.zeros((0, 3))
         cost: float | None = None
         message = f"OMPL status: {ompl_status.asString()}"
+        if not problem.steer.symmetric and self.ompl_name in ONE_WAY_REWIRING_PLANNERS:
+            message += (f"; note: {self.ompl_name}'s rewiring assumes a symmetric steer function, so with "
+                        f"{problem.steer.name!r} it rarely improves its first solution (an OMPL limitation)")
         if simple_setup.haveSolutionPath():
             path = og.PathGeometric(simple_setup.getSolutionPath())  # a copy: the original dangles later
             waypoints = path_to_array(path)

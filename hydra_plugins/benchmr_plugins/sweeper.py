@@ -61,6 +61,13 @@ def config_fingerprint() -> str:
     return digest.hexdigest()[:16]
 
 
+def _status(record: Path) -> str | None:
+    try:
+        return json.loads(record.read_text()).get("status")
+    except (OSError, json.JSONDecodeError, AttributeError):
+        return None
+
+
 class BenchmrSweeper(BasicSweeper):
     def __init__(self, max_batch_size: int | None = None, params: dict[str, str] | None = None,
                  resume: bool = True, report: bool = True) -> None:
@@ -132,6 +139,8 @@ class BenchmrSweeper(BasicSweeper):
         folder = self._job_dir(sweep_dir, job, parser)
         if folder.is_dir():
             records = sorted(str(path.relative_to(folder)) for path in folder.rglob("record.json"))
+            if any(_status(folder / record) == "error" for record in records):
+                return  # no marker: the next invocation retries the runs that ended in an error
             temporary = folder / (MARKER + ".tmp")
             temporary.write_text(json.dumps({"fingerprint": fingerprint, "overrides": sorted(job), "records": records}))
             os.replace(temporary, folder / MARKER)
