@@ -39,6 +39,17 @@ report:                    # what the report stage draws at the end of a sweep (
   figures: null
 
 hydra:                     # sweeps run on joblib workers, one per core (hydra.launcher.n_jobs=N to change)
+  help:
+    app_name: benchmr
+    header: |
+      benchmr: one motion-planning benchmark run, written as a record; with -m, a sweep of them.
+        benchmr env=random_indoor robot=car planner=rrt_star steer=reeds_shepp time_limit=2 seed=3
+        benchmr -m planner=rrt,rrt_star steer=dubins,reeds_shepp control.seeds=[0,1,2]
+        benchmr -m +sweep=quickstart            (an experiment file from sweeps/)
+      Records land in outputs/; benchmr-report SWEEP_DIR redraws a sweep's figures (see README.md).
+    footer: |
+      Run-control keys (not part of a run's identity): control.seeds, control.runs, control.skip_existing,
+      control.quiet, report.figures, show.output, hydra.launcher.n_jobs.
   hydra_logging:
     root:
       level: WARNING       # benchmr prints its own plan and progress lines instead of one line per job

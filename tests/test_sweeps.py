@@ -120,3 +120,10 @@ def test_submitit_local_smoke(tmp_path: Path) -> None:
     records = records_below(tmp_path / "sweep")
     assert len(records) == 2
     assert all(r["status"] in ("solved", "approximate", "failed") for r in records.values())
+
+
+def test_unknown_experiment_lists_the_shipped_ones(tmp_path: Path) -> None:
+    result = benchmr("-m", "+sweep=nosuch", cwd=tmp_path)
+    assert result.returncode != 0
+    assert "Available options in 'sweep'" in result.stderr
+    assert all(name in result.stderr for name in SWEEP_FILES)

@@ -53,13 +53,15 @@ class SweepsConfigSource(FileConfigSource):
         return inside is not None and inside != "" and super().is_config(inside)
 
     def list(self, config_path: str, results_filter: ObjectType | None) -> list[str]:
+        """The experiment names (file names without ``.yaml``) of the group, or the group itself at the root."""
         if config_path.strip("/") == "":
             return [GROUP] if results_filter in (None, ObjectType.GROUP) and self.available() else []
         inside = self._inside(config_path)
-        if inside is None or not super().is_group(inside):
+        if inside is None or results_filter == ObjectType.GROUP or not os.path.isdir(os.path.join(self.path, inside)):
             return []
-        names = super().list(inside, results_filter)
-        return sorted({f"{GROUP}/{name}" for name in names})
+        folder = os.path.join(self.path, inside)
+        return sorted(name[: -len(".yaml")] for name in os.listdir(folder)
+                      if name.endswith(".yaml") and os.path.isfile(os.path.join(folder, name)))
 
 
 class SweepsSearchPath(SearchPathPlugin):
