@@ -32,6 +32,7 @@ from matplotlib.ticker import MaxNLocator, ScalarFormatter
 from benchmr.records import read_record
 from benchmr.report.table import (
     counted,
+    physical_parameters,
     swept_parameters,
     variant_view,
     varying,
@@ -63,6 +64,9 @@ MAX_MAP_PANELS = 4
 RUNS_PER_PLANNER_DRAWN = 3
 FOOTPRINTS_PER_PATH = 10
 TIME_GRID_POINTS = 200
+#: the shortest an any-angle path can be relative to the 8-connected grid optimum between the same cells:
+#: 1 / sqrt(4 - 2 sqrt(2)), where the straight line leaves the grid's directions by 22.5 degrees
+ANY_ANGLE_RATIO = 1.0 / math.sqrt(4.0 - 2.0 * math.sqrt(2.0))
 #: resolution of the PNG files (dots per inch); the PDF files are vector graphics
 PNG_DPI = 120
 #: characters per line of a map panel's parameter list
@@ -354,7 +358,8 @@ def distributions_figure(data: ReportData) -> Figure:
     if pooled:
         data.notes.append(f"distributions: grouped by {', '.join(levels)}; pooled over {', '.join(pooled)}")
     if not levels and len(variants) == 1:
-        x, order, xlabel = "planner", planners, ""
+        table["group"] = table["planner"]
+        grouped, order, xlabel = False, planners, ""
     else:
         columns = levels + (["variant"] if len(variants) > 1 else [])
         combos = table[columns].drop_duplicates()
@@ -367,9 +372,12 @@ def distributions_figure(data: ReportData) -> Figure:
         table = table.merge(combos, on=columns)
         table["group"] = table[columns].apply(lambda row: "\n".join(map(_value_text, row)), axis=1)
         order = list(combos.apply(lambda row: "\n".join(map(_value_text, row)), axis=1))
-        x, xlabel = "group", " / ".join(levels + (["path"] if len(variants) > 1 else []))
+        grouped, xlabel = True, " / ".join(levels + (["path"] if len(variants) > 1 else []))
+    # the groups at positions 0, 1, ... on a numeric axis: group labels such as "0.1" would otherwise go through
+    # matplotlib's categorical units, which log an INFO message for every panel when labels look like numbers
+    table["position"] = table["group"].map({label: float(i) for i, label in enumerate(order)})
     colours = planner_colours(planners)
-    boxes = len(order) * (len(planners) if x == "group" else 1)
+    boxes = len(order) * (len(planners) if grouped else 1)
     panel_width = max(2.8, 0.3 * boxes + 1.2)
     ncols = 4 if panel_width <= 4.5 else 2 if panel_width <= 9 else 1
     metrics = list(DISTRIBUTION_METRICS.items())
@@ -380,13 +388,13 @@ def distributions_figure(data: ReportData) -> Figure:
         with quiet_seaborn():
             sns.boxplot(
                 data=table,
-                x=x,
+                x="position",
                 y=metric,
                 hue="planner",
-                order=order,
                 hue_order=planners,
                 palette=colours,
-                dodge=x == "group",
+                native_scale=True,
+                dodge=grouped,
                 width=0.8,
                 linewidth=0.8,
                 fliersize=2,
@@ -400,7 +408,9 @@ def distributions_figure(data: ReportData) -> Figure:
         ax.set_ylabel(label, fontsize=8)
         ax.set_xlabel(xlabel, fontsize=8)
         ax.tick_params(labelsize=7)
-        if x == "planner":
+        ax.set_xticks(range(len(order)), order)
+        ax.set_xlim(-0.6, len(order) - 0.4)
+        if not grouped:
             ax.tick_params(axis="x", labelrotation=25)
         ax.grid(axis="y", alpha=0.3)
     legend_ax = axes[len(metrics)]
@@ -535,23 +545,23 @@ def anytime_figure(data: ReportData) -> Figure:
             if np.isfinite(curve.median[-1]):  # the final median as a dot: visible even when reached at the end
                 cost_ax.plot(curve.grid[-1:], curve.median[-1:], "o", color=colour, markersize=4, clip_on=False)
             solved_ax.plot(curve.grid, curve.solved, color=colour, linewidth=1.4, drawstyle="steps-post")
-        if not any(np.isfinite(curve.median).any() for curve in curves.values()):
-            cost_ax.text(
-                0.5,
-                0.5,
-                "median undefined:\nfewer than half of the runs have a solution",
-                transform=cost_ax.transAxes,
-                ha="center",
-                va="center",
-                fontsize=8,
-                color="0.4",
-            )
         title = ", ".join(f"{c} {v}" for c, v in zip(panel_keys, panel, strict=True))
         scenarios = subset["scenario_id"].nunique()
         cost_ax.set_title(
             f"{title}{' · ' if title else ''}{scenarios} scenario{'s' if scenarios > 1 else ''}", fontsize=9
         )
         cost_ax.set_ylabel("best cost / best in scenario" if pooled else "best cost", fontsize=8)
+        if not any(np.isfinite(curve.median).any() for curve in curves.values()):  # nothing drawn: say why
+            solved = any(curve.solved[-1] > 0 for curve in curves.values())
+            why = (
+                "fewer than half of the runs solved the problem\nwithin the time limit: no median cost"
+                if solved
+                else "no solution within the time limit"
+            )
+            cost_ax.text(0.5, 0.5, why, transform=cost_ax.transAxes, ha="center", va="center", fontsize=8, color="0.3")
+            cost_ax.set_yticks([])
+            cost_ax.set_ylabel("")
+            data.notes.append(f"anytime: {title or 'the panel'}: {' '.join(why.split())} (no cost curve drawn)")
         cost_ax.set_xlabel("")
         cost_ax.tick_params(labelbottom=False, labelsize=7)
         solved_ax.set_ylabel("runs solved (%)", fontsize=8)
@@ -837,97 +847,162 @@ def _extent(record: dict[str, Any]) -> float:
     return float(np.ptp(trajectory[:, :2], axis=0).max()) if len(trajectory) else 10.0
 
 
-def parameter_table(raw: pd.DataFrame, parameter: str) -> pd.DataFrame:
-    """The numbers of one row of ``metric_vs_parameter``: per planner and value of ``parameter``, the runs, the
-    exact share (%) and, over the exact solutions, the mean and standard deviation of each path metric of
-    :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without an exact solution)."""
+def parameter_table(raw: pd.DataFrame, parameter: str, by: Sequence[str] = ("planner",)) -> pd.DataFrame:
+    """The numbers of ``metric_vs_parameter``: per value of the ``by`` columns and of ``parameter``, the runs,
+    the exact share (%) and, over the exact solutions, the mean and standard deviation of each path metric of
+    :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without an exact solution, the std NaN
+    with fewer than two) and the error bar drawn, ``<metric>_low`` = max(0, mean - std) (the metrics are
+    non-negative, so the bar is clipped at 0) and ``<metric>_high`` = mean + std (both NaN without a std)."""
+    keys = [*by, parameter]
     rows = raw[raw[parameter].notna()]
     exact = _both(rows, "found", "exact")
     entries = []
-    for (planner, value), group in rows.groupby(["planner", parameter], sort=True):
+    for key, group in rows.groupby(keys, sort=True):
         hits = group[exact.loc[group.index]]
-        entry: dict[str, Any] = {
-            "planner": planner,
-            parameter: float(value),
-            "runs": len(group),
-            "exact_share": 100.0 * len(hits) / len(group),
-        }
+        entry: dict[str, Any] = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
+        entry[parameter] = float(entry[parameter])
+        entry["runs"] = len(group)
+        entry["exact_share"] = 100.0 * len(hits) / len(group)
         for metric in PARAMETER_METRICS:
             values = hits[metric].astype(float).dropna()
-            entry[f"{metric}_mean"] = values.mean() if len(values) else math.nan
-            entry[f"{metric}_std"] = values.std() if len(values) > 1 else math.nan
+            mean = values.mean() if len(values) else math.nan
+            std = values.std() if len(values) > 1 else math.nan
+            entry[f"{metric}_mean"], entry[f"{metric}_std"] = mean, std
+            entry[f"{metric}_low"] = max(0.0, mean - std) if not math.isnan(std) else math.nan
+            entry[f"{metric}_high"] = mean + std
         entries.append(entry)
     return pd.DataFrame(entries)
 
 
+#: the columns ``metric_vs_parameter`` puts in separate rows of panels where they vary
+PARAMETER_FACETS = ("env", "robot", "steer")
+#: line styles of the path variants in ``metric_vs_parameter``: raw solid, smoothed dashed (one marker each)
+VARIANT_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"))
+
+
+def _parameter_rows(data: ReportData, raw: pd.DataFrame) -> pd.DataFrame:
+    """The rows of ``metric_vs_parameter``: the raw paths and, where smoothers ran, the smoothed ones, with a
+    ``path`` column naming the variant ("raw", "smoothed", or "smoothed (<smoother>)" where smoothers vary)."""
+    frames = [raw.assign(path="raw")]
+    if (data.runs["variant"] == "smoothed").any():
+        smoothed = variant_view(data.runs, "smoothed")
+        names = [f"smoothed ({name})" for name in smoothed["smoother"]]
+        frames.append(smoothed.assign(path=names if varying(smoothed, "smoother") else "smoothed"))
+    rows = pd.concat(frames, ignore_index=True)
+    for metric in PARAMETER_METRICS:
+        rows[metric] = rows[metric].astype(float)
+    return rows
+
+
 def metric_vs_parameter_figure(data: ReportData) -> Figure:
     """The exact share and, over exact solutions only, cusps, path length and normalized curvature against each
-    swept numeric environment parameter per planner (mean ± standard deviation; the planners' points are
-    spread a little along x so that their error bars do not hide each other), as Bench-MR's Fig. 11."""
+    environment parameter that the sweep varies and that is a physical quantity (see
+    :func:`benchmr.report.table.physical_parameters`; indices such as a scenario number are left out with a
+    note), as Bench-MR's Fig. 11: mean ± standard deviation per planner (colour), the lower bar clipped at 0;
+    a row of panels per parameter and per environment, robot and steer function where they vary; smoothed paths
+    dashed where smoothers ran. The lines are spread a little along x so that their error bars do not hide each
+    other."""
     raw = _require_runs(data)
-    parameters = swept_parameters(raw)
+    parameters, others = physical_parameters(raw)
+    not_drawn = [f"{column} varies but is {why}" for column, why in others.items()]
     if not parameters:
-        raise FigureSkipped("no numeric environment parameter varies in this sweep")
+        raise FigureSkipped(
+            "; ".join(["no physical environment parameter (a numeric quantity) varies in this sweep", *not_drawn])
+        )
     if _found(raw).empty:
         raise FigureSkipped("no run found a path")
+    data.notes += [f"metric_vs_parameter: {column} left out: {why}" for column, why in others.items()]
+    rows = _parameter_rows(data, raw)
     planners = sorted(raw["planner"].unique())
     colours = planner_colours(planners)
-    table = raw.assign(exact_share=100.0 * _both(raw, "found", "exact").astype(float))
-    for metric in PARAMETER_METRICS:
-        table[metric] = table[metric].astype(float)
+    paths = list(dict.fromkeys(rows["path"]))
+    styles = dict(zip(paths, VARIANT_STYLES, strict=False))
+    lines = [(planner, path) for planner in planners for path in paths]
+    panels: list[tuple[str, dict[str, Any], pd.DataFrame]] = []  # (parameter, facet values, table)
+    for parameter in parameters:
+        present = rows[rows[parameter].notna()]
+        facets = [c for c in PARAMETER_FACETS if varying(present, c)]
+        table = parameter_table(present, parameter, by=[*facets, "planner", "path"])
+        groups = _groups(table, facets) if facets else {(): table}
+        for key in sorted(groups):
+            panels.append((parameter, dict(zip(facets, key, strict=True)), groups[key]))
+    if len(panels) > MAX_FACETS:
+        data.notes.append(f"metric_vs_parameter: only the first {MAX_FACETS} of {len(panels)} rows of panels are drawn")
+        panels = panels[:MAX_FACETS]
+    faceted = sorted({c for _, facet, _ in panels for c in facet})
+    if faceted:
+        data.notes.append(f"metric_vs_parameter: a row of panels per {', '.join(faceted)}")
     columns = {"exact_share": "exact solutions (% of runs)", **PARAMETER_METRICS}
-    figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(parameters) + 0.5), layout="constrained")
-    axes = figure.subplots(len(parameters), len(columns), squeeze=False)
-    for row, parameter in enumerate(parameters):
-        values = np.sort(table[parameter].dropna().unique().astype(float))
+    figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(panels) + 0.7), layout="constrained")
+    axes = figure.subplots(len(panels), len(columns), squeeze=False)
+    for row, (parameter, facet, table) in enumerate(panels):
+        values = np.sort(table[parameter].unique().astype(float))
         spread = float(values[-1] - values[0]) or 1.0
-        offsets = {p: (i - (len(planners) - 1) / 2) * 0.02 * spread for i, p in enumerate(planners)}
-        shifted = table.assign(position=table[parameter].astype(float) + table["planner"].map(offsets))
-        exact = shifted[shifted["exact_share"] > 0]
+        step = min(0.02, 0.24 / max(1, len(lines) - 1)) * spread
+        offsets = {line: (i - (len(lines) - 1) / 2) * step for i, line in enumerate(lines)}
+        facet_text = ", ".join(f"{c} {v}" for c, v in facet.items())
         for col, (metric, label) in enumerate(columns.items()):
             ax = axes[row, col]
-            rows = (shifted if metric == "exact_share" else exact).dropna(subset=["position", metric])
-            if not rows.empty:
-                sns.lineplot(
-                    data=rows,
-                    x="position",
-                    y=metric,
-                    hue="planner",
-                    hue_order=planners,
-                    palette=colours,
-                    errorbar=None if metric == "exact_share" else "sd",
-                    err_style="bars",
-                    err_kws={"capsize": 3, "linewidth": 1.0},
-                    marker="o",
-                    markersize=5,
-                    linewidth=1.2,
-                    legend=False,
-                    ax=ax,
-                )
+            shown = []
+            for (planner, path), line in _groups(table, ["planner", "path"]).items():
+                line = line.sort_values(parameter)
+                x = line[parameter].to_numpy(dtype=float) + offsets[(planner, path)]
+                y = line[metric if metric == "exact_share" else f"{metric}_mean"].to_numpy(dtype=float)
+                linestyle, marker = styles[path]
+                colour = colours[planner]
+                ax.plot(x, y, color=colour, linestyle=linestyle, marker=marker, markersize=4.5, linewidth=1.2)
+                shown.append(y)
+                if metric == "exact_share":
+                    continue
+                low, high = line[f"{metric}_low"].to_numpy(dtype=float), line[f"{metric}_high"].to_numpy(dtype=float)
+                bars = np.isfinite(low)
+                if bars.any():
+                    ax.errorbar(
+                        x[bars],
+                        y[bars],
+                        yerr=[y[bars] - low[bars], high[bars] - y[bars]],
+                        fmt="none",
+                        ecolor=colour,
+                        elinewidth=1.0,
+                        capsize=3,
+                    )
+                    shown += [low[bars], high[bars]]
             ax.set_xticks(values, [_value_text(v) for v in values])
             ax.set_xlim(values[0] - 0.08 * spread, values[-1] + 0.08 * spread)
             ax.set_xlabel(parameter, fontsize=8)
             ax.set_ylabel(label, fontsize=8)
             ax.tick_params(labelsize=7)
             ax.grid(alpha=0.3)
+            if facet_text and col == 0:
+                ax.set_title(facet_text, fontsize=9, loc="left")
             if metric == "exact_share":
                 ax.set_ylim(-5, 105)
             else:
-                _tidy_value_axis(ax, rows[metric].to_numpy(dtype=float), integer=metric in COUNT_METRICS)
+                drawn = np.concatenate(shown) if shown else np.array([])
+                _tidy_value_axis(ax, drawn, integer=metric in COUNT_METRICS)
+    handles: list[Any] = _planner_handles(colours)
+    if len(paths) > 1:
+        handles += [
+            Line2D([], [], color="black", linestyle=styles[p][0], marker=styles[p][1], markersize=4.5, label=p)
+            for p in paths
+        ]
     figure.legend(
-        handles=_planner_handles(colours),
+        handles=handles,
         loc="outside upper center",
-        ncols=min(len(colours), 6),
+        ncols=min(len(handles), 6),
         fontsize=8,
         frameon=False,
-        title="path metrics over exact solutions only (mean ± std)",
+        title="path metrics over exact solutions only: mean ± std, the lower bar clipped at 0 (the metrics are "
+        "non-negative)",
         title_fontsize=8,
     )
     return figure
 
 
 def reference_ratio_figure(data: ReportData) -> Figure:
-    """Path length over the scenario's reference (optimal) length per planner, where records carry one."""
+    """Path length over the scenario's reference length per planner, where records carry one (Moving AI
+    scenarios: the 8-connected grid optimum of the .scen file, which an any-angle path can beat by up to
+    1 - 1/sqrt(4 - 2 sqrt(2)) ≈ 7.6 %; the caption says so when a path is shorter than its reference)."""
     rows = counted(data.runs)
     rows = rows[rows["reference_ratio"].notna()].assign(reference_ratio=lambda f: f["reference_ratio"].astype(float))
     if rows.empty:
@@ -978,6 +1053,19 @@ def reference_ratio_figure(data: ReportData) -> Figure:
     ax.grid(axis="y", alpha=0.3)
     if two:
         ax.legend(title="path", fontsize=8, title_fontsize=8)
+    shorter = int((rows["reference_ratio"] < 1.0).sum())
+    if shorter:
+        note = (
+            f"{shorter} of {len(rows)} paths are shorter than the reference: the reference is the 8-connected grid "
+            "optimum of the Moving AI .scen file, which any-angle paths can beat by up to ~8 %"
+        )
+        beyond = int((rows["reference_ratio"] < ANY_ANGLE_RATIO).sum())
+        if beyond:
+            note += f"; {beyond} by more than that, which the grid metric does not explain"
+        figure.supxlabel(
+            "\n".join(textwrap.wrap(note, width=int(14 * figure.get_figwidth()), break_on_hyphens=False)), fontsize=7
+        )
+        data.notes.append(f"reference_ratio: {note}")
     return figure
 
 

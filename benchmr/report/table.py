@@ -297,8 +297,22 @@ def varying(runs: pd.DataFrame, column: str) -> bool:
     return column in runs.columns and runs[column].astype(object).fillna("<none>").nunique() > 1
 
 
+#: environment parameters that number things rather than measure them (a scenario row, a bucket of the Moving AI
+#: .scen file): a trend over them means nothing, so ``metric_vs_parameter`` leaves them out with a note
+INDEX_PARAMETERS = ("scenario", "bucket", "row", "index")
+
+
+def _parameter_varies_within_an_environment(runs: pd.DataFrame, column: str) -> bool:
+    """Whether ``column`` takes more than one value among the runs of one environment (a map's own size, which
+    differs between maps but not within one, is not varied by the sweep)."""
+    if "env" not in runs.columns:
+        return bool(runs[column].nunique() > 1)
+    return bool((runs.groupby("env")[column].nunique() > 1).any())
+
+
 def swept_parameters(runs: pd.DataFrame) -> list[str]:
-    """The numeric environment parameters (``env.<key>``) that take more than one value; seeds left out."""
+    """The numeric environment parameters (``env.<key>``) that the sweep varies: more than one value among the
+    runs of one environment; seeds left out."""
     swept = []
     for column in runs.columns:
         if not column.startswith("env.") or column.rsplit(".", 1)[-1] == "seed":
@@ -306,6 +320,24 @@ def swept_parameters(runs: pd.DataFrame) -> list[str]:
         values = runs[column]
         if pd.api.types.is_bool_dtype(values) or not pd.api.types.is_numeric_dtype(values):
             continue
-        if values.dropna().nunique() > 1:
+        if _parameter_varies_within_an_environment(runs, column):
             swept.append(column)
     return swept
+
+
+def physical_parameters(runs: pd.DataFrame) -> tuple[list[str], dict[str, str]]:
+    """The swept environment parameters (see :func:`swept_parameters`) that are physical quantities, and the
+    others with why they are not: indices (:data:`INDEX_PARAMETERS`) and headings (``*_yaw``, radians of a
+    start or goal pose, which a scenario sets rather than the environment). Start and goal poses are lists and
+    never columns."""
+    quantities: list[str] = []
+    others: dict[str, str] = {}
+    for column in swept_parameters(runs):
+        key = column.removeprefix("env.").rsplit(".", 1)[-1]
+        if key in INDEX_PARAMETERS:
+            others[column] = "an index (it numbers scenarios or rows, it measures nothing)"
+        elif key.endswith("_yaw") or key.split("_", 1)[0] in ("start", "goal"):
+            others[column] = "a start or goal pose, not a property of the environment"
+        else:
+            quantities.append(column)
+    return quantities, others

@@ -37,18 +37,23 @@ def summary_keys(runs: pd.DataFrame) -> list[str]:
     return keys
 
 
-def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
-    """Numbers of the summary: per group, ``runs``, the three shares (%) and ``<metric>_mean``/``<metric>_std``."""
-    keys = summary_keys(runs)
-    variants = ["raw", "smoothed"] if "variant" in keys else ["raw"]
+def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
+    """The counted runs as rows of the raw variant and, with ``smoothed``, also of the smoothed one (see
+    :func:`benchmr.report.table.variant_view`); the smoothed planning time includes the smoothing time (s)."""
     frames = []
-    for variant in variants:
+    for variant in ["raw", "smoothed"] if smoothed else ["raw"]:
         view = variant_view(runs, variant)
         view["planning_time"] = view["planning_time"].astype(float)
         if variant == "smoothed":
             view["planning_time"] = view["planning_time"] + view["smoothing_time"].astype(float).fillna(0.0)
         frames.append(view)
-    rows = pd.concat(frames, ignore_index=True)
+    return pd.concat(frames, ignore_index=True)
+
+
+def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
+    """Numbers of the summary: per group, ``runs``, the three shares (%) and ``<metric>_mean``/``<metric>_std``."""
+    keys = summary_keys(runs)
+    rows = variant_rows(runs, smoothed="variant" in keys)
     found = rows["found"].fillna(False).astype(bool)
     table = []
     for key, group in rows.groupby(keys, sort=True):
@@ -148,44 +153,83 @@ def summary_latex(runs: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def console_summary(runs: pd.DataFrame) -> str:
-    """A one-screen table per planner (and steer function where it varies) of the raw paths: runs, found,
-    exact and collision-free shares (%), median path length (m, over found paths) and median planning time (s)."""
-    raw = variant_view(runs, "raw")
-    keys = ["planner"] + (["steer"] if varying(raw, "steer") else [])
-    headings = [*keys, "runs", "found %", "exact %", "free %", "median length m", "median time s"]
-    rows = []
-    for key, group in raw.groupby(keys, sort=True):
+#: the most rows :func:`console_summary` prints before it pools a factor
+CONSOLE_MAX_ROWS = 25
+#: the factors :func:`console_summary` pools, least important first, to stay within :data:`CONSOLE_MAX_ROWS`
+CONSOLE_POOLING_ORDER = ("smoother", "steer", "env", "variant")
+
+
+def console_keys(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> tuple[list[str], dict[str, int]]:
+    """The grouping of :func:`console_summary`: the summary's (:func:`summary_keys`), less the factors of
+    :data:`CONSOLE_POOLING_ORDER` that have to be pooled so that at most ``max_rows`` rows remain (the planner is
+    never pooled), and the pooled factors with their number of values."""
+    keys = summary_keys(runs)
+    rows = variant_rows(runs, smoothed="variant" in keys)
+    pooled: dict[str, int] = {}
+    for factor in CONSOLE_POOLING_ORDER:
+        if len(rows[keys].drop_duplicates()) <= max_rows:
+            break
+        if factor in keys:
+            keys.remove(factor)
+            pooled[factor] = int(rows[factor].nunique())
+    return keys, pooled
+
+
+def console_statistics(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """The numbers of :func:`console_summary` grouped by ``keys``: ``runs``, the shares ``found``, ``exact`` and
+    ``collision_free`` (%), ``median_length`` (m, over the paths found) and ``median_time`` (s, over the runs)."""
+    rows = variant_rows(runs, smoothed="variant" in keys)
+    table = []
+    for key, group in rows.groupby(keys, sort=True):
         found = group["found"].fillna(False).astype(bool)
         lengths = group.loc[found, "path_length"].astype(float).dropna()
-        times = group["planning_time"].astype(float).dropna()
-        rows.append(
-            [
-                *map(str, key if isinstance(key, tuple) else (key,)),
-                str(len(group)),
-                f"{100 * found.mean():.0f}",
-                f"{100 * (found & group['exact'].fillna(False).astype(bool)).mean():.0f}",
-                f"{100 * (found & group['collision_free'].fillna(False).astype(bool)).mean():.0f}",
-                f"{lengths.median():.2f}" if len(lengths) else "-",
-                f"{times.median():.3f}" if len(times) else "-",
-            ]
-        )
-    excluded = int((runs["variant"] == "raw").sum()) - len(raw)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(headings)]
-    lines = [
-        "  ".join(
-            h.ljust(w) if i < len(keys) else h.rjust(w) for i, (h, w) in enumerate(zip(headings, widths, strict=True))
-        )
+        entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
+        entry["runs"] = len(group)
+        for column, _ in SHARES:
+            hit = found if column == "found" else found & group[column].fillna(False).astype(bool)
+            entry[column] = 100.0 * hit.mean()
+        entry["median_length"] = lengths.median() if len(lengths) else math.nan
+        entry["median_time"] = group["planning_time"].astype(float).median()
+        table.append(entry)
+    return pd.DataFrame(table, columns=[*keys, "runs", *(c for c, _ in SHARES), "median_length", "median_time"])
+
+
+def console_summary(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> str:
+    """A one-screen table grouped as the summary (:func:`summary_keys`: environment, planner, steer function
+    and smoother where they vary, raw and smoothed paths where smoothers ran): runs, found, exact and
+    collision-free shares (%), median path length (m, over the paths found) and median planning time (s, with
+    the smoothing time for smoothed paths). With more than ``max_rows`` rows, the least important factors are
+    pooled (:data:`CONSOLE_POOLING_ORDER`) and a footer line says which."""
+    keys, pooled = console_keys(runs, max_rows)
+    stats = console_statistics(runs, keys)
+    headings = [*keys, "runs", "found %", "exact %", "free %", "median length m", "median time s"]
+    rows = [
+        [
+            *(str(entry[k]) for k in keys),
+            str(int(entry["runs"])),
+            *(f"{entry[c]:.0f}" for c, _ in SHARES),
+            "-" if math.isnan(entry["median_length"]) else f"{entry['median_length']:.2f}",
+            "-" if math.isnan(entry["median_time"]) else f"{entry['median_time']:.3f}",
+        ]
+        for _, entry in stats.iterrows()
     ]
-    lines.append("  ".join("-" * w for w in widths))
-    for row in rows:
-        lines.append(
-            "  ".join(
-                c.ljust(w) if i < len(keys) else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths, strict=True))
-            )
+    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(headings)]
+
+    def line(cells: list[str]) -> str:
+        return "  ".join(
+            c.ljust(w) if i < len(keys) else c.rjust(w) for i, (c, w) in enumerate(zip(cells, widths, strict=True))
         )
+
+    lines = [line(headings), "  ".join("-" * w for w in widths), *map(line, rows)]
     if not rows:
         lines.append("(no run counts: every run ended invalid_scenario or error)")
+    if pooled:
+        what = [f"{factor} ({count} values)" for factor, count in pooled.items() if factor != "variant"]
+        text = f"pooled over {', '.join(what)}" if what else ""
+        if "variant" in pooled:
+            text += ("; " if text else "") + "raw paths only"
+        lines.append(f"({text} to keep within {max_rows} rows; the report's summary.md has every group)")
+    excluded = int((runs["variant"] == "raw").sum()) - len(variant_view(runs, "raw"))
     if excluded:
         lines.append(f"({excluded} run(s) with status invalid_scenario or error not counted)")
     return "\n".join(lines)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+import logging
 import subprocess
 import sys
 import warnings
@@ -14,6 +16,7 @@ from matplotlib.figure import Figure
 
 from benchmr.records import write_record
 from benchmr.report.figures import (
+    ANY_ANGLE_RATIO,
     DISTRIBUTION_METRICS,
     FIGURES,
     PNG_DPI,
@@ -79,7 +82,7 @@ def test_one_planner_and_nothing_varied_leaves_out_the_comparisons(data: ReportD
     )
     assert "one planner only" in _skip_reason("distributions", alone)
     assert "no anytime progress" in _skip_reason("anytime", alone)
-    assert "no numeric environment parameter varies" in _skip_reason("metric_vs_parameter", alone)
+    assert "no physical environment parameter" in _skip_reason("metric_vs_parameter", alone)
     for name in ("success", "time_split", "paths", "reference_ratio"):
         assert isinstance(FIGURES[name](alone), Figure), name
 
@@ -203,6 +206,100 @@ def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) ->
     for (planner, ratio), row in table.iterrows():
         for value in (row["path_length_mean"], row["path_length_mean"] + row["path_length_std"]):
             assert np.isclose(drawn, value).any(), (planner, ratio, value)
+
+
+def test_metric_vs_parameter_clips_the_lower_bar_at_zero(data: ReportData) -> None:
+    table = parameter_table(variant_view(data.runs, "raw"), "env.obstacle_ratio").set_index(
+        ["planner", "env.obstacle_ratio"]
+    )
+    # rrt at ratio 0.2: cusps 1 and 0 (seeds 1 and 2), mean 0.5, std 0.71: the bar would reach -0.21
+    row = table.loc[("rrt", 0.2)]
+    assert row["cusps_mean"] == pytest.approx(0.5) and row["cusps_std"] == pytest.approx(2**-0.5)
+    assert row["cusps_low"] == 0.0 and row["cusps_high"] == pytest.approx(0.5 + 2**-0.5)
+    # at ratio 0.1 (cusps 1, 0, 1) the bar stays above 0 and is not clipped
+    assert table.loc[("rrt", 0.1), "cusps_low"] == pytest.approx(2 / 3 - np.std([1, 0, 1], ddof=1))
+    assert (table[[f"{m}_low" for m in ("cusps", "path_length", "normalized_curvature")]] >= 0).all().all()
+    figure = FIGURES["metric_vs_parameter"](data)
+    cusps = figure.axes[1]
+    assert cusps.get_ylabel() == "cusps"
+    drawn = np.concatenate([line.get_ydata() for line in cusps.lines])
+    assert drawn.min() == 0.0 and np.isclose(drawn, 0.5 + 2**-0.5).any()
+    bars = np.concatenate([np.asarray(c.get_segments())[:, :, 1].ravel() for c in cusps.collections])
+    assert bars.min() == 0.0
+    assert "lower bar clipped at 0" in figure.legends[0].get_title().get_text()
+
+
+def test_metric_vs_parameter_leaves_out_indices_with_a_note(data: ReportData) -> None:
+    runs = data.runs.assign(**{"env.scenario": data.runs["seed"].astype(float)})
+    scenario_only = runs.assign(**{"env.obstacle_ratio": 0.1})
+    reason = _skip_reason("metric_vs_parameter", _subset(data, scenario_only))
+    assert "no physical environment parameter" in reason and "env.scenario varies but is an index" in reason
+    both = _subset(data, runs)
+    figure = FIGURES["metric_vs_parameter"](both)
+    assert {ax.get_xlabel() for ax in figure.axes} == {"env.obstacle_ratio"}
+    assert any(note.startswith("metric_vs_parameter: env.scenario left out: an index") for note in both.notes)
+
+
+def test_metric_vs_parameter_has_a_row_per_steer_function(data: ReportData) -> None:
+    steers = data.runs.assign(steer=np.where(data.runs["seed"] == 1, "reeds_shepp", "dubins"))
+    faceted = _subset(data, steers)
+    figure = FIGURES["metric_vs_parameter"](faceted)
+    assert len(figure.axes) == 2 * 4
+    assert [figure.axes[k].get_title(loc="left") for k in (0, 4)] == ["steer dubins", "steer reeds_shepp"]
+    assert "metric_vs_parameter: a row of panels per steer" in faceted.notes
+    table = parameter_table(variant_view(steers, "raw"), "env.obstacle_ratio", by=["steer", "planner"])
+    reeds_shepp = table.set_index(["steer", "planner", "env.obstacle_ratio"]).loc[("reeds_shepp", "rrt_star", 0.2)]
+    assert reeds_shepp["runs"] == 1 and reeds_shepp["path_length_mean"] == 51.0  # seed 1 only
+    drawn = np.concatenate([line.get_ydata() for line in figure.axes[4 + 2].lines])
+    assert np.isclose(drawn, 51.0).any() and not np.isclose(drawn, 52.0).any()  # 52: mean of seeds 1 and 3
+    labels = [t.get_text() for t in figure.legends[0].get_texts()]
+    assert labels == ["rrt", "rrt_star", "raw", "smoothed"]  # smoothed paths dashed
+
+
+def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
+    steers = data.runs.assign(steer=np.where(data.runs["seed"] == 1, "reeds_shepp", "dubins"))
+    # reeds_shepp (seed 1): no progress at all; dubins: two of four rrt_star runs keep theirs (median undefined)
+    progress = data.progress[data.progress["seed"] == 2]
+    figure = FIGURES["anytime"](_subset(data, steers, progress))
+    dubins, reeds_shepp = figure.axes[0], figure.axes[1]
+    assert [t.get_text() for t in reeds_shepp.texts] == ["no solution within the time limit"]
+    assert "no median cost" in dubins.texts[0].get_text()
+    for ax in (dubins, reeds_shepp):
+        assert list(ax.get_yticks()) == [] and ax.get_ylabel() == ""
+    solved = _subset(data, steers)
+    figure = FIGURES["anytime"](solved)
+    assert not figure.axes[0].texts and len(figure.axes[0].get_yticks()) > 0
+    assert not any("no cost curve" in note for note in solved.notes)
+
+
+def test_reference_ratio_notes_paths_shorter_than_the_grid_optimum(data: ReportData) -> None:
+    figure = FIGURES["reference_ratio"](data)  # reference 45 m, every path longer
+    assert not data.notes and figure.get_supxlabel() == ""
+    runs = data.runs.assign(reference_ratio=data.runs["path_length"] / 55.0)
+    shorter = _subset(data, runs)
+    figure = FIGURES["reference_ratio"](shorter)
+    # below 55 m: the six rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 11 + 11 paths
+    (note,) = shorter.notes
+    assert note.startswith("reference_ratio: 12 of 22 paths are shorter than the reference")
+    assert "8-connected grid optimum of the Moving AI .scen file" in note and "~8 %" in note
+    # 46-48 m smoothed paths are 13-16 % shorter than 55 m: more than any-angle paths can be
+    assert note.endswith("; 6 by more than that, which the grid metric does not explain")
+    # a straight segment at angle t to a grid axis against the 8-connected (octile) distance: cos t + (sqrt 2 - 1) sin t
+    angles = np.linspace(0.0, np.pi / 4, 100_001)
+    ratios = 1.0 / (np.cos(angles) + (np.sqrt(2.0) - 1.0) * np.sin(angles))
+    assert float(ratios.min()) == pytest.approx(ANY_ANGLE_RATIO, rel=1e-9) and 0.92 < ANY_ANGLE_RATIO < 0.93
+    assert " ".join(figure.get_supxlabel().split()) == note.removeprefix("reference_ratio: ")
+
+
+def test_categorical_groups_that_look_like_numbers_log_nothing(
+    data: ReportData, caplog: pytest.LogCaptureFixture
+) -> None:
+    raw_only = _subset(data, data.runs[data.runs["variant"] == "raw"])  # grouped by the ratio alone: "0.1", "0.2"
+    with caplog.at_level(logging.INFO, logger="matplotlib"):
+        figure = FIGURES["distributions"](raw_only)
+        figure.savefig(io.BytesIO(), format="png")
+    assert [t.get_text() for t in figure.axes[0].get_xticklabels()] == ["0.1", "0.2"]
+    assert not [r for r in caplog.records if "categorical units" in r.getMessage()]
 
 
 def test_distributions_group_by_the_first_two_varied_columns(data: ReportData) -> None:

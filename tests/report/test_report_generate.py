@@ -60,7 +60,7 @@ def test_figures_the_data_cannot_support_are_noted_not_drawn(tmp_path: Path) -> 
     assert not (folder / "anytime.png").exists() and not (folder / "metric_vs_parameter.pdf").exists()
     left_out = index.split("## Left out", 1)[1]
     assert "**anytime**: no anytime progress" in left_out
-    assert "**metric_vs_parameter**: no numeric environment parameter varies" in left_out
+    assert "**metric_vs_parameter**: no physical environment parameter (a numeric quantity) varies" in left_out
     assert not (folder / "summary.md").exists()  # not asked for
 
 

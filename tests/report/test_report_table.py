@@ -17,11 +17,19 @@ from benchmr.report.table import (
     ReportWarning,
     collect,
     collect_records,
+    physical_parameters,
     swept_parameters,
     variant_view,
     write_tables,
 )
-from benchmr.report.tables import console_summary, latex_escape, summary_latex, summary_markdown, summary_statistics
+from benchmr.report.tables import (
+    console_keys,
+    console_summary,
+    latex_escape,
+    summary_latex,
+    summary_markdown,
+    summary_statistics,
+)
 from report.report_records import REFERENCE, make_record
 
 
@@ -157,6 +165,35 @@ def test_swept_parameters_leave_out_seeds(sweep: Path) -> None:
     assert swept_parameters(runs) == ["env.obstacle_ratio"]
 
 
+def test_swept_parameters_vary_within_an_environment(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    ratio = runs["env.obstacle_ratio"]
+    # a map's own size differs between maps, not within one: not swept
+    maps = runs.assign(
+        env=np.where(ratio == 0.1, "intel_lab", "freiburg"), **{"env.width": np.where(ratio == 0.1, 150, 455)}
+    )
+    assert swept_parameters(maps) == []
+    both = runs.assign(**{"env.width": np.where(runs["seed"] == 1, 50.0, 60.0)})
+    assert swept_parameters(both) == ["env.obstacle_ratio", "env.width"]
+
+
+def test_physical_parameters_leave_out_indices_and_poses(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    varied = runs.assign(
+        **{
+            "env.scenario": runs["seed"].astype(float),
+            "env.bucket": runs["seed"] % 2,
+            "env.start_yaw": 0.5 * runs["seed"],
+            "env.placement": np.where(runs["seed"] == 1, "grid", "random"),  # not numeric
+            "env.corridor_radius": 2.0 + runs["seed"],
+        }
+    )
+    quantities, others = physical_parameters(varied)
+    assert quantities == ["env.obstacle_ratio", "env.corridor_radius"]  # in column order
+    assert sorted(others) == ["env.bucket", "env.scenario", "env.start_yaw"]
+    assert others["env.scenario"].startswith("an index") and "pose" in others["env.start_yaw"]
+
+
 def test_step_values_hold_the_best_cost_until_it_improves() -> None:
     grid = np.array([0.0, 0.1, 0.3, 0.5, 1.0])
     values = step_values(np.array([0.5, 0.1, 0.9]), np.array([55.0, 70.0, 50.0]), grid)
@@ -192,11 +229,12 @@ def test_summary_texts(sweep: Path) -> None:
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
 
-def test_console_summary_one_line_per_planner(sweep: Path) -> None:
+def test_console_summary_rows_are_the_summarys_groups(sweep: Path) -> None:
     text = console_summary(collect(sweep)[0])
     lines = text.splitlines()
     assert lines[0].split() == [
         "planner",
+        "variant",
         "runs",
         "found",
         "%",
@@ -211,10 +249,53 @@ def test_console_summary_one_line_per_planner(sweep: Path) -> None:
         "time",
         "s",
     ]
-    assert lines[2].split() == ["rrt", "6", "83", "83", "67", "62.00", "0.020"]
-    assert lines[3].split() == ["rrt_star", "6", "100", "83", "100", "52.00", "1.000"]
+    assert lines[2].split() == ["rrt", "raw", "6", "83", "83", "67", "62.00", "0.020"]
+    # smoothed: 5 m shorter, always collision free; planning time with the 0.005 s of smoothing (the failed run
+    # has no smoothed path and no time)
+    assert lines[3].split() == ["rrt", "smoothed", "6", "83", "83", "83", "57.00", "0.025"]
+    assert lines[4].split() == ["rrt_star", "raw", "6", "100", "83", "100", "52.00", "1.000"]
+    assert lines[5].split() == ["rrt_star", "smoothed", "6", "100", "83", "100", "47.00", "1.005"]
     assert "1 run(s) with status invalid_scenario or error not counted" in lines[-1]
-    assert len(lines) == 5
+    assert len(lines) == 7
+
+
+def _two_environments(sweep: Path) -> pd.DataFrame:
+    runs, _ = collect(sweep)
+    runs.loc[runs["env.obstacle_ratio"] == 0.2, "env"] = "random_forest"
+    return runs
+
+
+def test_console_summary_keeps_environments_apart(sweep: Path) -> None:
+    runs = _two_environments(sweep)
+    lines = console_summary(runs).splitlines()
+    assert lines[0].split()[:4] == ["env", "planner", "variant", "runs"]
+    rows = [line.split() for line in lines[2:-1]]
+    assert [row[:3] for row in rows] == [
+        [env, planner, variant]
+        for env in ("random_forest", "random_outdoor")
+        for planner in ("rrt", "rrt_star")
+        for variant in ("raw", "smoothed")
+    ]
+    # random_forest (ratio 0.2), rrt: seed 3 fails; lengths 61, 62; times 0.01, 0.02, 0.03 s
+    assert rows[0] == ["random_forest", "rrt", "raw", "3", "67", "67", "67", "61.50", "0.020"]
+    # random_outdoor (ratio 0.1), rrt: every seed found a path, seed 1's is in collision
+    assert rows[4] == ["random_outdoor", "rrt", "raw", "3", "100", "100", "67", "62.00", "0.020"]
+    assert not any(line.startswith("(pooled") for line in lines)
+
+
+def test_console_summary_pools_the_least_important_factor_to_stay_short(sweep: Path) -> None:
+    runs = _two_environments(sweep)
+    assert console_keys(runs, max_rows=8) == (["env", "planner", "variant"], {})
+    assert console_keys(runs, max_rows=4) == (["planner", "variant"], {"env": 2})
+    lines = console_summary(runs, max_rows=4).splitlines()
+    assert len(lines) == 2 + 4 + 2
+    assert lines[2].split() == ["rrt", "raw", "6", "83", "83", "67", "62.00", "0.020"]  # both maps pooled
+    assert lines[-2] == ("(pooled over env (2 values) to keep within 4 rows; the report's summary.md has every group)")
+    steers = runs.assign(steer=np.where(runs["seed"] == 1, "reeds_shepp", "dubins"))
+    assert console_keys(steers, max_rows=8) == (["env", "planner", "variant"], {"steer": 2})
+    lines = console_summary(steers, max_rows=2).splitlines()
+    assert [line.split()[:2] for line in lines[2:4]] == [["rrt", "6"], ["rrt_star", "6"]]  # raw paths only
+    assert "pooled over steer (2 values), env (2 values); raw paths only to keep within 2 rows" in lines[-2]
 
 
 def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
