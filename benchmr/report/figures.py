@@ -4,8 +4,8 @@ A figure the data cannot support raises :class:`FigureSkipped` with the reason, 
 index instead of drawing an empty figure. Figures are built on :class:`matplotlib.figure.Figure` directly (no
 pyplot, no global figure state or seaborn theme), the statistical panels with seaborn drawing onto explicit axes,
 and written with the Agg renderer (PNG) and the PDF backend. The numbers a figure shows come from a table
-function beside it (:func:`success_shares`, :func:`anytime_curves`, :func:`time_split_table`), so that tests can
-check the numbers rather than the pixels.
+function beside it (:func:`success_shares`, :func:`anytime_curves`, :func:`time_split_table`,
+:func:`parameter_table`), so that tests can check the numbers rather than the pixels.
 """
 
 from __future__ import annotations
