@@ -214,3 +214,10 @@ def test_missing_files_are_named() -> None:
 def test_start_and_goal_must_come_together() -> None:
     with pytest.raises(ValueError, match="both explicit poses or neither"):
         MovingAiGrid(map=str(FIXTURES / "tiny.map"), start=[0.5, 0.5, 0.0])
+
+
+@pytest.mark.parametrize("path", sorted(SHIPPED.glob("*.map")), ids=lambda p: p.stem)
+def test_every_shipped_map_loads(path: Path) -> None:
+    grid = read_map(path)
+    assert grid.height == grid.width and grid.height in (256, 512, 1024)
+    assert 0.0 < float(np.mean(grid.passable)) < 1.0
