@@ -24,7 +24,7 @@ from omegaconf import DictConfig, open_dict
 
 from benchmr.components import CONF_DIR, GROUPS
 from benchmr.isolation import run_isolated
-from benchmr.records import _static_provenance
+from benchmr.records import machine_provenance
 from benchmr.run import compose_scenario, run
 from benchmr.scenario import Scenario
 
@@ -127,7 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--count", type=int, default=200_000, help="poses for 'collision'")
     parser.add_argument("--runs", type=int, default=30, help="seeds for 'rrt', attempts for 'isolation'")
     arguments = parser.parse_args(argv)
-    machine = _static_provenance()
+    machine = machine_provenance()
     print(f"# {machine['cpu_model']}, host {machine['host']}, Python {machine['python_version']}, "
           f"OMPL {machine['ompl_version']}, benchmr {machine['benchmr_version']}")
     if arguments.what == "collision":

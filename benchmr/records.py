@@ -217,7 +217,8 @@ def empty_metrics(found: bool = False) -> dict[str, Any]:
 
 
 @cache
-def _static_provenance() -> dict[str, Any]:
+def machine_provenance() -> dict[str, Any]:
+    """What benchmr runs on: package versions, git revision, host and CPU model (computed once per process)."""
     def version(package: str) -> str | None:
         try:
             return metadata.version(package)
@@ -237,7 +238,7 @@ def _static_provenance() -> dict[str, Any]:
 def provenance(start_time: datetime, wall_time: float, isolation_time: float | None) -> dict[str, Any]:
     """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601."""
     return {
-        **_static_provenance(),
+        **machine_provenance(),
         "start_time": start_time.astimezone(UTC).isoformat(timespec="milliseconds"),
         "wall_time": wall_time,
         "isolation_time": isolation_time,
