@@ -1,7 +1,8 @@
 """Building components from their config nodes, with errors that name the file, the key and what was expected.
 
 Each component YAML (``conf/<group>/<name>.yaml``) names what it builds with ``_target_``; the keys beside it are
-exactly the keyword arguments of that class or function. A misspelt key fails here, before anything runs, with
+exactly the keyword arguments of that class or function. A component that takes a ``name`` gets the option's
+name (the file name) unless its YAML sets one. A misspelt key fails here, before anything runs, with
 the list of valid keys.
 """
 
@@ -54,6 +55,8 @@ def check_keys(node: DictConfig, group: str, choice: str | None = None) -> None:
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
         return
     given = {k for k in plain if not (k.startswith("_") and k.endswith("_"))}
+    if choice is not None and "name" in parameters:
+        given.add("name")  # supplied by build() from the option's file name
     accepted = {name for name, p in parameters.items() if p.kind is not inspect.Parameter.VAR_POSITIONAL}
     unknown = sorted(given - accepted)
     if unknown:
@@ -84,9 +87,12 @@ def build(node: DictConfig, group: str, choice: str | None = None) -> Any:
     try:
         plain = cast(dict[str, Any], OmegaConf.to_container(node, resolve=True))
         arguments = {k: v for k, v in plain.items() if k != "_target_"}
+        target = _target(plain, _source(group, choice))
+        if choice is not None and "name" not in arguments and "name" in inspect.signature(target).parameters:
+            arguments["name"] = choice  # the public name is the YAML file's name: no second list of names
         if any(k.startswith("_") and k.endswith("_") for k in arguments) or _has_nested_target(arguments):
-            return instantiate(node, _convert_="all")
-        return _target(plain, _source(group, choice))(**arguments)
+            return instantiate(node, _convert_="all", **({"name": arguments["name"]} if "name" in arguments else {}))
+        return target(**arguments)
     except ConfigError:
         raise
     except Exception as exc:

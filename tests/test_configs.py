@@ -84,3 +84,12 @@ def test_unknown_planner_parameter_lists_valid_ones(compose_run: Composer) -> No
     node.params.rang = 3
     with pytest.raises(ConfigError, match=r"rang.*goal_bias"):
         build(node, "planner", "rrt")
+
+
+def test_the_public_name_is_the_file_name(compose_run: Composer) -> None:
+    cfg, choices = compose_run("robot=car", "planner=rrt_star", "env=parking2")
+    assert build(cfg.robot, "robot", choices["robot"]).name == "car"
+    assert build(cfg.planner, "planner", choices["planner"]).name == "rrt_star"
+    assert build(cfg.env, "env", choices["env"]).describe()["name"] == "parking2"
+    assert not [p for p in CONF_DIR.rglob("*.yaml") if p.read_text().startswith("name:")
+                or "\nname: " in p.read_text()], "names come from file names, not from a key in the file"

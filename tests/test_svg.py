@@ -8,10 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from benchmr.components import CONF_DIR
+from benchmr.components import CONF_DIR, build
 from benchmr.data_files import DATA_DIR
 from benchmr.svg import load_svg_footprint, load_svg_polygons, parse_path_data, parse_transform
 
@@ -82,7 +81,7 @@ def test_footprints(name: str, size: tuple[float, float]) -> None:
     ("config", "size", "turning_radius"), [("car", (4.25, 2.43), 4.0), ("warehouse_robot", (3.78, 3.61), 2.0)]
 )
 def test_robot_configs_build_the_footprints(config: str, size: tuple[float, float], turning_radius: float) -> None:
-    robot = instantiate(OmegaConf.load(CONF_DIR / "robot" / f"{config}.yaml"))
+    robot = build(OmegaConf.load(CONF_DIR / "robot" / f"{config}.yaml"), "robot", config)
     extent = robot.footprint.max(axis=0) - robot.footprint.min(axis=0)
     np.testing.assert_allclose(extent, size, atol=0.01)
     np.testing.assert_allclose(robot.footprint.mean(axis=0), 0.0, atol=1e-9)

@@ -23,7 +23,6 @@ resolution: 0.2
 index_cell_size: null
 start: null
 goal: null
-name: parking1
 poses:  # [x m, y m, yaw rad]
   - {start: [2.0, -7.27, 0.0], goal: [9.0, -11.72, -1.58]}      # lane -> slot A, nose in (Bench-MR's docs)
   - {start: [9.0, -11.72, -1.58], goal: [2.0, -7.27, 3.14]}     # slot A -> back to the lane start

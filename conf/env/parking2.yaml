@@ -20,7 +20,6 @@ resolution: 0.2
 index_cell_size: null
 start: null
 goal: null
-name: parking2
 poses:  # [x m, y m, yaw rad]
   - {start: [2.5, -7.27, 0.0], goal: [12.0, -3.0, -1.57]}       # lane -> top slot, nose in (Bench-MR's docs)
   - {start: [12.0, -3.0, -1.57], goal: [2.5, -7.27, 3.14]}      # top slot -> back to the lane start

@@ -20,7 +20,6 @@ resolution: 0.2
 index_cell_size: null
 start: null
 goal: null
-name: parking3
 poses:  # [x m, y m, yaw rad]
   - {start: [3.82, -13.0, 0.0], goal: [29.0, -15.5, 0.0]}       # lane -> bottom slot (Bench-MR's docs)
   - {start: [29.0, -15.5, 0.0], goal: [3.82, -13.0, 3.14]}      # bottom slot -> back to the lane's west end

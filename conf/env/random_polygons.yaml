@@ -20,4 +20,3 @@ goal: [90.0, 82.0, 0.7853981633974483]
 keep_free_radius: 3.0              # m
 resolution: 0.2                    # m
 index_cell_size: null              # m; null: about the mean edge length
-name: random_polygons

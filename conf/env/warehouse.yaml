@@ -19,7 +19,6 @@ resolution: 0.2
 index_cell_size: null
 start: null
 goal: null
-name: warehouse
 poses:  # [x m, y m, yaw rad]
   - {start: [7.5, -10.0, -1.58], goal: [76.5, -10.0, 1.58]}     # top left -> top right (Bench-MR's docs)
   - {start: [7.5, -66.0, 0.0], goal: [76.5, -10.0, 1.58]}       # bottom left -> top right

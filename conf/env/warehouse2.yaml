@@ -16,7 +16,6 @@ resolution: 0.2
 index_cell_size: null
 start: null
 goal: null
-name: warehouse2
 poses:  # [x m, y m, yaw rad]
   - {start: [7.5, -10.0, -1.58], goal: [116.0, -70.0, -1.58]}   # top left -> bottom right (Bench-MR's docs)
   - {start: [116.0, -70.0, 1.58], goal: [7.5, -10.0, 1.58]}     # bottom right -> top left

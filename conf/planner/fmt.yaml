@@ -3,7 +3,6 @@
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.planners.ompl.OmplPlanner
-name: fmt
 ompl_name: FMT
 params:
   cache_cc: true

@@ -3,7 +3,6 @@
 # and its documentation used when designing the warehouse poses: a near-square robot turns tighter than the
 # car, and with the default 4 m the warehouse's 8-10 m aisles leave little room for a turn.
 _target_: benchmr.robots.polygon_robot
-name: warehouse_robot
 footprint: warehouse_robot.svg
 turning_radius: 2.0
 wheelbase: 1.1

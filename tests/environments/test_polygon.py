@@ -9,7 +9,6 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 import shapely
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from benchmr.components import CONF_DIR, build
@@ -249,7 +248,7 @@ WORLDS = {
 def _load(group: str, name: str, **overrides: object) -> object:
     node = OmegaConf.load(CONF_DIR / group / f"{name}.yaml")
     node = OmegaConf.merge(node, overrides)
-    return build(node, group, name) if group == "env" else instantiate(node)
+    return build(node, group, name)
 
 
 @pytest.mark.parametrize("name", sorted(WORLDS))
