@@ -1,6 +1,17 @@
 """The steer-function interface: the local curve (extend function) between two poses.
 
 Units: metres and radians. A curve is sampled as an ``(N, 3)`` array of poses, both ends included.
+
+Two layers:
+
+* :class:`SteerFunction` is what every part of benchmr sees: ``distance``, ``interpolate`` and the sampling built
+  on them (``curve``, ``densify``, ``resample``).
+* :class:`CompiledSteer` is a steer function of benchmr's own whose curves come from numba kernels
+  (:class:`SteerKernel`); native planners and the planning core's motion check call those kernels from compiled
+  code, never Python per state.
+
+Every steer function names the OMPL-free description of the metric an OMPL planner should sample and search
+nearest neighbours in (:class:`NearestMetric`); only the OMPL backend turns it into an OMPL state space.
 """
 
 from __future__ import annotations
@@ -8,10 +19,57 @@ from __future__ import annotations
 import itertools
 import math
 from abc import ABC, abstractmethod
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 
 from benchmr.geometry import as_path
+
+#: the state spaces a sampling backend may search nearest neighbours in
+MetricKind = Literal["se2", "dubins", "reeds_shepp"]
+
+
+class NearestMetric(NamedTuple):
+    """The metric a sampling-based backend samples and searches nearest neighbours in, for one steer function.
+
+    Attributes:
+        kind: ``se2`` (‖Δp‖ + 0.5·|Δθ|), ``dubins`` (forward shortest paths) or ``reeds_shepp``.
+        turning_radius: for ``dubins`` and ``reeds_shepp`` (m); ``None`` for ``se2``.
+        exact: whether this metric *is* the steer function's ``distance`` (then a backend may compute motion
+            costs with its own implementation of the metric).
+    """
+
+    kind: MetricKind
+    turning_radius: float | None = None
+    exact: bool = False
+
+    def describe(self) -> str:
+        """E.g. ``reeds_shepp(r=4 m, exact)``, for records."""
+        radius = "" if self.turning_radius is None else f"r={self.turning_radius:g} m"
+        parts = [p for p in (radius, "exact" if self.exact else "approximates the steer distance") if p]
+        return f"{self.kind}({', '.join(parts)})"
+
+
+class SteerKernel(NamedTuple):
+    """The compiled form of a steer function: numba ``@njit`` functions over float64 arrays (m, rad).
+
+    Attributes:
+        distance: ``(a f8[3], b f8[3], params f8[:]) -> float``, the length of the curve a→b (m); ``inf`` when
+            there is none.
+        interpolate: ``(a, b, fractions f8[:], params) -> f8[:, 3]``, the poses at the given fractions in
+            [0, 1] of the curve's length; fraction 0 is exactly ``a`` and 1 exactly ``b``.
+        sample: ``(a, b, max_step, rotation_radius, params) -> f8[:, 4]``, the curve sampled so that
+            consecutive poses differ by at most ``max_step`` (m) of position change plus ``rotation_radius`` (m)
+            × heading change (rad); rows ``(x, y, yaw, direction)``, direction +1 forward or −1 reverse (the
+            direction of travel arriving at the pose; the first row takes the first piece's); first row exactly
+            ``a``, last exactly ``b``.
+        params: the parameters the three functions receive (turning radius, ...).
+    """
+
+    distance: Any
+    interpolate: Any
+    sample: Any
+    params: np.ndarray
 
 
 class SteerFunction(ABC):
@@ -22,6 +80,11 @@ class SteerFunction(ABC):
     reverses: bool = False
     #: whether ``distance(a, b) == distance(b, a)`` and the curve b→a is the reversed curve a→b
     symmetric: bool = True
+
+    @property
+    def nearest_metric(self) -> NearestMetric:
+        """The metric a sampling backend searches nearest neighbours in (default: SE(2), not exact)."""
+        return NearestMetric("se2")
 
     @abstractmethod
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
@@ -94,6 +157,44 @@ class SteerFunction(ABC):
                 remaining -= 1
         pieces.append(waypoints[last:])
         return np.concatenate(pieces)
+
+
+class CompiledSteer(SteerFunction):
+    """A steer function of benchmr's own: every method runs its numba kernels (see :class:`SteerKernel`).
+
+    Subclasses implement :meth:`kernel`; ``distance``, ``interpolate`` and ``curve`` follow from it.
+    """
+
+    @abstractmethod
+    def kernel(self) -> SteerKernel:
+        """The compiled kernels and their parameters (cheap: called once per problem)."""
+
+    def distance(self, a: np.ndarray, b: np.ndarray) -> float:
+        kernel = self.kernel()
+        return float(kernel.distance(_pose(a), _pose(b), kernel.params))
+
+    def interpolate(self, a: np.ndarray, b: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+        kernel = self.kernel()
+        fractions = np.ascontiguousarray(np.asarray(fractions, dtype=float).reshape(-1))
+        return np.asarray(kernel.interpolate(_pose(a), _pose(b), fractions, kernel.params))
+
+    def curve(self, a: np.ndarray, b: np.ndarray, max_step: float, rotation_radius: float = 0.0) -> np.ndarray:
+        """The kernel's own sampling (one curve computation), poses only."""
+        kernel = self.kernel()
+        samples = kernel.sample(_pose(a), _pose(b), float(max_step), float(rotation_radius), kernel.params)
+        return np.ascontiguousarray(samples[:, :3])
+
+
+def _pose(value: np.ndarray) -> np.ndarray:
+    pose = np.ascontiguousarray(value, dtype=np.float64).reshape(-1)
+    if pose.shape != (3,):
+        raise ValueError(f"a pose is [x, y, yaw] (m, m, rad), got shape {np.shape(value)}")
+    return pose
+
+
+def max_step(poses: np.ndarray, rotation_radius: float) -> float:
+    """The largest rotation-aware step between consecutive poses: ‖Δp‖ + ``rotation_radius``·|Δθ| (m)."""
+    return _max_step(np.asarray(poses, dtype=float), rotation_radius)
 
 
 def _max_step(poses: np.ndarray, rotation_radius: float) -> float:
