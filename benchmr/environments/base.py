@@ -6,7 +6,6 @@ Units: metres and radians. The world frame has x to the right and y up.
 from __future__ import annotations
 
 import math
-import time
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -14,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from benchmr.collision.base import CollisionChecker
 from benchmr.geometry import Pose
 
 if TYPE_CHECKING:
@@ -53,39 +53,6 @@ def parse_bounds(value: Sequence[float] | Bounds | None, key: str) -> Bounds | N
     if not (numbers[0] < numbers[2] and numbers[1] < numbers[3]):
         raise ValueError(f"{key}: needs x_min < x_max and y_min < y_max, got {value!r}")
     return Bounds(*numbers)
-
-
-class CollisionChecker(ABC):
-    """Tests robot poses against one environment for one robot.
-
-    A pose is free when the robot (a point or its footprint polygon placed at the pose) lies inside the
-    environment's bounds and touches no obstacle. ``checks`` and ``check_time_s`` count the single-pose
-    tests made through :meth:`is_free` (the planners' calls), so a run can report its collision time.
-    """
-
-    def __init__(self) -> None:
-        self.checks = 0
-        self.check_time_s = 0.0
-
-    @abstractmethod
-    def _is_free(self, x: float, y: float, yaw: float) -> bool:
-        """Whether the robot at (x m, y m, yaw rad) is collision free."""
-
-    @abstractmethod
-    def are_free(self, states: np.ndarray) -> np.ndarray:
-        """Vectorised test of an ``(N, 3)`` array of poses; returns an ``(N,)`` bool array. Not counted."""
-
-    def is_free(self, x: float, y: float, yaw: float) -> bool:
-        """Counted and timed single-pose test; returns a Python ``bool``."""
-        start = time.perf_counter()
-        free = bool(self._is_free(x, y, yaw))
-        self.check_time_s += time.perf_counter() - start
-        self.checks += 1
-        return free
-
-    def reset_counters(self) -> None:
-        self.checks = 0
-        self.check_time_s = 0.0
 
 
 class Environment(ABC):
