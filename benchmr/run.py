@@ -3,9 +3,11 @@
     compose scenario → build problem (in a forked child) → plan → smooth → evaluate → write record
 
 The parent process builds the scenario (environment, robot, start and goal) and the components from the config,
-but never creates an OMPL object: everything that plans runs in a forked child (:mod:`benchmr.isolation`), which
-seeds OMPL before anything else, so that (scenario, planner, seed) is reproducible and a crash or a hang becomes a
-record instead of taking the caller down.
+and lets the components' backends prepare it (imports, compiled kernels), but creates no planning-library object:
+everything that plans runs in a forked child (:mod:`benchmr.isolation`), where each backend is prepared first
+(OMPL is seeded before any OMPL object exists), so that (scenario, planner, seed) is reproducible and a crash or a
+hang becomes a record instead of taking the caller down. Paths are densified, re-checked and evaluated by their
+kind (:mod:`benchmr.core.path`).
 """
 
 from __future__ import annotations
@@ -17,16 +19,17 @@ from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
-import ompl.base
-import ompl.geometric  # noqa: F401
 from omegaconf import DictConfig, OmegaConf
 
 from benchmr import metrics
+from benchmr.backends.base import Backend
 from benchmr.components import GROUPS, ConfigError, build
+from benchmr.core.motion import Counters, MotionChecker
+from benchmr.core.path import Path as PlannedPath
+from benchmr.core.path import WaypointPath
 from benchmr.geometry import Pose
 from benchmr.isolation import run_isolated
 from benchmr.objectives.base import Objective
-from benchmr.ompl_setup import seed_ompl
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
     empty_metrics,
@@ -40,8 +43,6 @@ from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.smoothers.base import Smoother
 from benchmr.steering.base import SteerFunction
 
-#: Bench-MR evaluates its metrics on the path interpolated to this many states (``PathGeometric::interpolate``)
-EVALUATION_STATES = 500
 #: config keys that control how a run is executed but not what it computes: left out of the run id
 RUN_CONTROL_KEYS = ("control", "report", "show")
 
@@ -55,18 +56,29 @@ class Components:
     smoother: Smoother
     objective: Objective
 
+    @property
+    def backends(self) -> list[Backend]:
+        """The distinct backends of the planner and the smoother, each prepared once per process."""
+        unique: dict[int, Backend] = {}
+        for backend in (self.planner.backend, self.smoother.backend):
+            unique.setdefault(id(backend), backend)
+        return list(unique.values())
+
 
 @dataclass
 class PathVariant:
     """One path (raw or smoothed) as it leaves the child: plain arrays and numbers only."""
 
-    waypoints: np.ndarray
-    trajectory: np.ndarray  # resampled as Bench-MR evaluates it
+    path: PlannedPath
+    trajectory: np.ndarray  # the states the metrics are evaluated on (resampled as Bench-MR does, by kind)
     dense: np.ndarray  # sampled at most dense_check_step apart, for the collision re-check
-    collision_checks: int | None
-    collision_time: float | None
+    counters: Counters | None
     smoothing_time: float | None = None
     message: str = ""
+
+    @property
+    def waypoints(self) -> np.ndarray:
+        return self.path.poses
 
 
 @dataclass
@@ -131,6 +143,10 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
     reason = scenario.invalid_reason()
     if reason is not None:
         return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
+    try:
+        _prepare_parent(scenario, components, motion_step)
+    except (ValueError, NotImplementedError) as exc:
+        return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
 
     outcome = run_isolated(
         lambda: _plan_in_child(scenario, components, time_limit, motion_step, int(cfg.seed)),
@@ -146,6 +162,8 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
     if child.smoothed is not None:
         record["metrics"]["smoothed"] = _evaluate(child.smoothed, scenario, plan)
     record["planner_parameters"] = to_plain(plan.parameters)
+    if plan.nearest_metric is not None:
+        record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
     record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
     record["paths"] = {
         "raw": {"waypoints": path_rows(child.raw.waypoints), "trajectory": path_rows(child.raw.trajectory)},
@@ -162,35 +180,50 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
     return _finish(record, status, message, output_dir, started_at, clock, isolation_time)
 
 
+def _prepare_parent(scenario: Scenario, components: Components, motion_step: float) -> None:
+    """Let the backends import what the child should inherit, and compile the motion check's kernels here, once
+    per process, instead of in every child. Raises ``NotImplementedError`` for a checker without a kernel."""
+    for backend in components.backends:
+        backend.prepare_parent()
+    start = np.asarray(scenario.start, dtype=float)
+    MotionChecker(components.steer, scenario.collision_checker, motion_step,
+                  scenario.robot.circumscribed_radius).warm_up(start)
+
+
 def _plan_in_child(scenario: Scenario, components: Components, time_limit: float, motion_step: float,
                    seed: int) -> ChildResult:
-    """Everything that touches the planning backend: runs in the forked child only."""
+    """Everything that touches the planning backends: runs in the forked child only."""
     clock = time.perf_counter()
-
-    seed_ompl(seed, log_level="error")
-    checker = scenario.collision_checker
-    problem = Problem(scenario=scenario, steer=components.steer, checker=checker, objective=components.objective,
-                      time_limit=time_limit, motion_check_step=motion_step, seed=seed)
-    checker.reset_counters()
+    for backend in components.backends:
+        backend.prepare_child(seed)
+    problem = Problem(scenario=scenario, steer=components.steer, checker=scenario.collision_checker,
+                      objective=components.objective, time_limit=time_limit, motion_check_step=motion_step,
+                      seed=seed)
+    problem.reset_counters()
     plan = components.planner.solve(problem)
-    raw = _variant(plan.waypoints, scenario, components.steer, checker.checks, checker.check_time_s)
+    raw = _variant(plan.path, scenario, components.steer, _plan_counters(plan))
     smoothed = None
     if len(plan.waypoints) >= 2 and components.smoother.name != "none":
-        checker.reset_counters()
+        problem.reset_counters()
         result = components.smoother.smooth(plan.waypoints, problem)
-        smoothed = _variant(result.waypoints, scenario, components.steer, checker.checks, checker.check_time_s)
+        smoothed = _variant(WaypointPath(result.waypoints), scenario, components.steer, result.counters)
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
     return ChildResult(plan=plan, raw=raw, smoothed=smoothed, elapsed_s=time.perf_counter() - clock)
 
 
-def _variant(waypoints: np.ndarray, scenario: Scenario, steer: SteerFunction, checks: int,
-             check_time: float) -> PathVariant:
+def _plan_counters(plan: PlanResult) -> Counters | None:
+    if plan.collision_checks is None:
+        return None
+    measured = plan.steer_calls is not None
+    return Counters(plan.collision_checks, plan.collision_time_s or 0.0, plan.steer_calls or 0,
+                    plan.steer_time_s or 0.0, measured)
+
+
+def _variant(path: PlannedPath, scenario: Scenario, steer: SteerFunction, counters: Counters | None) -> PathVariant:
     environment = scenario.environment
-    dense = steer.densify(waypoints, environment.dense_check_step, scenario.robot.circumscribed_radius)
-    trajectory = steer.resample(waypoints, EVALUATION_STATES)
-    return PathVariant(waypoints=np.asarray(waypoints, dtype=float), trajectory=trajectory, dense=dense,
-                       collision_checks=checks, collision_time=check_time)
+    dense = path.densify(steer, environment.dense_check_step, scenario.robot.circumscribed_radius)
+    return PathVariant(path=path, trajectory=path.evaluation_states(steer), dense=dense, counters=counters)
 
 
 def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dict[str, Any]:
@@ -198,14 +231,16 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
     if len(variant.waypoints) >= 2:
         block.update(metrics.evaluate(variant.trajectory, scenario, dense_states=variant.dense))
         block["exact"] = scenario.reaches_goal(variant.waypoints[-1])
+    counters = variant.counters
+    steer_measured = counters is not None and counters.steer_measured
     block.update(
         planning_time=plan.planning_time_s,
         smoothing_time=variant.smoothing_time,
         nodes=plan.nodes,
-        collision_checks=variant.collision_checks,
-        collision_time=variant.collision_time,
-        steer_calls=plan.steer_calls if variant.smoothing_time is None else None,
-        steer_time=plan.steer_time_s if variant.smoothing_time is None else None,
+        collision_checks=None if counters is None else counters.collision_checks,
+        collision_time=None if counters is None else counters.collision_time_s,
+        steer_calls=counters.steer_calls if steer_measured else None,
+        steer_time=counters.steer_time_s if steer_measured else None,
     )
     return {key: to_plain(block[key]) for key in empty_metrics()}
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from benchmr.geometry import as_path
@@ -13,8 +11,8 @@ from benchmr.objectives.base import Objective
 class PathLength(Objective):
     """Path length (m): the sum of the Euclidean lengths of consecutive (x, y) steps of a dense path.
 
-    OMPL planners minimise OMPL's ``PathLengthOptimizationObjective`` (the steer function's distance, m; for
-    linear steering it adds 0.5 m/rad × the heading change) with the cost threshold of this objective.
+    Planners minimise the steer function's distance summed over the path's motions (m; for linear steering it
+    adds 0.5 m/rad × the heading change), with the cost threshold of this objective.
     """
 
     name = "path_length"
@@ -25,16 +23,3 @@ class PathLength(Objective):
         if len(path) < 2:
             return 0.0
         return float(np.sum(np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))))
-
-    def ompl_objective(self, space_information: Any) -> Any:
-        """OMPL's path-length objective on ``space_information``, with this objective's cost threshold.
-
-        Creates an OMPL object: call it only in the run's child process.
-        """
-        from ompl import base as ob
-
-        from benchmr.ompl_setup import cost_threshold
-
-        objective = ob.PathLengthOptimizationObjective(space_information)
-        objective.setCostThreshold(ob.Cost(cost_threshold(self)))
-        return objective

@@ -1,7 +1,8 @@
 """The planner interface: a planner receives a :class:`Problem` and returns a :class:`PlanResult`.
 
-Nothing here assumes OMPL: OMPL's planners are one implementation (``benchmr.planners.ompl``); lattice and
-grid-search planners implement the same interface in benchmr's own code.
+Nothing here assumes OMPL: OMPL's planners are one backend (``benchmr.backends.ompl``); benchmr's own planners
+(grid search, lattice, native sampling planners) implement the same interface. A planner names the
+:class:`~benchmr.backends.base.Backend` that prepares the run's child process for it.
 """
 
 from __future__ import annotations
@@ -12,51 +13,43 @@ from typing import Any, Literal
 
 import numpy as np
 
-from benchmr.environments.base import CollisionChecker
-from benchmr.objectives.base import Objective
-from benchmr.scenario import Scenario
+from benchmr.backends.base import NATIVE, Backend
+from benchmr.core.path import Path, Trajectory, WaypointPath
+from benchmr.core.problem import Problem
 from benchmr.steering.base import SteerFunction
+
+__all__ = ["PlanResult", "PlanStatus", "Planner", "Problem", "Trajectory", "WaypointPath"]
 
 PlanStatus = Literal["exact", "approximate", "failed"]
 
 
-@dataclass(eq=False)
-class Problem:
-    """Everything a planner needs, built inside the run's child process.
-
-    Attributes:
-        scenario: environment, robot, start, goal and goal tolerance.
-        steer: the steer function (its turning radius comes from the robot).
-        checker: the collision test of the scenario's robot in its environment.
-        objective: the cost to minimise and the early-stop rule.
-        time_limit: wall-clock budget of the planner (s).
-        motion_check_step: spacing (m) of collision checks along each motion during planning.
-        seed: the run's seed (OMPL is seeded with seed + 1, as it cannot use 0, before any OMPL object exists).
-    """
-
-    scenario: Scenario
-    steer: SteerFunction
-    checker: CollisionChecker
-    objective: Objective
-    time_limit: float
-    motion_check_step: float
-    seed: int
-
-
 @dataclass
 class PlanResult:
-    """What a planner returns: its path and statistics. ``None`` marks a statistic it cannot measure."""
+    """What a planner returns: its path and statistics. ``None`` marks a statistic it cannot measure.
+
+    ``collision_checks``, ``collision_time_s``, ``steer_calls`` and ``steer_time_s`` count the planner's effort
+    as :mod:`benchmr.core.motion` defines it; a planner that checks through the problem reports
+    :meth:`Problem.counters`, a native planner that counts in compiled code its own.
+    """
 
     status: PlanStatus
-    waypoints: np.ndarray  # (N, 3) poses (m, m, rad), start first; empty (0, 3) when nothing was found
-    planning_time_s: float
+    path: Path = field(default_factory=WaypointPath)
+    planning_time_s: float = 0.0
     nodes: int | None = None
     cost: float | None = None
+    collision_checks: int | None = None
+    collision_time_s: float | None = None
     steer_calls: int | None = None
     steer_time_s: float | None = None
     progress: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, best cost)
     message: str = ""
     parameters: dict[str, Any] = field(default_factory=dict)  # effective planner parameters
+    nearest_metric: str | None = None  # the metric nearest-neighbour search used, when it is not the steer's own
+
+    @property
+    def waypoints(self) -> np.ndarray:
+        """The poses that define the path (``(N, 3)``; empty ``(0, 3)`` when nothing was found)."""
+        return self.path.poses
 
 
 class Planner(ABC):
@@ -65,6 +58,8 @@ class Planner(ABC):
     name: str = "abstract"
     #: whether the planner keeps improving its path until the time limit
     optimizing: bool = False
+    #: what prepares the run's child process for this planner (seeding its library)
+    backend: Backend = NATIVE
 
     def check_compatible(self, steer: SteerFunction) -> None:  # noqa: B027 - optional hook
         """Raise ``ValueError`` with a clear message if this planner gives invalid paths with ``steer``."""

@@ -7,23 +7,35 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from benchmr.backends.base import NATIVE, Backend
+from benchmr.core.motion import Counters
 from benchmr.planners.base import Problem
 
 
 @dataclass
 class SmoothResult:
-    """A smoothed path (waypoints joined by the problem's steer function) and the time it took (s)."""
+    """A smoothed path (waypoints joined by the problem's steer function), the time it took (s) and its effort.
+
+    ``counters`` holds the smoother's collision checks and steer calls (``None``: it made none).
+    """
 
     waypoints: np.ndarray
     smoothing_time_s: float
     message: str = ""
+    counters: Counters | None = None
 
 
 class Smoother(ABC):
-    """A post-smoother. ``name`` is the public name (the YAML file's name)."""
+    """A post-smoother. ``name`` is the public name (the YAML file's name).
+
+    A planner's path of any kind reaches it as poses: a trajectory's poses are treated as waypoints joined by
+    the run's steer function, and the smoothed path is such a waypoint path.
+    """
 
     name: str = "abstract"
+    #: what prepares the run's child process for this smoother (seeding its library)
+    backend: Backend = NATIVE
 
     @abstractmethod
     def smooth(self, waypoints: np.ndarray, problem: Problem) -> SmoothResult:
-        """Smooth a path of ``(N, 3)`` waypoints found for ``problem``."""
+        """Smooth a path of ``(N, 3)`` poses found for ``problem``."""

@@ -2,7 +2,7 @@
 # neighbours (the default). Asymptotically optimal.
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
-_target_: benchmr.planners.ompl.OmplPlanner
+_target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: BITstar
 params:
   delay_rewiring_to_first_solution: false          # no effect in OMPL 2.0 (OMPL warns when it is read or set)

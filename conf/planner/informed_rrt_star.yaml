@@ -2,7 +2,7 @@
 # solution exists; asymptotically optimal.
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
-_target_: benchmr.planners.ompl.OmplPlanner
+_target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: InformedRRTstar
 params:
   delay_collision_checking: true

@@ -2,7 +2,7 @@
 # objective's cost threshold. Refused with forward-only Dubins steering (invalid paths).
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
-_target_: benchmr.planners.ompl.OmplPlanner
+_target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: PRM
 params:
   max_nearest_neighbors: 0  # roadmap neighbours per milestone; 0: OMPL's default strategy (10 nearest)

@@ -2,6 +2,6 @@
 # Refused with forward-only Dubins steering (invalid paths). Declares no parameters.
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
-_target_: benchmr.planners.ompl.OmplPlanner
+_target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: PRMstar
 params: {}

@@ -1,7 +1,7 @@
 # RRT (LaValle 1998): a rapidly-exploring random tree; stops at its first solution.
 # params: every parameter OMPL declares for this planner, at its OMPL 2.0.1 default (numbers and booleans,
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
-_target_: benchmr.planners.ompl.OmplPlanner
+_target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: RRT
 params:
   goal_bias: 0.05             # probability of sampling the goal

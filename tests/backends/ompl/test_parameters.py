@@ -6,10 +6,10 @@ from typing import Any
 
 import pytest
 
+from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
+from benchmr.backends.ompl.planners import OMPL_PLANNERS, generate_parameter_table, parse_settings
+from benchmr.backends.ompl.setup import seed_ompl
 from benchmr.isolation import run_isolated
-from benchmr.ompl_setup import seed_ompl
-from benchmr.planners.ompl import OMPL_PLANNERS, generate_parameter_table, parse_settings
-from benchmr.planners.ompl_parameters import DECLARED_PARAMETERS
 
 
 def in_child(target: Any) -> Any:
@@ -20,7 +20,7 @@ def in_child(target: Any) -> Any:
 
 def test_committed_table_matches_the_wheel() -> None:
     table = in_child(generate_parameter_table)
-    assert table == DECLARED_PARAMETERS, "regenerate it with: python -m benchmr.planners.ompl"
+    assert table == DECLARED_PARAMETERS, "regenerate it with: python -m benchmr.backends.ompl.planners"
     assert list(DECLARED_PARAMETERS) == list(OMPL_PLANNERS)
 
 

@@ -17,20 +17,23 @@ import pytest
 from omegaconf import OmegaConf
 from omegaconf.errors import ConfigKeyError
 
+from benchmr.backends.ompl.planners import OMPL_PLANNERS, REVERSE_EDGE_PLANNERS, OmplPlanner, declared_parameters
+from benchmr.backends.ompl.setup import seed_ompl
+from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
+from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
+from benchmr.backends.ompl.steering import OmplSteerFunction
 from benchmr.components import build
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
 from benchmr.isolation import run_isolated
 from benchmr.objectives.path_length import PathLength
-from benchmr.ompl_setup import seed_ompl
 from benchmr.planners.base import PlanResult, Problem
-from benchmr.planners.ompl import OMPL_PLANNERS, REVERSE_EDGE_PLANNERS, OmplPlanner, declared_parameters
 from benchmr.robots import Robot, point_robot, polygon_robot
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.steering.base import SteerFunction
-from benchmr.steering.ompl_spaces import DubinsSteer, LinearSteer, ReedsSheppSteer
+from benchmr.steering.linear import LinearSteer
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[3] / "conf"
 START = Pose(5.0, 5.0, 0.0)
 GOAL = Pose(35.0, 35.0, math.pi / 2)
 TOLERANCE = GoalTolerance(position=0.1, heading=0.1)
@@ -109,7 +112,12 @@ def test_every_planner_with_every_steer_function(ompl_name: str, steer_name: str
     assert_valid_path(result, dense, scenario)
     assert result.cost is not None and result.cost > 0
     assert result.nodes is not None and result.nodes >= 2
-    assert result.steer_calls is None and result.steer_time_s is None
+    assert result.collision_checks is not None and result.collision_checks > 0
+    if isinstance(steer, OmplSteerFunction):  # OMPL's own space steers in C++: not measured
+        assert result.steer_calls is None and result.steer_time_s is None
+    else:  # the bridge: every motion along the steer function's kernel, counted
+        assert result.steer_calls is not None and result.steer_calls > 0 and result.steer_time_s is not None
+    assert result.nearest_metric == steer.nearest_metric.describe()
     assert set(result.parameters) == set(declared_parameters(ompl_name))
     assert result.planning_time_s < time_limit + 0.2
 
@@ -231,20 +239,6 @@ def test_unknown_and_broken_planners_are_refused() -> None:
         OmplPlanner("RRTsharp")
 
 
-def test_steer_functions_without_an_ompl_space_are_refused() -> None:
-    class Posq(SteerFunction):
-        name = "posq"
-
-        def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-            return 0.0
-
-        def interpolate(self, a: np.ndarray, b: np.ndarray, fractions: np.ndarray) -> np.ndarray:
-            return np.zeros((len(fractions), 3))
-
-    with pytest.raises(ValueError, match=r"rrt \(RRT\) needs a steer function backed by an OMPL state space.*'posq'"):
-        OmplPlanner("RRT", name="rrt").check_compatible(Posq())
-
-
 def planner_yamls() -> list[Path]:
     return sorted((CONF / "planner").glob("*.yaml"))
 
@@ -257,7 +251,7 @@ def test_there_is_one_yaml_per_ompl_planner() -> None:
 @pytest.mark.parametrize("path", planner_yamls(), ids=lambda p: p.stem)
 def test_planner_yaml_lists_every_declared_parameter_at_its_default(path: Path) -> None:
     node = OmegaConf.load(path)
-    if node.get("_target_") != "benchmr.planners.ompl.OmplPlanner":
+    if node.get("_target_") != "benchmr.backends.ompl.planners.OmplPlanner":
         pytest.skip("not an OMPL planner")
     planner = build(node, "planner", path.stem)
     assert isinstance(planner, OmplPlanner) and planner.name == path.stem

@@ -2,9 +2,9 @@
 
 One class, :class:`OmplPlanner`, serves every OMPL planner; one YAML file per planner in ``conf/planner/`` names
 the OMPL class (``ompl_name``) and lists every declared OMPL parameter at its OMPL default. The declared parameters
-come from a committed table (``benchmr.planners.ompl_parameters``), generated from the wheel's ``printSettings()``
-by ``python -m benchmr.planners.ompl``, so a configuration is validated without creating OMPL objects (the parent
-process must never create one). Units: metres, radians, seconds.
+come from a committed table (``benchmr.backends.ompl.parameters``), generated from the wheel's
+``printSettings()`` by ``python -m benchmr.backends.ompl.planners``, so a configuration is validated without
+creating OMPL objects (the parent process must never create one). Units: metres, radians, seconds.
 """
 
 from __future__ import annotations
@@ -18,10 +18,14 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
 
-from benchmr.ompl_setup import make_setup, path_to_array, require_ompl_steer
-from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
-from benchmr.planners.ompl_parameters import DECLARED_PARAMETERS
+from benchmr.backends.ompl import OMPL
+from benchmr.backends.ompl.objectives import PYTHON_OBJECTIVE_DEADLOCKS, is_python_objective
+from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
+from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices, uses_bridge
+from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
 from benchmr.steering.base import SteerFunction
 
 #: the OMPL geometric planners the wheel binds and that work on SE(2)-type spaces (AORRTC segfaults: left out)
@@ -86,6 +90,8 @@ def declared_parameters(ompl_name: str) -> dict[str, DeclaredParameter]:
 
 
 class OmplPlanner(Planner):
+    backend = OMPL
+
     """An OMPL geometric planner.
 
     Args:
@@ -117,7 +123,6 @@ class OmplPlanner(Planner):
 
     def check_compatible(self, steer: SteerFunction) -> None:
         """Refuse steer functions this planner cannot use or gives invalid paths with (``ValueError``)."""
-        require_ompl_steer(steer, f"planner {self.name} ({self.ompl_name})")
         if not steer.symmetric and self.ompl_name in REVERSE_EDGE_PLANNERS:
             raise ValueError(
                 f"planner {self.name} ({self.ompl_name}) returns invalid paths with the forward-only steer "
@@ -128,10 +133,14 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> PlanResult:
         """Plan with OMPL within ``problem.time_limit`` s. OMPL must already be seeded (``seed_ompl``)."""
-        from ompl import base as ob
-        from ompl import geometric as og
-
         self.check_compatible(problem.steer)
+        if self.ompl_name in PYTHON_OBJECTIVE_DEADLOCKS and is_python_objective(problem):
+            raise ValueError(
+                f"planner {self.name} ({self.ompl_name}) deadlocks with an objective computed in Python (here: "
+                f"{problem.objective.name!r} along {problem.steer.name!r} curves, whose length OMPL's spaces do "
+                "not compute): its second thread waits for Python's lock (an ompl wheel limitation). Use another "
+                "planner, or a steer function with an exact OMPL metric (linear, dubins, reeds_shepp)"
+            )
         if not (math.isfinite(problem.time_limit) and problem.time_limit > 0):
             raise ValueError(
                 f"planner {self.name}: time_limit must be a finite number > 0 (s), got {problem.time_limit!r}"
@@ -148,8 +157,10 @@ class OmplPlanner(Planner):
 
         # One check before the clock: the first call of a numba checker may compile it, which must not eat the
         # planning time. The counters then start from zero for the solve.
-        problem.checker.is_free(*problem.scenario.start)
-        problem.checker.reset_counters()
+        start = np.asarray(problem.scenario.start, dtype=float)
+        problem.checker.is_free(*start)
+        problem.motion.warm_up(start)
+        problem.reset_counters()
         sampler = _ProgressSampler(problem.time_limit, best_cost if self.ompl_name in BEST_COST_PLANNERS else None,
                                    PROGRESS_PERIOD_S)
         if self.ompl_name in CPP_TERMINATION_PLANNERS:
@@ -181,16 +192,19 @@ class OmplPlanner(Planner):
         progress = list(sampler.progress)
         if self.optimizing and status == "exact" and cost is not None and math.isfinite(cost):
             progress.append((planning_time, cost))  # the final best cost
-        planner_data = ob.PlannerData(setup.space_information)
-        planner.getPlannerData(planner_data)
+        bridged = uses_bridge(problem)
+        counters = problem.counters()
         return PlanResult(
             status=status,
-            waypoints=waypoints,
+            path=WaypointPath(waypoints),
             planning_time_s=planning_time,
-            nodes=int(planner_data.numVertices()),
+            nodes=planner_data_vertices(setup, planner),
             cost=cost,
-            steer_calls=None,
-            steer_time_s=None,
+            collision_checks=counters.collision_checks,
+            collision_time_s=counters.collision_time_s,
+            steer_calls=counters.steer_calls if bridged else None,  # OMPL's own spaces steer inside C++
+            steer_time_s=counters.steer_time_s if bridged else None,
+            nearest_metric=setup.metric.describe(),
             progress=progress,
             message=message,
             parameters=_read_back(self.ompl_name, planner.printSettings()),
@@ -321,8 +335,6 @@ def generate_parameter_table() -> dict[str, dict[str, tuple[str, ParameterValue,
     The type of each parameter is the type its getter returns; a parameter without a bound setter (BFMT's
     ``balanced``, ``optimality``) gets a type inferred from its printed default.
     """
-    from ompl import base as ob
-    from ompl import geometric as og
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_ERROR)
@@ -346,7 +358,7 @@ def generate_parameter_table() -> dict[str, dict[str, tuple[str, ParameterValue,
 
 
 def render_parameter_table(table: Mapping[str, Mapping[str, tuple[str, ParameterValue, str | None]]]) -> str:
-    """The Python source of ``benchmr/planners/ompl_parameters.py`` for ``table``."""
+    """The Python source of ``benchmr/backends/ompl/parameters.py`` for ``table``."""
     from importlib.metadata import version
 
     def literal(value: object) -> str:
@@ -356,7 +368,7 @@ def render_parameter_table(table: Mapping[str, Mapping[str, tuple[str, Parameter
         '"""The declared parameters of the OMPL planners: (type, OMPL default, typed setter or None).',
         "",
         f"Generated from the printSettings() of the ompl {version('ompl')} wheel by",
-        "``python -m benchmr.planners.ompl``; do not edit by hand. tests/planners/test_ompl_parameters.py",
+        "``python -m benchmr.backends.ompl.planners``; do not edit by hand. tests/planners/test_ompl_parameters.py",
         "checks that it still matches the wheel.",
         '"""',
         "",
@@ -373,8 +385,8 @@ def render_parameter_table(table: Mapping[str, Mapping[str, tuple[str, Parameter
 
 
 def main() -> None:
-    """Regenerate ``benchmr/planners/ompl_parameters.py`` from the installed wheel."""
-    target = Path(__file__).with_name("ompl_parameters.py")
+    """Regenerate ``benchmr/backends/ompl/parameters.py`` from the installed wheel."""
+    target = Path(__file__).with_name("parameters.py")
     target.write_text(render_parameter_table(generate_parameter_table()))
     print(f"wrote {target}")
 

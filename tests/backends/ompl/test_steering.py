@@ -1,4 +1,5 @@
-"""OMPL-backed steer functions: analytic distances, Reeds-Shepp vs Dubins, interpolation, OMPL's resampling.
+"""Steer functions against OMPL's spaces: analytic distances, Reeds-Shepp vs Dubins, interpolation, OMPL's
+resampling; the OMPL spaces of nearest-neighbour metrics.
 
 Everything that touches OMPL runs in a forked child, so this pytest process never creates an OMPL object.
 """
@@ -14,13 +15,17 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
+from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
+from benchmr.backends.ompl.steering import OmplSteerFunction, ompl_yaw, state_space
 from benchmr.components import CONF_DIR, build
 from benchmr.environments.base import Bounds
 from benchmr.isolation import run_isolated
-from benchmr.steering.ompl_spaces import DubinsSteer, LinearSteer, OmplSteerFunction, ReedsSheppSteer, ompl_yaw
+from benchmr.steering.base import SteerFunction
+from benchmr.steering.linear import LinearSteer
 
 RADIUS = 2.5  # m
-STEERS: dict[str, Callable[[], OmplSteerFunction]] = {
+STEERS: dict[str, Callable[[], SteerFunction]] = {
     "linear": LinearSteer,
     "dubins": lambda: DubinsSteer(RADIUS),
     "reeds_shepp": lambda: ReedsSheppSteer(RADIUS),
@@ -129,7 +134,7 @@ def test_resample_matches_ompl_path_interpolate(name: str) -> None:
         from ompl import geometric as og
 
         steer = STEERS[name]()
-        space = steer.ompl_state_space(Bounds(0.0, 0.0, 20.0, 20.0))
+        space = state_space(steer, Bounds(0.0, 0.0, 20.0, 20.0))
         space_information = ob.SpaceInformation(space)
         space_information.setStateValidityChecker(lambda state: True)
         space_information.setup()
@@ -160,8 +165,8 @@ def test_state_space_is_fresh_bounded_and_never_pickled() -> None:
     def target() -> tuple[list[float], list[float], bool, float, float, bytes]:
         steer = ReedsSheppSteer(RADIUS)
         before = steer.distance(np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 1.0]))
-        space = steer.ompl_state_space(Bounds(-1.0, 2.0, 30.0, 40.0))
-        other = steer.ompl_state_space()
+        space = state_space(steer, Bounds(-1.0, 2.0, 30.0, 40.0))
+        other = state_space(steer)
         bounds = space.getBounds()
         after = steer.distance(np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 1.0]))
         return list(bounds.low), list(bounds.high), space is not other, before, after, pickle.dumps(steer)
@@ -178,7 +183,8 @@ def test_steer_yaml_builds_with_the_robot_turning_radius(name: str) -> None:
     node = OmegaConf.load(CONF_DIR / "steer" / f"{name}.yaml")
     cfg = OmegaConf.create({"robot": {"turning_radius": 3.5}, "steer": node})
     steer = build(cfg.steer, "steer", name)
-    assert isinstance(steer, OmplSteerFunction) and steer.name == name
-    assert steer._space is None  # nothing of OMPL was created in this process
+    assert isinstance(steer, SteerFunction) and steer.name == name
+    if isinstance(steer, OmplSteerFunction):
+        assert steer._space is None  # nothing of OMPL was created in this process
     if name != "linear":
         assert steer.turning_radius == 3.5  # type: ignore[attr-defined]

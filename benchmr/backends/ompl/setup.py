@@ -1,23 +1,36 @@
-"""Shared OMPL glue for the planners and smoothers: seeding, SimpleSetup from a Problem, path conversion.
+"""OMPL glue for the planners and smoothers: seeding, a SimpleSetup from a Problem, path conversion.
 
 Every function here creates OMPL objects and must run only inside the run's child process (see
 ``benchmr.isolation``), after :func:`seed_ompl`. Nothing here is created at import time.
+
+Motions are checked in one of two ways, both with the rotation-aware spacing of the dense re-check:
+
+* through the bridge (:class:`~benchmr.backends.ompl.bridge.SteerMotionValidator`): the steer function's own
+  curve, sampled by its compiled kernel and tested by the collision kernel, counted by the problem's motion
+  checker. Used for every steer function that is not an OMPL space itself.
+* by OMPL's own ``DiscreteMotionValidator`` when the steer function *is* an OMPL space
+  (:class:`~benchmr.backends.ompl.steering.OmplSteerFunction`): its resolution is set so that no point of the
+  footprint moves more than ``motion_check_step`` between checks (the heading turns at most 1/r rad per metre of
+  a Dubins or Reeds-Shepp curve, and at most 2 rad per unit of SE(2) distance).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
 
-from benchmr.steering.ompl_spaces import OmplSteerFunction, get_pose, set_pose
-
-if TYPE_CHECKING:
-    from benchmr.objectives.base import Objective
-    from benchmr.planners.base import Problem
-    from benchmr.steering.base import SteerFunction
+from benchmr.backends.ompl.bridge import SteerMotionValidator
+from benchmr.backends.ompl.objectives import ompl_objective
+from benchmr.backends.ompl.steering import OmplSteerFunction, get_pose, set_pose, state_space
+from benchmr.core.problem import Problem
+from benchmr.steering.base import NearestMetric
+from benchmr.steering.linear import HEADING_WEIGHT
 
 #: OMPL console log levels by name
 LOG_LEVELS = ("debug", "info", "warn", "error", "none")
@@ -31,8 +44,6 @@ def seed_ompl(seed: int, log_level: str = "warn") -> int:
     Returns the seed OMPL reports. Raises ``RuntimeError`` if OMPL's generator had already started in this
     process (then the seed would have no effect), ``ValueError`` for a negative seed or an unknown level.
     """
-    from ompl import util as ou
-
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed_ompl: the seed must be an integer >= 0, got {seed!r}")
     if log_level not in LOG_LEVELS:
@@ -49,30 +60,6 @@ def seed_ompl(seed: int, log_level: str = "warn") -> int:
     return ompl_seed
 
 
-def require_ompl_steer(steer: SteerFunction, who: str) -> OmplSteerFunction:
-    """``steer`` if it is backed by an OMPL state space; ``ValueError`` naming ``who`` otherwise."""
-    if not isinstance(steer, OmplSteerFunction):
-        raise ValueError(
-            f"{who} needs a steer function backed by an OMPL state space (linear, dubins or reeds_shepp), "
-            f"got {steer.name!r} ({type(steer).__name__})"
-        )
-    return steer
-
-
-def cost_threshold(objective: Objective) -> float:
-    """The OMPL cost threshold for ``objective``: an optimizing planner stops once its best cost beats it.
-
-    OMPL's test is strict (cost < threshold), so a configured threshold ``c`` becomes the next float above
-    ``c`` to give benchmr's "at or below". ``stop_at_first_solution`` gives +inf (any solution satisfies it);
-    ``cost_threshold=None`` gives 0, which no path length can beat, so the planner uses its whole time limit.
-    """
-    if objective.stop_at_first_solution:
-        return math.inf
-    if objective.cost_threshold is None:
-        return 0.0
-    return math.nextafter(float(objective.cost_threshold), math.inf)
-
-
 @dataclass(eq=False)
 class OmplSetup:
     """The OMPL objects of one problem: keep this alive while any of them is used."""
@@ -81,19 +68,23 @@ class OmplSetup:
     space: Any
     space_information: Any
     objective: Any
-    steer: OmplSteerFunction
+    motion_validator: Any  # the bridge's validator, or None when OMPL's own checks the motions
+    metric: NearestMetric
+
+
+def uses_bridge(problem: Problem) -> bool:
+    """Whether motions are checked through the bridge (every steer function that is not an OMPL space)."""
+    return not isinstance(problem.steer, OmplSteerFunction)
 
 
 def make_setup(problem: Problem, who: str) -> OmplSetup:
-    """A SimpleSetup for ``problem``: state space with the environment's bounds, the problem's validity test,
-    motion-check resolution, start, goal (threshold = the goal tolerance's position, m) and objective.
-
-    ``who`` names the caller in error messages. The setup is not yet ``setup()``.
+    """A SimpleSetup for ``problem``: the space of the steer function's nearest metric with the environment's
+    bounds, the problem's validity test, its motion check, start, goal (threshold = the goal tolerance's
+    position, m) and objective. ``who`` names the caller in error messages. The setup is not yet ``setup()``.
     """
-    from ompl import geometric as og
-
-    steer = require_ompl_steer(problem.steer, who)
-    space = steer.ompl_state_space(problem.scenario.environment.bounds)
+    steer = problem.steer
+    metric = steer.nearest_metric
+    space = state_space(steer, problem.scenario.environment.bounds)
     simple_setup = og.SimpleSetup(space)
     is_free = problem.checker.is_free
 
@@ -102,24 +93,35 @@ def make_setup(problem: Problem, who: str) -> OmplSetup:
 
     simple_setup.setStateValidityChecker(is_valid)
     space_information = simple_setup.getSpaceInformation()
-    space_information.setStateValidityCheckingResolution(
-        resolution_fraction(problem.motion_check_step, space.getMaximumExtent(), who)
-    )
+    validator = None
+    if uses_bridge(problem):
+        validator = SteerMotionValidator(space_information, problem.motion)
+        space_information.setMotionValidator(validator)
+        step = problem.motion_check_step
+    else:
+        step = problem.motion_check_step / rotation_factor(metric, problem.rotation_radius)
+    space_information.setStateValidityCheckingResolution(resolution_fraction(step, space.getMaximumExtent(), who))
     scenario = problem.scenario
     simple_setup.setStartAndGoalStates(
         set_pose(space.allocState(), np.asarray(scenario.start, dtype=float)),
         set_pose(space.allocState(), np.asarray(scenario.goal, dtype=float)),
         float(scenario.goal_tolerance.position),
     )
-    make_objective = getattr(problem.objective, "ompl_objective", None)
-    if make_objective is None:
-        raise ValueError(
-            f"{who}: objective {problem.objective.name!r} has no OMPL counterpart (an ompl_objective method); "
-            "OMPL planners support objective=path_length"
-        )
-    objective = make_objective(space_information)
+    objective = ompl_objective(problem, space_information, who)
     simple_setup.setOptimizationObjective(objective)
-    return OmplSetup(simple_setup, space, space_information, objective, steer)
+    return OmplSetup(simple_setup, space, space_information, objective, validator, metric)
+
+
+def rotation_factor(metric: NearestMetric, rotation_radius: float) -> float:
+    """The most a footprint point moves (m) per unit of ``metric``'s distance along its curves.
+
+    Dubins and Reeds-Shepp curves turn at most 1/r rad per metre, so a point at ``rotation_radius`` R moves at
+    most 1 + R/r; SE(2)'s distance ‖Δp‖ + w·|Δθ| (w = 0.5 m/rad) bounds it by max(1, R/w).
+    """
+    if metric.kind == "se2":
+        return max(1.0, rotation_radius / HEADING_WEIGHT)
+    assert metric.turning_radius is not None
+    return 1.0 + rotation_radius / metric.turning_radius
 
 
 def resolution_fraction(step: float, maximum_extent: float, who: str) -> float:
@@ -145,10 +147,15 @@ def path_to_array(path: Any) -> np.ndarray:
 
 def array_to_path(setup: OmplSetup, waypoints: np.ndarray) -> Any:
     """An OMPL ``PathGeometric`` through ``waypoints`` (an ``(N, 3)`` array), in ``setup``'s space."""
-    from ompl import geometric as og
-
     path = og.PathGeometric(setup.space_information)
     state = setup.space.allocState()
     for pose in np.asarray(waypoints, dtype=float):
         path.append(set_pose(state, pose))  # append copies the state
     return path
+
+
+def planner_data_vertices(setup: OmplSetup, planner: Any) -> int:
+    """The number of vertices in ``planner``'s graph or tree."""
+    data = ob.PlannerData(setup.space_information)
+    planner.getPlannerData(data)
+    return int(data.numVertices())

@@ -1,9 +1,11 @@
 """OMPL's PathSimplifier operations as benchmr smoothers: shortcut, simplify_max, bspline, reduce_vertices.
 
 Each smoother builds a fresh SpaceInformation from the problem (the planner's state space, bounds, validity test,
-motion-check resolution, goal and objective; see :func:`benchmr.ompl_setup.make_setup`), runs one simplifier
+motion check, goal and objective; see :func:`benchmr.backends.ompl.setup.make_setup`), runs one simplifier
 operation on a copy of the path and re-validates the result with OMPL's ``PathGeometric.check()`` (every state
-and every motion at the planner's resolution). The result is returned even when that check fails, and the message
+and every motion, with the planner's motion check). With a steer function that is not an OMPL space, the
+simplifier places new waypoints along the curves of the nearest-metric space and checks every motion along the
+steer function's own curve. The result is returned even when that check fails, and the message
 says so, so the record shows the failure instead of hiding it. Parameter defaults are Bench-MR's. Creates OMPL
 objects: call ``smooth`` only in the run's child process.
 """
@@ -16,9 +18,11 @@ from abc import abstractmethod
 from typing import Any
 
 import numpy as np
+from ompl import geometric as og
 
+from benchmr.backends.ompl import OMPL
+from benchmr.backends.ompl.setup import array_to_path, make_setup, path_to_array, uses_bridge
 from benchmr.geometry import as_path
-from benchmr.ompl_setup import array_to_path, make_setup, path_to_array
 from benchmr.planners.base import Problem
 from benchmr.smoothers.base import Smoother, SmoothResult
 
@@ -27,6 +31,7 @@ class OmplSmoother(Smoother):
     """A smoother that applies one OMPL ``PathSimplifier`` operation (named by :attr:`operation`)."""
 
     operation = "abstract"
+    backend = OMPL
 
     @abstractmethod
     def _apply(self, simplifier: Any, path: Any) -> None:
@@ -35,10 +40,8 @@ class OmplSmoother(Smoother):
     def smooth(self, waypoints: np.ndarray, problem: Problem) -> SmoothResult:
         """Smooth ``waypoints`` with OMPL; the time (s) covers the simplifier operation only.
 
-        ``problem.checker`` afterwards counts the collision checks of the operation (not of the re-check).
+        The result's counters are the operation's checks and steer calls (not the re-check's).
         """
-        from ompl import geometric as og
-
         waypoints = as_path(waypoints)
         if len(waypoints) < 2:
             return SmoothResult(waypoints.copy(), 0.0, f"{self.operation}: fewer than two waypoints, nothing to smooth")
@@ -46,22 +49,21 @@ class OmplSmoother(Smoother):
         setup.space_information.setup()
         simplifier = og.PathSimplifier(setup.space_information, setup.simple_setup.getGoal(), setup.objective)
         path = array_to_path(setup, waypoints)
-        length_before = path.length()
-        checker = problem.checker
-        checker.reset_counters()
+        length_before = path.cost(setup.objective).value()
+        problem.reset_counters()
         started = time.perf_counter()
         self._apply(simplifier, path)
         elapsed = time.perf_counter() - started
-        checks, check_time = checker.checks, checker.check_time_s
+        counters = problem.counters()
         valid = path.check()
-        checker.checks, checker.check_time_s = checks, check_time  # leave out the re-check's own calls
         verdict = "valid" if valid else "INVALID (a state or motion collides at the planner's resolution)"
         message = (
-            f"{self.operation}: {len(waypoints)} -> {path.getStateCount()} waypoints, length "
-            f"{length_before:.4g} -> {path.length():.4g} m (state-space distance); re-validated with "
-            f"path.check(): {verdict}"
+            f"{self.operation}: {len(waypoints)} -> {path.getStateCount()} waypoints, cost "
+            f"{length_before:.4g} -> {path.cost(setup.objective).value():.4g}; re-validated with path.check(): "
+            f"{verdict}"
         )
-        return SmoothResult(path_to_array(path), elapsed, message)
+        counters.steer_measured = uses_bridge(problem)  # OMPL's own spaces steer inside C++, unmeasured
+        return SmoothResult(path_to_array(path), elapsed, message, counters)
 
 
 def _count(value: int, key: str, who: str) -> int:

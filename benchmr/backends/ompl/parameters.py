@@ -1,7 +1,7 @@
 """The declared parameters of the OMPL planners: (type, OMPL default, typed setter or None).
 
 Generated from the printSettings() of the ompl 2.0.1 wheel by
-``python -m benchmr.planners.ompl``; do not edit by hand. tests/planners/test_ompl_parameters.py
+``python -m benchmr.backends.ompl.planners``; do not edit by hand. tests/planners/test_ompl_parameters.py
 checks that it still matches the wheel.
 """
 

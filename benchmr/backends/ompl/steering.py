@@ -1,9 +1,11 @@
-"""Steer functions backed by OMPL's SE(2)-type state spaces: linear (SE2), Dubins and Reeds-Shepp.
+"""OMPL state spaces for benchmr's steer functions, and the OMPL-backed steer functions.
 
-``distance`` and ``interpolate`` call the OMPL state space itself, so they agree exactly with what the OMPL
-planners and the PathSimplifier compute. The OMPL space is created lazily on first use and never pickled: a steer
-function is built in the parent process from YAML, and the parent must not create OMPL objects (a forked child
-could then not seed OMPL). Units: metres and radians.
+A planner of the OMPL backend samples and searches nearest neighbours in the OMPL space that matches the steer
+function's :class:`~benchmr.steering.base.NearestMetric` (SE(2), Dubins or Reeds-Shepp). An
+:class:`OmplSteerFunction` is a steer function whose curves *are* those of an OMPL space (its ``distance`` and
+``interpolate`` call the space); the OMPL space is created lazily on first use and never pickled (a steer function
+is built in the parent process from YAML, and the parent must not create OMPL objects: a forked child could then
+not seed OMPL). Units: metres and radians.
 """
 
 from __future__ import annotations
@@ -13,8 +15,9 @@ from abc import abstractmethod
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from ompl import base as ob
 
-from benchmr.steering.base import SteerFunction
+from benchmr.steering.base import NearestMetric, SteerFunction
 
 if TYPE_CHECKING:
     from benchmr.environments.base import Bounds
@@ -39,6 +42,44 @@ def get_pose(state: Any) -> tuple[float, float, float]:
     return state.getX(), state.getY(), ompl_yaw(state.getYaw())
 
 
+def pose_array(state: Any) -> np.ndarray:
+    """The pose of an OMPL SE2 state as a float64 ``(3,)`` array (yaw as OMPL holds it, in [-pi, pi])."""
+    return np.array((state.getX(), state.getY(), state.getYaw()))
+
+
+def metric_space(metric: NearestMetric) -> Any:
+    """A new OMPL state space (without bounds) measuring distances as ``metric`` says."""
+    if metric.kind == "se2":
+        return ob.SE2StateSpace()
+    radius = metric.turning_radius
+    if radius is None or not (math.isfinite(radius) and radius > 0):
+        raise ValueError(f"nearest metric {metric.kind}: needs a finite turning radius > 0 (m), got {radius!r}")
+    if metric.kind == "dubins":
+        return ob.DubinsStateSpace(float(radius), False)
+    if metric.kind == "reeds_shepp":
+        return ob.ReedsSheppStateSpace(float(radius))
+    raise ValueError(f"nearest metric: unknown kind {metric.kind!r}; expected se2, dubins or reeds_shepp")
+
+
+def state_space(steer: SteerFunction, bounds: Bounds | None = None) -> Any:
+    """A new OMPL space for a planner or smoother using ``steer``, with x/y bounds (m) set when given.
+
+    An :class:`OmplSteerFunction` brings its own space; any other steer function gets the space of its
+    nearest-neighbour metric. Each call returns a fresh space. Call it only inside the run's child process.
+    """
+    space = steer.new_space() if isinstance(steer, OmplSteerFunction) else metric_space(steer.nearest_metric)
+    if bounds is not None:
+        if not (bounds.x_max > bounds.x_min and bounds.y_max > bounds.y_min):
+            raise ValueError(f"steer {steer.name}: state-space bounds must have positive extent, got {bounds}")
+        real_bounds = ob.RealVectorBounds(2)
+        real_bounds.setLow(0, bounds.x_min)
+        real_bounds.setHigh(0, bounds.x_max)
+        real_bounds.setLow(1, bounds.y_min)
+        real_bounds.setHigh(1, bounds.y_max)
+        space.setBounds(real_bounds)
+    return space
+
+
 class OmplSteerFunction(SteerFunction):
     """A steer function whose curves are those of an OMPL state space (a subclass of ``SE2StateSpace``)."""
 
@@ -46,37 +87,17 @@ class OmplSteerFunction(SteerFunction):
         self._space: Any = None
 
     @abstractmethod
-    def _new_space(self) -> Any:
+    def new_space(self) -> Any:
         """A new OMPL state space of this steer function, without bounds."""
-
-    def ompl_state_space(self, bounds: Bounds | None = None) -> Any:
-        """A new OMPL state space for a planner or smoother, with x/y bounds (m) set when given.
-
-        Each call returns a fresh space (never the steer function's private one), so a planner's bounds never
-        leak into ``distance``/``interpolate``. Call it only inside the run's child process.
-        """
-        from ompl import base as ob
-
-        space = self._new_space()
-        if bounds is not None:
-            if not (bounds.x_max > bounds.x_min and bounds.y_max > bounds.y_min):
-                raise ValueError(f"steer {self.name}: state-space bounds must have positive extent, got {bounds}")
-            real_bounds = ob.RealVectorBounds(2)
-            real_bounds.setLow(0, bounds.x_min)
-            real_bounds.setHigh(0, bounds.x_max)
-            real_bounds.setLow(1, bounds.y_min)
-            real_bounds.setHigh(1, bounds.y_max)
-            space.setBounds(real_bounds)
-        return space
 
     @property
     def _own_space(self) -> Any:
         if self._space is None:
-            self._space = self._new_space()
+            self._space = self.new_space()
         return self._space
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        """OMPL's state-space distance from pose ``a`` to pose ``b`` (m for Dubins/Reeds-Shepp; see each class)."""
+        """OMPL's state-space distance from pose ``a`` to pose ``b`` (m for Dubins/Reeds-Shepp)."""
         space = self._own_space
         return float(space.distance(set_pose(space.allocState(), a), set_pose(space.allocState(), b)))
 
@@ -99,22 +120,6 @@ class OmplSteerFunction(SteerFunction):
         return state
 
 
-class LinearSteer(OmplSteerFunction):
-    """Straight lines with the heading turned along the shortest arc (OMPL ``SE2StateSpace``).
-
-    ``distance`` is OMPL's weighted SE(2) metric ``‖Δp‖ + 0.5·|Δθ|`` (m + 0.5 m/rad × rad), not a path length.
-    """
-
-    name = "linear"
-    reverses = False
-    symmetric = True
-
-    def _new_space(self) -> Any:
-        from ompl import base as ob
-
-        return ob.SE2StateSpace()
-
-
 class _TurningRadiusSteer(OmplSteerFunction):
     def __init__(self, turning_radius: float) -> None:
         super().__init__()
@@ -126,7 +131,7 @@ class _TurningRadiusSteer(OmplSteerFunction):
         self.turning_radius = radius
 
 
-class DubinsSteer(_TurningRadiusSteer):
+class OmplDubinsSteer(_TurningRadiusSteer):
     """Forward-only Dubins curves of minimum turning radius ``turning_radius`` (m) (OMPL ``DubinsStateSpace``).
 
     The distance is asymmetric: ``distance(a, b)`` is the shortest forward path a→b (m).
@@ -136,13 +141,15 @@ class DubinsSteer(_TurningRadiusSteer):
     reverses = False
     symmetric = False
 
-    def _new_space(self) -> Any:
-        from ompl import base as ob
+    @property
+    def nearest_metric(self) -> NearestMetric:
+        return NearestMetric("dubins", self.turning_radius, exact=True)
 
+    def new_space(self) -> Any:
         return ob.DubinsStateSpace(self.turning_radius, False)
 
 
-class ReedsSheppSteer(_TurningRadiusSteer):
+class OmplReedsSheppSteer(_TurningRadiusSteer):
     """Reeds-Shepp curves (forward and reverse) of minimum turning radius ``turning_radius`` (m).
 
     Uses OMPL ``ReedsSheppStateSpace``; ``distance`` is the path length in metres.
@@ -152,7 +159,9 @@ class ReedsSheppSteer(_TurningRadiusSteer):
     reverses = True
     symmetric = True
 
-    def _new_space(self) -> Any:
-        from ompl import base as ob
+    @property
+    def nearest_metric(self) -> NearestMetric:
+        return NearestMetric("reeds_shepp", self.turning_radius, exact=True)
 
+    def new_space(self) -> Any:
         return ob.ReedsSheppStateSpace(self.turning_radius)

@@ -14,27 +14,29 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from benchmr.components import CONF_DIR, build
-from benchmr.environments.grid import GridEnvironment
-from benchmr.geometry import Pose
-from benchmr.isolation import run_isolated
-from benchmr.objectives.path_length import PathLength
-from benchmr.ompl_setup import seed_ompl
-from benchmr.planners.base import Problem
-from benchmr.planners.ompl import OmplPlanner
-from benchmr.robots import point_robot, polygon_robot
-from benchmr.scenario import GoalTolerance, Scenario
-from benchmr.smoothers.base import Smoother
-from benchmr.smoothers.none import NoSmoother
-from benchmr.smoothers.ompl import (
+from benchmr.backends.ompl.planners import OmplPlanner
+from benchmr.backends.ompl.setup import seed_ompl
+from benchmr.backends.ompl.smoothers import (
     BSplineSmoother,
     OmplSmoother,
     ReduceVerticesSmoother,
     ShortcutSmoother,
     SimplifyMaxSmoother,
 )
+from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
+from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
+from benchmr.components import CONF_DIR, build
+from benchmr.environments.grid import GridEnvironment
+from benchmr.geometry import Pose
+from benchmr.isolation import run_isolated
+from benchmr.objectives.path_length import PathLength
+from benchmr.planners.base import Problem
+from benchmr.robots import point_robot, polygon_robot
+from benchmr.scenario import GoalTolerance, Scenario
+from benchmr.smoothers.base import Smoother
+from benchmr.smoothers.none import NoSmoother
 from benchmr.steering.base import SteerFunction
-from benchmr.steering.ompl_spaces import DubinsSteer, LinearSteer, ReedsSheppSteer
+from benchmr.steering.linear import LinearSteer
 
 START = Pose(5.0, 5.0, 0.0)
 GOAL = Pose(35.0, 35.0, math.pi / 2)

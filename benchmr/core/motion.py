@@ -1,0 +1,155 @@
+"""The one motion check of a problem: the steer function's curve between two poses, sampled with the
+rotation-aware spacing of the dense re-check, each pose tested for collision; counted and timed.
+
+Spacing rule (shared with :meth:`benchmr.steering.base.SteerFunction.curve` and the dense re-check): consecutive
+poses differ by at most ``step`` metres of position change plus ``rotation_radius`` (the footprint's
+circumscribed radius, m) × heading change (rad), so no point of the robot moves more than ``step`` between two
+tested poses. The start pose of a motion is taken as valid (the planner tested it when it added it), as OMPL's
+motion validators do; every other pose of the curve is tested, in order, up to the first collision.
+
+Every backend counts the same things here: ``steer_calls`` (one per curve computed), ``steer_time_s``,
+``collision_checks`` (one per pose tested) and ``collision_time_s``. Native planners call
+:func:`compiled_motion_free` from compiled code; the counters then come back from the planner.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from benchmr.collision.base import CollisionChecker
+from benchmr.steering.base import CompiledSteer, SteerFunction
+
+
+@dataclass
+class Counters:
+    """Effort of a planner or smoother: collision checks (single poses) and steer-function calls, with times (s).
+
+    ``steer_measured`` is false when steering happened where it cannot be counted (inside a C++ library).
+    """
+
+    collision_checks: int = 0
+    collision_time_s: float = 0.0
+    steer_calls: int = 0
+    steer_time_s: float = 0.0
+    steer_measured: bool = True
+
+    def __add__(self, other: Counters) -> Counters:
+        return Counters(self.collision_checks + other.collision_checks,
+                        self.collision_time_s + other.collision_time_s,
+                        self.steer_calls + other.steer_calls, self.steer_time_s + other.steer_time_s,
+                        self.steer_measured and other.steer_measured)
+
+
+@cache
+def first_collision_kernel(pose_free: Any) -> Any:
+    """A compiled ``(poses f8[:, >=3], start, args) -> index`` of the first colliding pose from ``start`` on, or −1.
+
+    One specialisation per collision kernel, compiled once per process (the parent compiles it before forking
+    the run's child, which inherits it).
+    """
+
+    @njit
+    def first_collision(poses: np.ndarray, start: int, args: tuple) -> int:
+        for i in range(start, poses.shape[0]):
+            if not pose_free(poses[i, 0], poses[i, 1], poses[i, 2], *args):
+                return i
+        return -1
+
+    return first_collision
+
+
+@njit
+def compiled_motion_free(sample: Any, steer_params: np.ndarray, pose_free: Any, collision_args: tuple,
+                         a: np.ndarray, b: np.ndarray, step: float, rotation_radius: float) -> tuple[bool, int]:
+    """The motion check for compiled callers: ``(free, poses tested)`` for the curve a→b (see the module doc)."""
+    poses = sample(a, b, step, rotation_radius, steer_params)
+    for i in range(1, poses.shape[0]):
+        if not pose_free(poses[i, 0], poses[i, 1], poses[i, 2], *collision_args):
+            return False, i
+    return True, poses.shape[0] - 1
+
+
+class MotionChecker:
+    """The counted motion check of one problem.
+
+    Args:
+        steer: the steer function whose curves join the poses; a :class:`CompiledSteer` is sampled by its kernel,
+            any other through its Python ``curve``.
+        checker: the collision test; its compiled kernel tests the poses when it has one.
+        step: the largest rotation-aware step between tested poses (m).
+        rotation_radius: the footprint's circumscribed radius (m); 0 for a point robot.
+    """
+
+    def __init__(self, steer: SteerFunction, checker: CollisionChecker, step: float, rotation_radius: float) -> None:
+        if not step > 0:
+            raise ValueError(f"motion check: step must be > 0 m, got {step!r}")
+        self.steer = steer
+        self.checker = checker
+        self.step = float(step)
+        self.rotation_radius = float(rotation_radius)
+        self.counters = Counters()
+        self._steer_kernel = steer.kernel() if isinstance(steer, CompiledSteer) else None
+        try:
+            kernel = checker.kernel()
+        except NotImplementedError:
+            kernel = None
+        self._collision_args = kernel.args if kernel is not None else None
+        self._first_collision = first_collision_kernel(kernel.pose_free) if kernel is not None else None
+
+    def warm_up(self, pose: np.ndarray) -> None:
+        """Compile the kernels (a motion of zero length); the counters stay at zero."""
+        self.curve(pose, pose)
+        self.is_free(pose, pose)
+        self.reset()
+
+    def reset(self) -> None:
+        self.counters = Counters()
+
+    def curve(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """The curve a→b as ``(K, 3)`` poses at the check spacing, counted as one steer call."""
+        started = time.perf_counter()
+        if self._steer_kernel is not None:
+            kernel = self._steer_kernel
+            poses = kernel.sample(a, b, self.step, self.rotation_radius, kernel.params)
+        else:
+            poses = self.steer.curve(a, b, self.step, self.rotation_radius)
+        counters = self.counters
+        counters.steer_time_s += time.perf_counter() - started
+        counters.steer_calls += 1
+        return poses
+
+    def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Whether the steer function's curve from pose ``a`` (assumed free) to pose ``b`` is collision free."""
+        poses = self.curve(a, b)
+        started = time.perf_counter()
+        if self._first_collision is not None:
+            first = self._first_collision(poses, 1, self._collision_args)
+            tested = len(poses) - 1 if first < 0 else first
+        else:
+            free = self.checker.are_free(np.ascontiguousarray(poses[:, :3]))
+            blocked = np.flatnonzero(~free[1:])
+            first = int(blocked[0]) + 1 if len(blocked) else -1
+            tested = len(poses) - 1
+        counters = self.counters
+        counters.collision_time_s += time.perf_counter() - started
+        counters.collision_checks += tested
+        return first < 0
+
+    def distance(self, a: np.ndarray, b: np.ndarray) -> float:
+        """The steer function's distance a→b (m), counted as one steer call."""
+        started = time.perf_counter()
+        if self._steer_kernel is not None:
+            kernel = self._steer_kernel
+            value = float(kernel.distance(a, b, kernel.params))
+        else:
+            value = float(self.steer.distance(a, b))
+        counters = self.counters
+        counters.steer_time_s += time.perf_counter() - started
+        counters.steer_calls += 1
+        return value

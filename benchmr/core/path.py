@@ -1,0 +1,79 @@
+"""What a planner returns as its path, in one of two kinds, and how each kind is densified and evaluated.
+
+* :class:`WaypointPath`: poses joined by the run's steer function (sampling-based planners). Densified by
+  sampling the steer function's curve between consecutive waypoints; evaluated on the path resampled as
+  OMPL's ``PathGeometric::interpolate(500)`` does, as Bench-MR evaluates its metrics.
+* :class:`Trajectory`: a dense sequence of poses with a driving direction each (lattice primitives,
+  forward-propagated controls), evaluated as it is, never re-steered. Densified by straight segments between
+  consecutive poses (heading turned along the shortest arc).
+
+Units: metres and radians; a pose is a row ``(x, y, yaw)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from benchmr.geometry import as_path
+from benchmr.steering.base import SteerFunction
+from benchmr.steering.linear import LinearSteer
+
+#: Bench-MR evaluates its metrics on the path interpolated to this many states (``PathGeometric::interpolate``)
+EVALUATION_STATES = 500
+
+PathKind = Literal["waypoints", "trajectory"]
+
+
+@dataclass(frozen=True, eq=False)
+class WaypointPath:
+    """Waypoints ``(N, 3)`` joined by the run's steer function."""
+
+    waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    kind: PathKind = field(default="waypoints", init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "waypoints", as_path(self.waypoints))
+
+    @property
+    def poses(self) -> np.ndarray:
+        """The poses that define the path (its waypoints)."""
+        return self.waypoints
+
+    def densify(self, steer: SteerFunction, max_step: float, rotation_radius: float) -> np.ndarray:
+        return steer.densify(self.waypoints, max_step, rotation_radius)
+
+    def evaluation_states(self, steer: SteerFunction) -> np.ndarray:
+        return steer.resample(self.waypoints, EVALUATION_STATES)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A dense ``(N, 3)`` pose sequence with a driving direction (+1 forward, −1 reverse) per pose."""
+
+    poses: np.ndarray
+    directions: np.ndarray | None = None
+    kind: PathKind = field(default="trajectory", init=False)
+
+    def __post_init__(self) -> None:
+        poses = as_path(self.poses)
+        object.__setattr__(self, "poses", poses)
+        directions = np.ones(len(poses)) if self.directions is None else np.asarray(self.directions, dtype=float)
+        if directions.shape != (len(poses),) or not np.all(np.abs(directions) == 1.0):
+            raise ValueError(f"trajectory: directions must be {len(poses)} values of +1 or -1, got {directions!r}")
+        object.__setattr__(self, "directions", directions)
+
+    def densify(self, steer: SteerFunction, max_step: float, rotation_radius: float) -> np.ndarray:
+        """Straight segments between consecutive poses, sampled rotation-aware; ``steer`` is not used."""
+        return _STRAIGHT.densify(self.poses, max_step, rotation_radius)
+
+    def evaluation_states(self, steer: SteerFunction) -> np.ndarray:
+        """The trajectory itself; ``steer`` is not used."""
+        return self.poses.copy()
+
+
+Path = WaypointPath | Trajectory
+
+_STRAIGHT = LinearSteer()
