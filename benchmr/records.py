@@ -2,8 +2,9 @@
 
 A record is plain data (dicts, lists, numbers, strings, null). It is the only thing the report stage reads. Every
 field is listed in :data:`RECORD_FIELDS` with its type and unit, and :func:`validate_record` checks a record
-against that list. Records are written atomically (a temporary file in the same folder, then a rename), so a
-reader never sees half a record.
+against that list; the fields of a metric block (:data:`METRIC_BLOCK`) come from the table of metrics,
+:data:`benchmr.metrics.definitions.METRICS`. Records are written atomically (a temporary file in the same
+folder, then a rename), so a reader never sees half a record.
 
 Bump :data:`SCHEMA_VERSION` whenever a field is added, removed, renamed or changes meaning.
 """
@@ -27,33 +28,17 @@ from typing import Any
 
 import numpy as np
 
+from benchmr.metrics.definitions import MetricMapping
+
 SCHEMA_VERSION = 1
 RECORD_FILE = "record.json"
 
 #: every status a run can end with
 STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
 
-#: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, unit and meaning)
-METRIC_BLOCK: dict[str, tuple[str, str]] = {
-    "found": ("bool", "the planner returned a path of at least 2 states (approximate solutions count)"),
-    "exact": ("bool|null", "the path ends within the goal tolerance, in position and in heading"),
-    "collision_free": ("bool|null", "every pose of the path re-checked densely (at most 0.1 cell apart) is free"),
-    "path_length": ("number|null", "m; sum of the distances between consecutive evaluated states"),
-    "max_curvature": ("number|null", "1/m; largest curvature of a circle through state triples >= 0.3 m apart"),
-    "normalized_curvature": ("number|null", "sum of curvature times the triple's length (Bench-MR), unitless"),
-    "aol": ("number|null", "rad/m; angle over length: sum of absolute heading changes over the path length"),
-    "cusps": ("int|null", "count of heading changes above 60 degrees between consecutive segments"),
-    "mean_clearance": ("number|null", "m; mean distance to the nearest obstacle over the evaluated states"),
-    "min_clearance": ("number|null", "m; smallest such distance"),
-    "max_clearance": ("number|null", "m; largest such distance"),
-    "planning_time": ("number|null", "s; wall-clock time of the planner's solve call"),
-    "smoothing_time": ("number|null", "s; time of the smoother (null for the raw path)"),
-    "nodes": ("int|null", "vertices in the planner's graph or tree"),
-    "collision_checks": ("int|null", "single-pose validity checks made while producing this path"),
-    "collision_time": ("number|null", "s; time spent in those checks"),
-    "steer_calls": ("int|null", "steer-function calls; null where they cannot be measured (C++ steer functions)"),
-    "steer_time": ("number|null", "s; time in the steer function; null where it cannot be measured"),
-}
+#: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, meaning), derived
+#: from :data:`benchmr.metrics.definitions.METRICS` whenever it is read (units and more: see there)
+METRIC_BLOCK: Mapping[str, tuple[str, str]] = MetricMapping(lambda m: (m.schema_type, m.meaning))
 
 #: the top-level record fields: dotted name -> (type, unit and meaning)
 RECORD_FIELDS: dict[str, tuple[str, str]] = {

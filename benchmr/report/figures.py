@@ -14,7 +14,7 @@ import json
 import math
 import textwrap
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +29,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon
 from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
+from benchmr.metrics import definitions
+from benchmr.metrics.definitions import MetricMapping
 from benchmr.records import read_record
 from benchmr.report.table import (
     counted,
@@ -43,22 +45,17 @@ if TYPE_CHECKING:
 
     from benchmr.environments.base import Environment
 
-#: the metrics of the ``distributions`` figure, with their axis labels
-DISTRIBUTION_METRICS = {
-    "path_length": "path length (m)",
-    "max_curvature": "max curvature (1/m)",
-    "normalized_curvature": "normalized curvature",
-    "aol": "AOL (rad/m)",
-    "mean_clearance": "mean clearance (m)",
-    "cusps": "cusps",
-    "planning_time": "planning time (s)",
-}
-#: the metrics drawn with integer ticks
-COUNT_METRICS = ("cusps",)
-#: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11)
-PARAMETER_METRICS = {"cusps": "cusps", "path_length": "path length (m)", "normalized_curvature": "normalized curvature"}
-#: the shares of the ``success`` figure, with their legend labels
-SUCCESS_MEASURES = {"found": "found", "exact": "exact", "collision_free": "collision-free"}
+#: the metrics of the ``distributions`` figure (the "distributions" view of the metric definitions), with their
+#: axis labels
+DISTRIBUTION_METRICS: Mapping[str, str] = MetricMapping(
+    lambda m: m.label, where=lambda m: "distributions" in m.shown_in
+)
+#: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11), with their labels
+PARAMETER_METRICS: Mapping[str, str] = MetricMapping(
+    lambda m: m.label, where=lambda m: "metric_vs_parameter" in m.shown_in
+)
+#: the shares of the ``success`` figure (the outcome metrics), with their legend labels
+SUCCESS_MEASURES: Mapping[str, str] = MetricMapping(lambda m: m.label, where=lambda m: m.kind == "outcome")
 MAX_FACETS = 6
 MAX_MAP_PANELS = 4
 RUNS_PER_PLANNER_DRAWN = 3
@@ -71,6 +68,16 @@ ANY_ANGLE_RATIO = 1.0 / math.sqrt(4.0 - 2.0 * math.sqrt(2.0))
 PNG_DPI = 120
 #: characters per line of a map panel's parameter list
 TITLE_WIDTH = 52
+
+
+def metric_label(name: str) -> str:
+    """The axis or legend label of a metric, with its unit (from :mod:`benchmr.metrics.definitions`)."""
+    return definitions.metric(name).label
+
+
+def is_count(name: str) -> bool:
+    """Whether a metric is a whole number (drawn with integer ticks)."""
+    return definitions.metric(name).type == "int"
 
 
 class FigureSkipped(Exception):
@@ -249,7 +256,8 @@ def success_figure(data: ReportData) -> Figure:
     figure = Figure(figsize=(width * ncols, 3.3 * nrows + 0.4), layout="constrained")
     grid = figure.subplots(nrows, ncols, squeeze=False, sharey=True)
     axes = grid.T if side_by_side else grid
-    palette = dict(zip(SUCCESS_MEASURES.values(), sns.color_palette("Blues", 4)[1:], strict=True))
+    blues = sns.color_palette("Blues", len(SUCCESS_MEASURES) + 1)[1:]
+    palette = dict(zip(SUCCESS_MEASURES.values(), blues, strict=True))
     for row, variant in enumerate(variants):
         for col, steer in enumerate(steers):
             ax = axes[row, col]
@@ -404,7 +412,7 @@ def distributions_figure(data: ReportData) -> Figure:
                 legend=False,
                 ax=ax,
             )
-        _tidy_value_axis(ax, table[metric].to_numpy(dtype=float), integer=metric in COUNT_METRICS)
+        _tidy_value_axis(ax, table[metric].to_numpy(dtype=float), integer=is_count(metric))
         ax.set_ylabel(label, fontsize=8)
         ax.set_xlabel(xlabel, fontsize=8)
         ax.tick_params(labelsize=7)
@@ -979,7 +987,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
                 ax.set_ylim(-5, 105)
             else:
                 drawn = np.concatenate(shown) if shown else np.array([])
-                _tidy_value_axis(ax, drawn, integer=metric in COUNT_METRICS)
+                _tidy_value_axis(ax, drawn, integer=is_count(metric))
     handles: list[Any] = _planner_handles(colours)
     if len(paths) > 1:
         handles += [

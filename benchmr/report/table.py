@@ -4,10 +4,10 @@ The runs table has one row per run for the raw path (``variant == "raw"``) and o
 (``variant == "smoothed"``). Its columns: the run's identity and status, the component names (``env``, ``robot``,
 ``planner``, ``steer``, ``smoother``, ``objective``), every scalar component parameter as ``<group>.<key>`` (nested
 parameters as ``<group>.<key>.<subkey>``; lists are left out), every metric of
-:data:`benchmr.records.METRIC_BLOCK` under its own name, ``reference_length`` (m) and ``reference_ratio``
-(path_length / reference_length), the provenance (``host``, ``cpu``, ...), ``scenario_id`` (a short hash of the
-environment config and the start/goal poses: the runs of one scenario share it) and ``record`` (the record's path,
-relative to the sweep folder).
+:data:`benchmr.records.METRIC_BLOCK` (:mod:`benchmr.metrics.definitions`) under its own name,
+``reference_length`` (m) and ``reference_ratio`` (path_length / reference_length), the provenance (``host``,
+``cpu``, ...), ``scenario_id`` (a short hash of the environment config and the start/goal poses: the runs of one
+scenario share it) and ``record`` (the record's path, relative to the sweep folder).
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from benchmr.components import GROUPS
+from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.records import METRIC_BLOCK, RECORD_FILE, RecordError, read_record
 
 #: statuses whose runs say nothing about the planner (the scenario or the config was at fault): left out of the
@@ -35,9 +36,10 @@ NO_SMOOTHER = "none"
 #: the progress table's columns
 PROGRESS_COLUMNS = ("run_id", "planner", "steer", "env", "seed", "time", "best_cost", "scenario_id")
 
-BOOL_METRICS = tuple(k for k, (kind, _) in METRIC_BLOCK.items() if kind.split("|")[0] == "bool")
-INT_METRICS = tuple(k for k, (kind, _) in METRIC_BLOCK.items() if kind.split("|")[0] == "int")
-NUMBER_METRICS = tuple(k for k in METRIC_BLOCK if k not in BOOL_METRICS and k not in INT_METRICS)
+#: the metric columns by type (a nullable boolean, a nullable integer and a float column each)
+BOOL_METRICS: Mapping[str, Metric] = MetricMapping(lambda m: m, where=lambda m: m.type == "bool")
+INT_METRICS: Mapping[str, Metric] = MetricMapping(lambda m: m, where=lambda m: m.type == "int")
+NUMBER_METRICS: Mapping[str, Metric] = MetricMapping(lambda m: m, where=lambda m: m.type == "number")
 
 _SCALARS = (str, int, float, bool, type(None))
 

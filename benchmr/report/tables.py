@@ -9,20 +9,18 @@ are the mean ± std over the paths found. A standard deviation needs two values;
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import pandas as pd
 
+from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.report.table import counted, variant_view, varying
 
-#: the summary columns: (metric, heading, decimals)
-SUMMARY_METRICS = (
-    ("planning_time", "planning time (s)", 3),
-    ("path_length", "path length (m)", 2),
-    ("max_curvature", "max curvature (1/m)", 3),
-    ("mean_clearance", "mean clearance (m)", 2),
-    ("cusps", "cusps", 2),
-)
-SHARES = (("found", "found %"), ("exact", "exact %"), ("collision_free", "collision-free %"))
+#: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
+#: metric's decimals; effort metrics over all the runs that count, the others over the paths found)
+SUMMARY_METRICS: Mapping[str, Metric] = MetricMapping(lambda m: m, where=lambda m: "summary" in m.shown_in)
+#: the share columns: the outcome metrics, by name, with their headings
+SHARES: Mapping[str, str] = MetricMapping(lambda m: f"{m.label} %", where=lambda m: m.kind == "outcome")
 
 
 def summary_keys(runs: pd.DataFrame) -> list[str]:
@@ -60,11 +58,12 @@ def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
         entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
         entry["runs"] = len(group)
         ok = found.loc[group.index]
-        for column, _ in SHARES:
+        for column in SHARES:
             hit = ok if column == "found" else ok & group[column].fillna(False).astype(bool)
             entry[column] = 100.0 * hit.mean()
-        for metric, _, _ in SUMMARY_METRICS:
-            values = group[metric].astype(float) if metric == "planning_time" else group.loc[ok, metric].astype(float)
+        for metric, definition in SUMMARY_METRICS.items():
+            over = group if definition.kind == "effort" else group.loc[ok]
+            values = over[metric].astype(float)
             values = values.dropna()
             entry[f"{metric}_mean"] = values.mean() if len(values) else math.nan
             entry[f"{metric}_std"] = values.std() if len(values) > 1 else math.nan
@@ -84,14 +83,16 @@ def _formatted(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[li
     lines = []
     for _, row in stats.iterrows():
         cells = [str(row[k]) for k in keys] + [str(int(row["runs"]))]
-        cells += [f"{row[c]:.0f}" for c, _ in SHARES]
-        cells += [_mean_std(row[f"{m}_mean"], row[f"{m}_std"], d, plus_minus) for m, _, d in SUMMARY_METRICS]
+        cells += [f"{row[c]:.0f}" for c in SHARES]
+        cells += [
+            _mean_std(row[f"{m}_mean"], row[f"{m}_std"], d.decimals, plus_minus) for m, d in SUMMARY_METRICS.items()
+        ]
         lines.append(cells)
     return lines
 
 
 def _headings(keys: list[str]) -> list[str]:
-    return [*keys, "runs", *(h for _, h in SHARES), *(h for _, h, _ in SUMMARY_METRICS)]
+    return [*keys, "runs", *SHARES.values(), *(d.label for d in SUMMARY_METRICS.values())]
 
 
 #: what the summary's numbers are, printed under the Markdown table and as a comment above the LaTeX one
@@ -185,13 +186,13 @@ def console_statistics(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
         lengths = group.loc[found, "path_length"].astype(float).dropna()
         entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
         entry["runs"] = len(group)
-        for column, _ in SHARES:
+        for column in SHARES:
             hit = found if column == "found" else found & group[column].fillna(False).astype(bool)
             entry[column] = 100.0 * hit.mean()
         entry["median_length"] = lengths.median() if len(lengths) else math.nan
         entry["median_time"] = group["planning_time"].astype(float).median()
         table.append(entry)
-    return pd.DataFrame(table, columns=[*keys, "runs", *(c for c, _ in SHARES), "median_length", "median_time"])
+    return pd.DataFrame(table, columns=[*keys, "runs", *SHARES, "median_length", "median_time"])
 
 
 def console_summary(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> str:
@@ -202,12 +203,12 @@ def console_summary(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> str
     pooled (:data:`CONSOLE_POOLING_ORDER`) and a footer line says which."""
     keys, pooled = console_keys(runs, max_rows)
     stats = console_statistics(runs, keys)
-    headings = [*keys, "runs", "found %", "exact %", "free %", "median length m", "median time s"]
+    headings = [*keys, "runs", *SHARES.values(), "median length m", "median time s"]
     rows = [
         [
             *(str(entry[k]) for k in keys),
             str(int(entry["runs"])),
-            *(f"{entry[c]:.0f}" for c, _ in SHARES),
+            *(f"{entry[c]:.0f}" for c in SHARES),
             "-" if math.isnan(entry["median_length"]) else f"{entry['median_length']:.2f}",
             "-" if math.isnan(entry["median_time"]) else f"{entry['median_time']:.3f}",
         ]

@@ -200,7 +200,7 @@ def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) ->
     assert table.loc[("rrt_star", 0.2), "path_length_mean"] == pytest.approx(52.0)  # seeds 1 and 3 exact
     assert table.loc[("rrt_star", 0.2), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))
     figure = FIGURES["metric_vs_parameter"](data)
-    path_length = figure.axes[2]
+    path_length = figure.axes[1]  # columns: exact share, then the metrics in the table's order
     assert path_length.get_ylabel() == "path length (m)"
     drawn = np.concatenate([line.get_ydata() for line in path_length.lines])
     for (planner, ratio), row in table.iterrows():
@@ -220,7 +220,7 @@ def test_metric_vs_parameter_clips_the_lower_bar_at_zero(data: ReportData) -> No
     assert table.loc[("rrt", 0.1), "cusps_low"] == pytest.approx(2 / 3 - np.std([1, 0, 1], ddof=1))
     assert (table[[f"{m}_low" for m in ("cusps", "path_length", "normalized_curvature")]] >= 0).all().all()
     figure = FIGURES["metric_vs_parameter"](data)
-    cusps = figure.axes[1]
+    cusps = figure.axes[3]
     assert cusps.get_ylabel() == "cusps"
     drawn = np.concatenate([line.get_ydata() for line in cusps.lines])
     assert drawn.min() == 0.0 and np.isclose(drawn, 0.5 + 2**-0.5).any()
@@ -250,7 +250,7 @@ def test_metric_vs_parameter_has_a_row_per_steer_function(data: ReportData) -> N
     table = parameter_table(variant_view(steers, "raw"), "env.obstacle_ratio", by=["steer", "planner"])
     reeds_shepp = table.set_index(["steer", "planner", "env.obstacle_ratio"]).loc[("reeds_shepp", "rrt_star", 0.2)]
     assert reeds_shepp["runs"] == 1 and reeds_shepp["path_length_mean"] == 51.0  # seed 1 only
-    drawn = np.concatenate([line.get_ydata() for line in figure.axes[4 + 2].lines])
+    drawn = np.concatenate([line.get_ydata() for line in figure.axes[4 + 1].lines])
     assert np.isclose(drawn, 51.0).any() and not np.isclose(drawn, 52.0).any()  # 52: mean of seeds 1 and 3
     labels = [t.get_text() for t in figure.legends[0].get_texts()]
     assert labels == ["rrt", "rrt_star", "raw", "smoothed"]  # smoothed paths dashed

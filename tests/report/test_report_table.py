@@ -222,9 +222,12 @@ def test_summary_statistics_by_planner_and_variant(sweep: Path) -> None:
 def test_summary_texts(sweep: Path) -> None:
     runs, _ = collect(sweep)
     markdown = summary_markdown(runs)
-    assert "| rrt | raw | 6 | 83 | 83 | 67 | 0.020 ± 0.009 | 61.80 ± 0.84 |" in markdown
+    # the metric columns in the order of the metric table: path metrics, then the planning time
+    row = "| rrt | raw | 6 | 83 | 83 | 67 | 61.80 ± 0.84 | 0.180 ± 0.084 | 0.60 ± 0.55 | 2.14 ± 0.05 | 0.020 ± 0.009 |"
+    assert row in markdown
     latex = summary_latex(runs)
-    assert r"rrt\_star & raw & $6$ & $100$ & $83$ & $100$ & $1.000 \pm 0.000$ & $52.00 \pm 0.89$" in latex
+    assert r"rrt\_star & raw & $6$ & $100$ & $83$ & $100$ & $52.00 \pm 0.89$ & $0.200 \pm 0.089$" in latex
+    assert r"& $2.15 \pm 0.05$ & $1.000 \pm 0.000$ \\" in latex
     assert latex.count(r"\\") == 1 + 4  # heading and four rows
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
@@ -240,7 +243,7 @@ def test_console_summary_rows_are_the_summarys_groups(sweep: Path) -> None:
         "%",
         "exact",
         "%",
-        "free",
+        "collision-free",
         "%",
         "median",
         "length",

@@ -1,24 +1,23 @@
-"""Tests of benchmr.metrics: Bench-MR's metric definitions (inventory §7) and the benchmr-metrics command."""
+"""Tests of benchmr.metrics.formulas: Bench-MR's metric formulas (inventory §7), against literal ports of its C++."""
 
 from __future__ import annotations
 
 import itertools
 import json
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-from benchmr import metrics
 from benchmr.environments.base import Bounds, CollisionChecker, Environment
 from benchmr.geometry import Pose, wrap_angle
-from benchmr.metrics import METRIC_FIELDS, curvature_triples, densify_straight, evaluate, main
+from benchmr.metrics import curvature_triples, densify_straight, evaluate, formulas, select
 from benchmr.robots import Robot, point_robot
 from benchmr.scenario import GoalTolerance, Scenario
 
-KEYS = [field.name for field in METRIC_FIELDS]
+PATH_METRICS = select(source="path")
+KEYS = [m.name for m in PATH_METRICS]
 
 
 def path_of(points: list[tuple[float, float]], yaw: float = 0.0) -> np.ndarray:
@@ -161,13 +160,18 @@ def disc_scenario(goal: Pose | None = None, tolerance: GoalTolerance | None = No
 
 def test_fields_are_documented_and_always_present() -> None:
     assert len(set(KEYS)) == len(KEYS)
-    for field in METRIC_FIELDS:
-        assert f"``{field.name}``" in metrics.__doc__
-        assert field.unit
+    assert formulas.__doc__ is not None
+    for definition in PATH_METRICS:  # every path metric has its formula in the module's docstring
+        assert f"``{definition.name}``" in formulas.__doc__
     for states in ([], [[0, 0, 0]], [[0, 0, 0], [1, 1, 0]]):
         assert list(evaluate(states)) == KEYS
         assert list(evaluate(states, disc_scenario())) == KEYS
 
+
+
+def test_every_path_metric_of_the_table_has_a_formula() -> None:
+    result = evaluate([[2, 5, 0], [4, 5, 0], [5, 6, 1], [7, 6, 0]], disc_scenario(goal=Pose(7.0, 6.0, 0.0)))
+    assert [key for key, value in result.items() if value is None] == []
 
 def test_straight_line_has_zero_curvature_and_its_length() -> None:
     for direction in (0.0, 0.7, math.pi / 2):
@@ -381,143 +385,3 @@ def test_densify_straight_spacing_and_shortest_yaw_arc() -> None:
     assert len(densify_straight(spin, 0.1, rotation_radius=2.0)) == 21
     with pytest.raises(ValueError, match="max_step"):
         densify_straight(states, 0.0)
-
-
-# ----------------------------------------------------------------------------------------------------------
-# the benchmr-metrics command
-
-
-def write(tmp_path: Path, content: object, name: str = "path.json") -> Path:
-    file = tmp_path / name
-    file.write_text(content if isinstance(content, str) else json.dumps(content))
-    return file
-
-
-def run_cli(capsys: pytest.CaptureFixture[str], file: Path) -> tuple[int, dict[str, Any] | None, str]:
-    code = main([str(file)])
-    captured = capsys.readouterr()
-    return code, (json.loads(captured.out) if code == 0 else None), captured.err
-
-
-def test_cli_path_only(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    file = write(tmp_path, {"states": [[0, 0, 0], [3, 0, 0], [3, 4, 1.57]]})
-    code, result, err = run_cli(capsys, file)
-    assert code == 0 and err == ""
-    assert result is not None and list(result) == KEYS
-    assert result["path_length"] == pytest.approx(7.0)
-    assert result["aol"] == pytest.approx(math.pi / 2 / 7.0)
-    assert result["collision_free"] is None and result["exact"] is None
-
-
-def test_cli_help(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["--help"]) == 0
-    assert "states" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize(
-    ("content", "key"),
-    [
-        ("{not json", "invalid JSON"),
-        ([[0, 0, 0]], "'states'"),
-        ({"path": []}, "'path'"),
-        ({"robot": "point"}, "'states'"),
-        ({"states": {"x": 1}}, "'states'"),
-        ({"states": [[0, 0, 0], [1, 2]]}, "'states[1]'"),
-        ({"states": [[0, 0, 0], [1, "a", 0]]}, "'states[1]'"),
-        ({"states": [[0, 0, 0]], "robot": "tank"}, "'robot'"),
-        ({"states": [[0, 0, 0]], "robot": ["car"]}, "'robot'"),
-        ('{"states": [[0, 0, NaN]]}', "'states[0]'"),
-        ({"states": [[0, 0, 0]], "grid": "map.png"}, "'grid'"),
-        ({"states": [[0, 0, 0]], "goal": [1, 2]}, "'goal'"),
-        ({"states": [[0, 0, 0]], "start": "here"}, "'start'"),
-        ({"states": [[0, 0, 0]], "goal_tolerance": {"position": -1}}, "'goal_tolerance.position'"),
-        ({"states": [[0, 0, 0]], "goal_tolerance": {"radius": 1}}, "'goal_tolerance.radius'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 2, "height": 1}}, "'occupied'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 2, "height": 1, "occupied": [[0, 0, 0]]}},
-         "'grid.occupied[0]'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 2, "height": 2, "occupied": [[0, 0]]}}, "'grid.occupied'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 2, "height": 1, "occupied": [[0, 2]]}},
-         "'grid.occupied[0][1]'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 0, "height": 1, "occupied": [[]]}}, "'grid.width'"),
-        ({"states": [[0, 0, 0]], "grid": {"width": 1, "height": 1, "cell_size": 0, "occupied": [[0]]}},
-         "'grid.cell_size'"),
-    ],
-)
-def test_cli_malformed_input_exits_2_naming_the_key(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str], content: object, key: str
-) -> None:
-    file = write(tmp_path, content)
-    code, _, err = run_cli(capsys, file)
-    assert code == 2
-    assert str(file) in err and key in err
-    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
-
-
-def test_cli_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, _, err = run_cli(capsys, tmp_path / "absent.json")
-    assert code == 2 and "absent.json" in err and "no such file" in err
-
-
-# a 5 x 3 grid of 1 m cells with the single obstacle cell (column 2, row 1), i.e. [2, 3) x [1, 2). Its distance
-# field (cell centre to the obstacle's centre, cells): row 1 = 2, 1, 0, 1, 2; rows 0 and 2 = √5, √2, 1, √2, √5
-SMALL_GRID = {"width": 5, "height": 3, "cell_size": 1.0,
-              "occupied": [[0, 0, 0, 0, 0], [0, 0, 1, 0, 0], [False, False, False, False, False]]}
-
-
-def test_cli_grid_clearance_checked_by_hand(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    states = [[0.5, 0.5, 0.0], [1.0, 0.5, 0.0], [2.5, 0.5, 0.0], [4.5, 0.5, 0.0]]
-    file = write(tmp_path, {"states": states, "grid": SMALL_GRID, "goal": [4.5, 0.5, 0.0]})
-    code, result, err = run_cli(capsys, file)
-    assert code == 0, err
-    assert result is not None
-    # clearances: (0.5, 0.5) is a cell centre: √5; (1.0, 0.5) lies halfway between centres √5 and √2;
-    # (2.5, 0.5) is the centre below the obstacle: 1; (4.5, 0.5): √5
-    values = [math.sqrt(5), (math.sqrt(5) + math.sqrt(2)) / 2, 1.0, math.sqrt(5)]
-    assert result["min_clearance"] == pytest.approx(1.0)
-    assert result["max_clearance"] == pytest.approx(math.sqrt(5))
-    assert result["mean_clearance"] == pytest.approx(sum(values) / 4)
-    assert result["collision_free"] is True
-    assert result["exact"] is True
-    assert result["path_length"] == pytest.approx(4.0)
-
-
-def test_cli_collision_between_two_free_states(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    # both states are free; the segment between them crosses the obstacle cell [2, 3) x [1, 2)
-    file = write(tmp_path, {"states": [[0.5, 1.5, 0.0], [4.5, 1.5, 0.0]], "grid": SMALL_GRID})
-    code, result, err = run_cli(capsys, file)
-    assert code == 0, err
-    assert result is not None
-    assert result["collision_free"] is False
-    assert result["exact"] is None  # no goal given
-    assert result["min_clearance"] == pytest.approx(2.0)
-
-
-def test_cli_exact_with_goal_tolerance(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    base = {"states": [[0.5, 0.5, 0.0], [4.5, 0.5, 0.0]], "grid": SMALL_GRID, "goal": [4.5, 0.7, 0.3]}
-    code, result, _ = run_cli(capsys, write(tmp_path, base))
-    assert code == 0 and result is not None and result["exact"] is False  # default tolerance 0.1 m, 0.1 rad
-    loose = dict(base, goal_tolerance={"position": 0.25, "heading": 0.35})
-    code, result, _ = run_cli(capsys, write(tmp_path, loose))
-    assert code == 0 and result is not None and result["exact"] is True
-
-
-def test_cli_empty_path_on_grid(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, result, err = run_cli(capsys, write(tmp_path, {"states": [], "grid": SMALL_GRID, "goal": [1, 1, 0]}))
-    assert code == 0, err
-    assert result is not None
-    assert result["found"] is False and result["exact"] is False and result["collision_free"] is False
-    assert result["max_curvature"] is None and result["mean_clearance"] is None
-
-
-def test_cli_car_footprint_is_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("benchmr.svg")
-    # 20 x 10 grid, one obstacle cell [10, 11) x [6, 7); the path runs along y = 5: a point passes, the car
-    # (car.svg, about 4.25 m x 2.43 m, so it reaches y = 6.22) does not
-    occupied = [[0] * 20 for _ in range(10)]
-    occupied[6][10] = 1
-    grid = {"width": 20, "height": 10, "occupied": occupied}
-    states = [[3.0, 5.0, 0.0], [17.0, 5.0, 0.0]]
-    for robot, free in (("point", True), ("car", False)):
-        code, result, err = run_cli(capsys, write(tmp_path, {"states": states, "grid": grid, "robot": robot}))
-        assert code == 0, err
-        assert result is not None and result["collision_free"] is free, robot
