@@ -20,10 +20,10 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 from omegaconf import DictConfig, OmegaConf
 
+from benchmr.components import CONF_DIR
 from benchmr.geometry import Pose, as_path
 from benchmr.scenario import Scenario
 
-CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 #: the file written into the Hydra output folder
 SHOW_FILE = "scenario.png"
 START_COLOUR = "tab:green"

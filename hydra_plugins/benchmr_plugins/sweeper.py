@@ -28,10 +28,11 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.utils import JobReturn, JobStatus
 from omegaconf import OmegaConf
 
+from benchmr.components import CONF_DIR, SWEEPS_DIR, user_folder
+
 log = logging.getLogger(__name__)
 
 MARKER = ".benchmr-job.json"
-REPOSITORY = Path(__file__).resolve().parents[2]
 
 
 @dataclass
@@ -50,11 +51,11 @@ ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=Benchmr
 
 
 def config_fingerprint() -> str:
-    """A hash of every config and experiment file benchmr can load (repository and working directory)."""
+    """A hash of every config and experiment file benchmr can load (shipped, and the working directory's)."""
     digest = hashlib.sha256()
-    folders = [REPOSITORY / "conf", REPOSITORY / "sweeps", Path.cwd() / "sweeps"]
+    folders = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
     for folder in folders:
-        if folder.is_dir():
+        if folder is not None and folder.is_dir():
             for path in sorted(folder.rglob("*.yaml")):
                 digest.update(str(path.relative_to(folder)).encode())
                 digest.update(path.read_bytes())
