@@ -1,0 +1,224 @@
+"""benchmr's compiled Reeds-Shepp steering against OMPL's ``ReedsSheppStateSpace``, and its sampling.
+
+OMPL is the reference only: its objects are created in a forked child (never in this pytest process), which sends
+back plain arrays of distances and poses.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from benchmr.isolation import run_isolated
+from benchmr.steering.base import NearestMetric, max_step
+from benchmr.steering.dubins import dubins_distance
+from benchmr.steering.reeds_shepp import (
+    WORD_NAMES,
+    ZERO,
+    ReedsSheppSteer,
+    reeds_shepp_distance,
+    reeds_shepp_interpolate,
+    reeds_shepp_sample,
+    reeds_shepp_word,
+)
+
+FRACTIONS = np.array([0.0, 1e-6, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0 - 1e-6, 1.0])
+TOLERANCE = 1e-9  # m and rad
+
+
+def random_pairs(seed: int, count: int, radius: float) -> np.ndarray:
+    """``(count, 2, 3)`` pose pairs: half anywhere in a 50 × 50 m area, half within a few turning radii."""
+    rng = np.random.default_rng(seed)
+    a = np.column_stack([rng.uniform(0, 50, count), rng.uniform(0, 50, count), rng.uniform(-np.pi, np.pi, count)])
+    b = np.column_stack([rng.uniform(0, 50, count), rng.uniform(0, 50, count), rng.uniform(-np.pi, np.pi, count)])
+    near = np.arange(count) % 2 == 1
+    b[near, :2] = a[near, :2] + rng.normal(0.0, 2.0 * radius, (int(near.sum()), 2))
+    return np.stack([a, b], axis=1)
+
+
+def edge_pairs(radius: float) -> np.ndarray:
+    """Identical poses, poses a hair apart, rotations in place, opposite headings, collinear poses, yaw ±pi."""
+    yaws = [0.0, 0.5 * math.pi, -0.5 * math.pi, 0.75 * math.pi, math.pi, -math.pi, 1e-9, -1e-9,
+            math.nextafter(-math.pi, 0.0), math.nextafter(math.pi, 0.0), 1.0]
+    offsets = [(0.0, 0.0), (1e-12, 0.0), (1e-9, 0.0), (0.0, 1e-9), (1e-7, -2e-7), (1e-4, 0.0), (10.0, 0.0),
+               (-10.0, 0.0), (0.0, 10.0), (0.0, -2.0 * radius), (2.0 * radius, 0.0), (4.0 * radius, 0.0),
+               (3.0, 3.0), (-7.0, 7.0), (0.5 * radius, 0.0)]
+    pairs = []
+    for (ya, yb), (dx, dy), origin in itertools.product(itertools.product(yaws, yaws), offsets,
+                                                        [(0.0, 0.0), (13.7, -2.1)]):
+        pairs.append([[origin[0], origin[1], ya], [origin[0] + dx, origin[1] + dy, yb]])
+    for yaw in yaws:  # collinear along the heading, ahead and behind
+        c, s = math.cos(yaw), math.sin(yaw)
+        for step in (0.3, 5.0, -5.0, 40.0):
+            pairs.append([[1.0, 2.0, yaw], [1.0 + step * c, 2.0 + step * s, yaw]])
+            pairs.append([[1.0, 2.0, yaw], [1.0 + step * c, 2.0 + step * s, yaw + math.pi]])
+    return np.array(pairs)
+
+
+def ompl_reference(radius: float, pairs: np.ndarray, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """OMPL's distances ``(N,)`` and interpolated poses ``(N, K, 3)``, computed in a forked child."""
+
+    def target() -> tuple[np.ndarray, np.ndarray]:
+        from ompl import base as ob
+
+        space = ob.ReedsSheppStateSpace(radius)
+        return _reference(space, pairs, fractions)
+
+    outcome = run_isolated(target, hard_limit_s=120.0)
+    assert outcome.status == "ok", outcome.message
+    return outcome.value
+
+
+def _ompl_yaw(yaw: float) -> float:
+    wrapped = math.remainder(float(yaw), 2.0 * math.pi)
+    return -math.pi if wrapped >= math.pi else wrapped
+
+
+def _reference(space: object, pairs: np.ndarray, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    start, goal, out = space.allocState(), space.allocState(), space.allocState()  # type: ignore[attr-defined]
+    distances = np.empty(len(pairs))
+    poses = np.empty((len(pairs), len(fractions), 3))
+    for i, (a, b) in enumerate(pairs):
+        for state, pose in ((start, a), (goal, b)):
+            state.setX(float(pose[0]))
+            state.setY(float(pose[1]))
+            state.setYaw(_ompl_yaw(pose[2]))
+        distances[i] = space.distance(start, goal)  # type: ignore[attr-defined]
+        for k, fraction in enumerate(fractions):
+            space.interpolate(start, goal, float(fraction), out)  # type: ignore[attr-defined]
+            poses[i, k] = out.getX(), out.getY(), out.getYaw()
+    return distances, poses
+
+
+def angle_error(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.abs((a - b + np.pi) % (2.0 * np.pi) - np.pi)
+
+
+def assert_equal_to_ompl(radius: float, pairs: np.ndarray) -> None:
+    expected_distance, expected_poses = ompl_reference(radius, pairs, FRACTIONS)
+    params = np.array([radius])
+    for i, (a, b) in enumerate(pairs):
+        distance = reeds_shepp_distance(a, b, params)
+        poses = reeds_shepp_interpolate(a, b, FRACTIONS, params)
+        where = f"pair {i}: {a.tolist()} -> {b.tolist()}, word {WORD_NAMES[reeds_shepp_word(a, b, radius)[0]]}"
+        assert abs(distance - expected_distance[i]) <= TOLERANCE, where
+        assert np.max(np.abs(poses[:, :2] - expected_poses[i, :, :2])) <= TOLERANCE, where
+        assert np.max(angle_error(poses[:, 2], expected_poses[i, :, 2])) <= TOLERANCE, where
+        assert np.all((-np.pi <= poses[1:-1, 2]) & (poses[1:-1, 2] < np.pi)), where
+        assert np.array_equal(poses[0], a) and np.array_equal(poses[-1], b), where
+
+
+def cusps(a: np.ndarray, b: np.ndarray, radius: float) -> list[float]:
+    """Arc lengths (turning radii) along the word a→b where the driving direction changes."""
+    lengths = [length for length in reeds_shepp_word(a, b, radius)[1:6] if abs(length) > ZERO]
+    ends = np.cumsum(np.abs(lengths))
+    return [float(ends[i]) for i in range(len(lengths) - 1) if (lengths[i] > 0) != (lengths[i + 1] > 0)]
+
+
+def test_flags_and_metric() -> None:
+    steer = ReedsSheppSteer(2.5)
+    assert (steer.name, steer.reverses, steer.symmetric) == ("reeds_shepp", True, True)
+    assert steer.nearest_metric == NearestMetric("reeds_shepp", 2.5, exact=True)
+    assert steer.kernel().params.tolist() == [2.5]
+
+
+@pytest.mark.parametrize("radius", [0.0, -1.0, math.nan, math.inf])
+def test_turning_radius_must_be_positive(radius: float) -> None:
+    with pytest.raises(ValueError, match="steer reeds_shepp: turning_radius must be a finite number > 0"):
+        ReedsSheppSteer(radius)
+
+
+@pytest.mark.parametrize(("radius", "seed"), [(5.0, 1), (0.8, 2)])
+def test_equal_to_ompl_on_random_pairs(radius: float, seed: int) -> None:
+    assert_equal_to_ompl(radius, random_pairs(seed, 2000, radius))
+
+
+@pytest.mark.parametrize("radius", [1.0, 5.0])
+def test_equal_to_ompl_on_edge_cases(radius: float) -> None:
+    assert_equal_to_ompl(radius, edge_pairs(radius))
+
+
+def test_every_formula_family_occurs() -> None:
+    """The random and edge pairs exercise all 18 word types (so the equality tests cover every formula)."""
+    radius = 1.0
+    pairs = np.concatenate([random_pairs(5, 4000, radius), edge_pairs(radius)])
+    seen = {WORD_NAMES[reeds_shepp_word(a, b, radius)[0]] for a, b in pairs}
+    assert seen == set(WORD_NAMES)
+
+
+def test_identical_poses() -> None:
+    params = np.array([2.0])
+    a = np.array([3.0, -1.0, 0.4])
+    assert reeds_shepp_distance(a, a, params) == 0.0
+    assert np.array_equal(reeds_shepp_interpolate(a, a, FRACTIONS, params), np.tile(a, (len(FRACTIONS), 1)))
+    samples = reeds_shepp_sample(a, a, 0.1, 1.0, params)
+    assert samples.tolist() == [[*a, 1.0], [*a, 1.0]]
+
+
+def test_symmetric_and_never_longer_than_dubins() -> None:
+    radius = 2.0
+    params = np.array([radius])
+    for a, b in np.concatenate([random_pairs(6, 2000, radius), edge_pairs(radius)[::5]]):
+        distance = reeds_shepp_distance(a, b, params)
+        assert abs(distance - reeds_shepp_distance(b, a, params)) <= TOLERANCE
+        # OMPL's Dubins space calls poses less than 1e-6 r apart with headings within 1e-6 rad a straight line
+        nearly_equal = math.hypot(*(b[:2] - a[:2])) < 1e-6 * radius and angle_error(a[2], b[2]) < 1e-6
+        assert nearly_equal or distance <= dubins_distance(a, b, params) + TOLERANCE
+        assert distance >= math.hypot(*(b[:2] - a[:2])) - TOLERANCE
+        assert math.isfinite(distance)
+
+
+@pytest.mark.parametrize(("step", "rotation_radius"), [(0.5, 0.0), (0.2, 1.5), (3.0, 0.4)])
+def test_sample(step: float, rotation_radius: float) -> None:
+    radius = 2.0
+    params = np.array([radius])
+    pairs = np.concatenate([random_pairs(7, 200, radius), edge_pairs(radius)[::7]])
+    for a, b in pairs:
+        samples = reeds_shepp_sample(a, b, step, rotation_radius, params)
+        length = reeds_shepp_distance(a, b, params)
+        count = max(1, math.ceil(length * (1.0 + rotation_radius / radius) / step)) if length > 0 else 1
+        assert samples.shape == (count + 1, 4)
+        assert np.array_equal(samples[0, :3], a) and np.array_equal(samples[-1, :3], b)
+        assert max_step(samples[:, :3], rotation_radius) <= step * (1.0 + 1e-9) + 1e-12
+        inner = np.arange(1, count) / count
+        assert np.array_equal(samples[1:-1, :3], reeds_shepp_interpolate(a, b, inner, params)[:, :3])
+        assert set(samples[:, 3].tolist()) <= {1.0, -1.0}
+
+
+def test_sample_directions_flip_only_at_cusps() -> None:
+    radius = 2.0
+    params = np.array([radius])
+    step = 0.05
+    flipped_words = 0
+    for a, b in random_pairs(8, 300, radius):
+        samples = reeds_shepp_sample(a, b, step, 0.0, params)
+        count = len(samples) - 1
+        arc = np.arange(count + 1) / count * reeds_shepp_word(a, b, radius)[6]  # turning radii
+        where = cusps(a, b, radius)
+        flips = np.flatnonzero(samples[1:, 3] != samples[:-1, 3]) + 1
+        for i in flips:  # a cusp lies on the step that ends at each flip
+            assert any(arc[i - 1] - 1e-12 < c <= arc[i] + 1e-12 for c in where)
+        assert len(flips) <= len(where)
+        first = next(length for length in reeds_shepp_word(a, b, radius)[1:6] if abs(length) > ZERO)
+        assert samples[0, 3] == (1.0 if first > 0 else -1.0)
+        # between cusps the car moves along its heading when driving forwards, against it in reverse
+        moves = samples[1:, :2] - samples[:-1, :2]
+        along = moves[:, 0] * np.cos(samples[:-1, 2]) + moves[:, 1] * np.sin(samples[:-1, 2])
+        steady = (samples[1:, 3] == samples[:-1, 3]) & (np.hypot(moves[:, 0], moves[:, 1]) > 1e-6)
+        assert np.all(np.sign(along[steady]) == samples[1:, 3][steady])
+        flipped_words += len(flips) > 0
+    assert flipped_words > 30  # many of the words have cusps
+
+
+def test_compiled_steer_methods() -> None:
+    steer = ReedsSheppSteer(1.5)
+    a, b = [0.0, 0.0, 0.0], [-4.0, 3.0, 1.0]
+    params = np.array([1.5])
+    assert steer.distance(a, b) == reeds_shepp_distance(np.array(a), np.array(b), params)
+    assert steer.distance(a, b) == pytest.approx(steer.distance(b, a), abs=TOLERANCE)
+    curve = steer.curve(a, b, 0.1, 0.5)
+    assert np.array_equal(curve, reeds_shepp_sample(np.array(a), np.array(b), 0.1, 0.5, params)[:, :3])
+    assert steer.interpolate(a, b, [0.0, 1.0]).tolist() == [a, b]
