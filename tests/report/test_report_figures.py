@@ -22,7 +22,6 @@ from benchmr.report.figures import (
     PNG_DPI,
     FigureSkipped,
     ReportData,
-    _tidy_value_axis,
     anytime_curves,
     choose_facet,
     distribution_groups,
@@ -31,6 +30,7 @@ from benchmr.report.figures import (
     parameter_table,
     save_figure,
     success_shares,
+    tidy_value_axis,
     time_split_table,
     unsolved_quantiles,
 )
@@ -65,6 +65,12 @@ def test_the_registry_names_every_figure() -> None:
         "metric_vs_parameter",
         "reference_ratio",
     ]
+
+
+def test_each_figure_is_its_own_module() -> None:
+    for name, function in FIGURES.items():
+        assert function.__module__ == f"benchmr.report.figures.{name}", name
+        assert function.__name__ == f"{name}_figure"
 
 
 def test_facet_is_what_the_sweep_varies(data: ReportData) -> None:
@@ -329,12 +335,12 @@ def test_distributions_silence_seaborn_deprecations(data: ReportData) -> None:
 def test_constant_metrics_get_a_readable_axis() -> None:
     ax = Figure().subplots()
     ax.plot([0, 1], [0.25 + 1e-14, 0.25 + 2e-14])
-    _tidy_value_axis(ax, np.array([0.25 + 1e-14, 0.25 + 2e-14]))
+    tidy_value_axis(ax, np.array([0.25 + 1e-14, 0.25 + 2e-14]))
     low, high = ax.get_ylim()
     assert low < 0.25 < high and high - low == pytest.approx(0.025)
     assert not ax.yaxis.get_major_formatter().get_useOffset()
     counts = Figure().subplots()
-    _tidy_value_axis(counts, np.zeros(4), integer=True)
+    tidy_value_axis(counts, np.zeros(4), integer=True)
     assert counts.get_ylim() == (-0.5, 1.5)
 
 

@@ -1,0 +1,192 @@
+"""What the figures share: the data they are drawn from (:class:`ReportData`), :class:`FigureSkipped`, planner
+colours, grouping and axis helpers, metric labels (from :mod:`benchmr.metrics.definitions`) and
+:func:`save_figure`."""
+
+from __future__ import annotations
+
+import json
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+from matplotlib.ticker import MaxNLocator, ScalarFormatter
+
+from benchmr.metrics import definitions
+from benchmr.records import read_record
+from benchmr.report.table import swept_parameters, variant_view, varying
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from benchmr.environments.base import Environment
+
+
+#: the most panels, rows of panels or groups of boxes a figure draws along one dimension (the rest: a note)
+MAX_FACETS = 6
+#: resolution of the PNG files (dots per inch); the PDF files are vector graphics
+PNG_DPI = 120
+
+
+def metric_label(name: str) -> str:
+    """The axis or legend label of a metric, with its unit (from :mod:`benchmr.metrics.definitions`)."""
+    return definitions.metric(name).label
+
+
+def is_count(name: str) -> bool:
+    """Whether a metric is a whole number (drawn with integer ticks)."""
+    return definitions.metric(name).type == "int"
+
+
+class FigureSkipped(Exception):
+    """The data cannot support a figure; the message says why."""
+
+
+@dataclass
+class ReportData:
+    """What a figure is drawn from: the runs and progress tables and the sweep folder the records are in.
+
+    ``notes`` collects remarks a figure makes about itself (what it pooled, what it could not draw), for the
+    report's index. Environments rebuilt from a record's config are cached per distinct environment config.
+    """
+
+    runs: pd.DataFrame
+    progress: pd.DataFrame
+    sweep_dir: Path
+    notes: list[str] = field(default_factory=list)
+    _environments: dict[str, tuple[Environment | None, str]] = field(default_factory=dict, repr=False)
+
+    def record(self, relative_path: str) -> dict[str, Any]:
+        """The record at ``relative_path`` (relative to the sweep folder), read and validated."""
+        return read_record(self.sweep_dir / relative_path)
+
+    def environment(self, record: dict[str, Any]) -> tuple[Environment | None, str]:
+        """The environment a record ran in, rebuilt from its config, or ``(None, why it could not be)``."""
+        config = record["config"]
+        key = json.dumps(config.get("env"), sort_keys=True, default=str)
+        if key not in self._environments:
+            self._environments[key] = _rebuild_environment(record)
+        return self._environments[key]
+
+
+def _rebuild_environment(record: dict[str, Any]) -> tuple[Environment | None, str]:
+    """Build the record's environment from its ``config.env`` node, as :func:`benchmr.run.compose_scenario` does
+    (the start and goal are taken from the record, so the robot and the start/goal search are not needed)."""
+    from omegaconf import OmegaConf
+
+    from benchmr.components import build
+
+    try:
+        environment = build(OmegaConf.create(record["config"]["env"]), "env", record["components"]["env"]["name"])
+    except Exception as exc:  # any failure to rebuild only costs the map backdrop
+        return None, f"{type(exc).__name__}: {exc}"
+    return environment, ""
+
+
+FigureFunction = Callable[[ReportData], Figure]
+
+
+@contextmanager
+def quiet_seaborn() -> Iterator[None]:
+    """Silence the deprecation warnings seaborn 0.13 triggers in newer matplotlib (boxplot's ``vert=``)."""
+    with warnings.catch_warnings():
+        for category in (DeprecationWarning, PendingDeprecationWarning):
+            warnings.filterwarnings("ignore", message=r".*\bvert\b", category=category)
+        yield
+
+
+#: an RGBA colour
+Colour = tuple[float, float, float, float]
+
+
+def planner_colours(planners: Sequence[str]) -> dict[str, Colour]:
+    """One colour per planner (sorted by name), the same in every figure of a report."""
+    names = sorted(set(planners))
+    cmap = colormaps["tab10" if len(names) <= 10 else "tab20"]
+    return {name: _rgba(cmap(i % cmap.N)) for i, name in enumerate(names)}
+
+
+def _rgba(value: Sequence[float]) -> Colour:
+    red, green, blue, alpha = (float(v) for v in value)
+    return (red, green, blue, alpha)
+
+
+def planner_handles(colours: dict[str, Colour]) -> list[Patch]:
+    return [Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=name) for name, colour in colours.items()]
+
+
+def require_runs(data: ReportData) -> pd.DataFrame:
+    raw = variant_view(data.runs, "raw")
+    if raw.empty:
+        raise FigureSkipped("no run counts (every run ended invalid_scenario or error)")
+    return raw
+
+
+def found_rows(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame[frame["found"].fillna(False).astype(bool)]
+
+
+def grouped(frame: pd.DataFrame, keys: list[str]) -> dict[tuple[Any, ...], pd.DataFrame]:
+    """The rows of ``frame`` by the values of ``keys`` (always tuples)."""
+    return {key if isinstance(key, tuple) else (key,): rows for key, rows in frame.groupby(keys)}
+
+
+def both_true(frame: pd.DataFrame, first: str, second: str) -> pd.Series:
+    """Rows where two nullable boolean columns are both true (missing counts as false)."""
+    return frame[first].fillna(False).astype(bool) & frame[second].fillna(False).astype(bool)
+
+
+def value_text(value: Any) -> str:
+    """A parameter value, short: ``50`` for 50.0, ``0.1`` for 0.1, ``True`` for True."""
+    if isinstance(value, bool | np.bool_):
+        return str(bool(value))
+    if isinstance(value, int | float | np.integer | np.floating):
+        number = float(value)
+        return str(int(number)) if number.is_integer() else f"{number:g}"
+    return str(value)
+
+
+def tidy_value_axis(ax: Axes, values: np.ndarray, integer: bool = False) -> None:
+    """Readable value ticks: no offset notation, a visible range for a constant metric, integers for counts."""
+    finite = values[np.isfinite(values)]
+    if len(finite) and np.ptp(finite) <= 1e-9 * max(1.0, float(np.abs(finite).max())):
+        centre = float(np.median(finite))
+        if integer:  # integer ticks either side (0 and 1 for a constant 0)
+            ax.set_ylim(*((-0.5, 1.5) if centre == 0.0 else (centre - 1.0, centre + 1.0)))
+        else:
+            half = 0.5 if centre == 0.0 else 0.05 * abs(centre)
+            ax.set_ylim(centre - half, centre + half)
+    formatter = ax.yaxis.get_major_formatter()
+    if isinstance(formatter, ScalarFormatter):
+        formatter.set_useOffset(False)
+    if integer:
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+
+
+def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
+    """The column to facet by (the first that varies of steer, smoother, env, a swept env parameter, robot) and
+    the other varying ones (pooled in each facet)."""
+    candidates = ["steer", "smoother", "env", *swept_parameters(rows), "robot"]
+    varied = [c for c in candidates if varying(rows, c)]
+    return (varied[0] if varied else None), varied[1:]
+
+
+def save_figure(figure: Figure, folder: Path, name: str) -> list[Path]:
+    """Write ``figure`` as ``<name>.png`` (:data:`PNG_DPI`) and ``<name>.pdf`` into ``folder``; return the paths.
+
+    The layout is computed once, for the PNG; the PDF reuses it (the layout engine is switched off after the
+    first save), which saves a third of the time of writing both.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
+    figure.savefig(paths[0], dpi=PNG_DPI)
+    figure.set_layout_engine("none")
+    figure.savefig(paths[1])
+    return paths

@@ -1,0 +1,187 @@
+"""The ``metric_vs_parameter`` figure (Bench-MR's Fig. 11): the exact share and, over exact solutions, the metrics
+of the "metric_vs_parameter" view against each physical environment parameter the sweep varies."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from benchmr.metrics.definitions import MetricMapping
+from benchmr.report.figures.common import (
+    MAX_FACETS,
+    FigureSkipped,
+    ReportData,
+    both_true,
+    found_rows,
+    grouped,
+    is_count,
+    planner_colours,
+    planner_handles,
+    require_runs,
+    tidy_value_axis,
+    value_text,
+)
+from benchmr.report.table import physical_parameters, variant_view, varying
+
+#: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11), with their labels
+PARAMETER_METRICS: Mapping[str, str] = MetricMapping(
+    lambda m: m.label, where=lambda m: "metric_vs_parameter" in m.shown_in
+)
+
+
+def parameter_table(raw: pd.DataFrame, parameter: str, by: Sequence[str] = ("planner",)) -> pd.DataFrame:
+    """The numbers of ``metric_vs_parameter``: per value of the ``by`` columns and of ``parameter``, the runs,
+    the exact share (%) and, over the exact solutions, the mean and standard deviation of each path metric of
+    :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without an exact solution, the std NaN
+    with fewer than two) and the error bar drawn, ``<metric>_low`` = max(0, mean - std) (the metrics are
+    non-negative, so the bar is clipped at 0) and ``<metric>_high`` = mean + std (both NaN without a std)."""
+    keys = [*by, parameter]
+    rows = raw[raw[parameter].notna()]
+    exact = both_true(rows, "found", "exact")
+    entries = []
+    for key, group in rows.groupby(keys, sort=True):
+        hits = group[exact.loc[group.index]]
+        entry: dict[str, Any] = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
+        entry[parameter] = float(entry[parameter])
+        entry["runs"] = len(group)
+        entry["exact_share"] = 100.0 * len(hits) / len(group)
+        for metric in PARAMETER_METRICS:
+            values = hits[metric].astype(float).dropna()
+            mean = values.mean() if len(values) else math.nan
+            std = values.std() if len(values) > 1 else math.nan
+            entry[f"{metric}_mean"], entry[f"{metric}_std"] = mean, std
+            entry[f"{metric}_low"] = max(0.0, mean - std) if not math.isnan(std) else math.nan
+            entry[f"{metric}_high"] = mean + std
+        entries.append(entry)
+    return pd.DataFrame(entries)
+
+
+#: the columns ``metric_vs_parameter`` puts in separate rows of panels where they vary
+PARAMETER_FACETS = ("env", "robot", "steer")
+#: line styles of the path variants in ``metric_vs_parameter``: raw solid, smoothed dashed (one marker each)
+VARIANT_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"))
+
+
+def _parameter_rows(data: ReportData, raw: pd.DataFrame) -> pd.DataFrame:
+    """The rows of ``metric_vs_parameter``: the raw paths and, where smoothers ran, the smoothed ones, with a
+    ``path`` column naming the variant ("raw", "smoothed", or "smoothed (<smoother>)" where smoothers vary)."""
+    frames = [raw.assign(path="raw")]
+    if (data.runs["variant"] == "smoothed").any():
+        smoothed = variant_view(data.runs, "smoothed")
+        names = [f"smoothed ({name})" for name in smoothed["smoother"]]
+        frames.append(smoothed.assign(path=names if varying(smoothed, "smoother") else "smoothed"))
+    rows = pd.concat(frames, ignore_index=True)
+    for metric in PARAMETER_METRICS:
+        rows[metric] = rows[metric].astype(float)
+    return rows
+
+
+def metric_vs_parameter_figure(data: ReportData) -> Figure:
+    """The exact share and, over exact solutions only, cusps, path length and normalized curvature against each
+    environment parameter that the sweep varies and that is a physical quantity (see
+    :func:`benchmr.report.table.physical_parameters`; indices such as a scenario number are left out with a
+    note), as Bench-MR's Fig. 11: mean ± standard deviation per planner (colour), the lower bar clipped at 0;
+    a row of panels per parameter and per environment, robot and steer function where they vary; smoothed paths
+    dashed where smoothers ran. The lines are spread a little along x so that their error bars do not hide each
+    other."""
+    raw = require_runs(data)
+    parameters, others = physical_parameters(raw)
+    not_drawn = [f"{column} varies but is {why}" for column, why in others.items()]
+    if not parameters:
+        raise FigureSkipped(
+            "; ".join(["no physical environment parameter (a numeric quantity) varies in this sweep", *not_drawn])
+        )
+    if found_rows(raw).empty:
+        raise FigureSkipped("no run found a path")
+    data.notes += [f"metric_vs_parameter: {column} left out: {why}" for column, why in others.items()]
+    rows = _parameter_rows(data, raw)
+    planners = sorted(raw["planner"].unique())
+    colours = planner_colours(planners)
+    paths = list(dict.fromkeys(rows["path"]))
+    styles = dict(zip(paths, VARIANT_STYLES, strict=False))
+    lines = [(planner, path) for planner in planners for path in paths]
+    panels: list[tuple[str, dict[str, Any], pd.DataFrame]] = []  # (parameter, facet values, table)
+    for parameter in parameters:
+        present = rows[rows[parameter].notna()]
+        facets = [c for c in PARAMETER_FACETS if varying(present, c)]
+        table = parameter_table(present, parameter, by=[*facets, "planner", "path"])
+        groups = grouped(table, facets) if facets else {(): table}
+        for key in sorted(groups):
+            panels.append((parameter, dict(zip(facets, key, strict=True)), groups[key]))
+    if len(panels) > MAX_FACETS:
+        data.notes.append(f"metric_vs_parameter: only the first {MAX_FACETS} of {len(panels)} rows of panels are drawn")
+        panels = panels[:MAX_FACETS]
+    faceted = sorted({c for _, facet, _ in panels for c in facet})
+    if faceted:
+        data.notes.append(f"metric_vs_parameter: a row of panels per {', '.join(faceted)}")
+    columns = {"exact_share": "exact solutions (% of runs)", **PARAMETER_METRICS}
+    figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(panels) + 0.7), layout="constrained")
+    axes = figure.subplots(len(panels), len(columns), squeeze=False)
+    for row, (parameter, facet, table) in enumerate(panels):
+        values = np.sort(table[parameter].unique().astype(float))
+        spread = float(values[-1] - values[0]) or 1.0
+        step = min(0.02, 0.24 / max(1, len(lines) - 1)) * spread
+        offsets = {line: (i - (len(lines) - 1) / 2) * step for i, line in enumerate(lines)}
+        facet_text = ", ".join(f"{c} {v}" for c, v in facet.items())
+        for col, (metric, label) in enumerate(columns.items()):
+            ax = axes[row, col]
+            shown = []
+            for (planner, path), line in grouped(table, ["planner", "path"]).items():
+                line = line.sort_values(parameter)
+                x = line[parameter].to_numpy(dtype=float) + offsets[(planner, path)]
+                y = line[metric if metric == "exact_share" else f"{metric}_mean"].to_numpy(dtype=float)
+                linestyle, marker = styles[path]
+                colour = colours[planner]
+                ax.plot(x, y, color=colour, linestyle=linestyle, marker=marker, markersize=4.5, linewidth=1.2)
+                shown.append(y)
+                if metric == "exact_share":
+                    continue
+                low, high = line[f"{metric}_low"].to_numpy(dtype=float), line[f"{metric}_high"].to_numpy(dtype=float)
+                bars = np.isfinite(low)
+                if bars.any():
+                    ax.errorbar(
+                        x[bars],
+                        y[bars],
+                        yerr=[y[bars] - low[bars], high[bars] - y[bars]],
+                        fmt="none",
+                        ecolor=colour,
+                        elinewidth=1.0,
+                        capsize=3,
+                    )
+                    shown += [low[bars], high[bars]]
+            ax.set_xticks(values, [value_text(v) for v in values])
+            ax.set_xlim(values[0] - 0.08 * spread, values[-1] + 0.08 * spread)
+            ax.set_xlabel(parameter, fontsize=8)
+            ax.set_ylabel(label, fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.3)
+            if facet_text and col == 0:
+                ax.set_title(facet_text, fontsize=9, loc="left")
+            if metric == "exact_share":
+                ax.set_ylim(-5, 105)
+            else:
+                drawn = np.concatenate(shown) if shown else np.array([])
+                tidy_value_axis(ax, drawn, integer=is_count(metric))
+    handles: list[Any] = planner_handles(colours)
+    if len(paths) > 1:
+        handles += [
+            Line2D([], [], color="black", linestyle=styles[p][0], marker=styles[p][1], markersize=4.5, label=p)
+            for p in paths
+        ]
+    figure.legend(
+        handles=handles,
+        loc="outside upper center",
+        ncols=min(len(handles), 6),
+        fontsize=8,
+        frameon=False,
+        title="path metrics over exact solutions only: mean ± std, the lower bar clipped at 0 (the metrics are "
+        "non-negative)",
+        title_fontsize=8,
+    )
+    return figure

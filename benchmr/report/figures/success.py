@@ -1,0 +1,125 @@
+"""The ``success`` figure: per planner, the shares of runs with a path found, an exact path and a collision-free
+path (the outcome metrics), per steer function and path variant."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import pandas as pd
+import seaborn as sns
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from benchmr.metrics.definitions import MetricMapping
+from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, require_runs
+from benchmr.report.table import variant_view, varying
+
+#: the shares of the ``success`` figure (the outcome metrics), with their legend labels
+SUCCESS_MEASURES: Mapping[str, str] = MetricMapping(lambda m: m.label, where=lambda m: m.kind == "outcome")
+
+
+def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
+    """The numbers of the ``success`` figure: per path variant (raw, and smoothed for the runs configured with a
+    smoother), steer function and planner, the runs that count and the share (%) of them with a path found, an
+    exact path and a collision-free path. Columns: variant, steer, planner, runs, measure, share."""
+    views = [variant_view(runs, "raw")]
+    if (runs["variant"] == "smoothed").any():
+        views.append(variant_view(runs, "smoothed"))
+    rows = []
+    for view in views:
+        for (steer, planner), group in view.groupby(["steer", "planner"], sort=True):
+            for column, label in SUCCESS_MEASURES.items():
+                hit = both_true(group, "found", column)
+                rows.append(
+                    {
+                        "variant": group["variant"].iloc[0],
+                        "steer": steer,
+                        "planner": planner,
+                        "runs": len(group),
+                        "measure": label,
+                        "share": 100.0 * float(hit.mean()),
+                    }
+                )
+    return pd.DataFrame(rows, columns=["variant", "steer", "planner", "runs", "measure", "share"])
+
+
+def success_figure(data: ReportData) -> Figure:
+    """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
+    aggregate figure): one panel per steer function (where it varies), a row for the smoothed paths of the runs
+    configured with a smoother."""
+    raw = require_runs(data)
+    shares = success_shares(data.runs)
+    planners = sorted(raw["planner"].unique())
+    variants = list(dict.fromkeys(shares["variant"]))
+    steers = sorted(shares["steer"].unique()) if varying(raw, "steer") else [None]
+    if len(steers) > MAX_FACETS:
+        data.notes.append(f"success: only the first {MAX_FACETS} of {len(steers)} steer functions are drawn")
+        steers = steers[:MAX_FACETS]
+    width = max(3.2, 0.95 * len(planners) + 1.0)
+    side_by_side = len(steers) == 1  # the variants in a row; otherwise a row per variant
+    nrows, ncols = (1, len(variants)) if side_by_side else (len(variants), len(steers))
+    figure = Figure(figsize=(width * ncols, 3.3 * nrows + 0.4), layout="constrained")
+    grid = figure.subplots(nrows, ncols, squeeze=False, sharey=True)
+    axes = grid.T if side_by_side else grid
+    blues = sns.color_palette("Blues", len(SUCCESS_MEASURES) + 1)[1:]
+    palette = dict(zip(SUCCESS_MEASURES.values(), blues, strict=True))
+    for row, variant in enumerate(variants):
+        for col, steer in enumerate(steers):
+            ax = axes[row, col]
+            panel = shares[shares["variant"] == variant]
+            if steer is not None:
+                panel = panel[panel["steer"] == steer]
+            counts = panel.groupby("planner")["runs"].first()
+            if panel.empty:
+                ax.text(
+                    0.5,
+                    0.5,
+                    "no run configured\nwith a smoother",
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="0.4",
+                    transform=ax.transAxes,
+                )
+                ax.set_title(f"{variant} paths" + ("" if steer is None else f", steer {steer}"), fontsize=9)
+                ax.set_xticks([])
+                continue
+            sns.barplot(
+                data=panel,
+                x="planner",
+                y="share",
+                hue="measure",
+                order=planners,
+                hue_order=list(SUCCESS_MEASURES.values()),
+                palette=palette,
+                errorbar=None,
+                edgecolor="black",
+                linewidth=0.5,
+                legend=False,
+                ax=ax,
+            )
+            for container in ax.containers:
+                ax.bar_label(container, fmt="%.0f", fontsize=7, padding=1)
+            ax.set_xticks(
+                range(len(planners)),
+                [f"{p}\n(n={counts[p]})" if p in counts.index else p for p in planners],
+                fontsize=8,
+                rotation=20 if len(planners) > 4 else 0,
+            )
+            ax.set_xlabel("")
+            ax.set_ylabel("share of runs (%)" if ax.get_subplotspec().is_first_col() else "")
+            ax.set_ylim(0, 112)
+            ax.set_yticks(range(0, 101, 20))
+            ax.grid(axis="y", alpha=0.3)
+            ax.set_title(f"{variant} paths" + ("" if steer is None else f", steer {steer}"), fontsize=9)
+    figure.legend(
+        handles=[Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=m) for m, colour in palette.items()],
+        loc="outside upper center",
+        ncols=len(palette),
+        fontsize=8,
+        frameon=False,
+    )
+    excluded = len(data.runs[data.runs["variant"] == "raw"]) - len(raw)
+    if excluded:
+        data.notes.append(f"{excluded} run(s) with status invalid_scenario or error are left out of the shares")
+    return figure
