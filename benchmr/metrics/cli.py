@@ -53,7 +53,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.epilog = "output keys:\n" + "\n".join(
         textwrap.fill(f"{m.name} ({m.unit or m.type}): {m.meaning}", width=100, initial_indent="  ",
-                      subsequent_indent="      ")
+                      subsequent_indent="      ", break_on_hyphens=False)
         for m in select(source="path")
     )
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
