@@ -232,16 +232,11 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
         block.update(metrics.evaluate(variant.trajectory, scenario, dense_states=variant.dense))
         block["exact"] = scenario.reaches_goal(variant.waypoints[-1])
     counters = variant.counters
-    steer_measured = counters is not None and counters.steer_measured
-    block.update(
-        planning_time=plan.planning_time_s,
-        smoothing_time=variant.smoothing_time,
-        nodes=plan.nodes,
-        collision_checks=None if counters is None else counters.collision_checks,
-        collision_time=None if counters is None else counters.collision_time_s,
-        steer_calls=counters.steer_calls if steer_measured else None,
-        steer_time=counters.steer_time_s if steer_measured else None,
-    )
+    block.update(planning_time=plan.planning_time_s, smoothing_time=variant.smoothing_time, nodes=plan.nodes)
+    if counters is not None:
+        block.update(collision_checks=counters.collision_checks, collision_time=counters.collision_time_s)
+        if counters.steer_measured:
+            block.update(steer_calls=counters.steer_calls, steer_time=counters.steer_time_s)
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 

@@ -80,6 +80,8 @@ class SteerFunction(ABC):
     reverses: bool = False
     #: whether ``distance(a, b) == distance(b, a)`` and the curve b→a is the reversed curve a→b
     symmetric: bool = True
+    #: weight (m/rad) of heading change in ``distance``: 0 when the distance is the curve's path length
+    heading_weight: float = 0.0
 
     @property
     def nearest_metric(self) -> NearestMetric:

@@ -173,7 +173,7 @@ def _sqrtf(x: float) -> float:
 
 
 @njit(cache=True)
-def _atan2f(y: float, x: float) -> np.float32:
+def _atan2f(y: float, x: float) -> float:
     """C's ``atan2f`` of the float32-rounded arguments."""
     return math.atan2(np.float32(y), np.float32(x))
 

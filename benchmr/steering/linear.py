@@ -74,6 +74,7 @@ class LinearSteer(CompiledSteer):
     name = "linear"
     reverses = False
     symmetric = True
+    heading_weight = HEADING_WEIGHT
 
     def __init__(self) -> None:
         self._kernel = SteerKernel(linear_distance, linear_interpolate, linear_sample,
