@@ -103,9 +103,13 @@ class MotionChecker:
         self._first_collision = first_collision_kernel(kernel.pose_free) if kernel is not None else None
 
     def warm_up(self, pose: np.ndarray) -> None:
-        """Compile the kernels (a motion of zero length); the counters stay at zero."""
-        self.curve(pose, pose)
+        """Compile (or load) every kernel a run calls: the steer function's three, the collision test's two and
+        the motion check's, on a motion of zero length. A parent that warms up before forking spares each child
+        the loading (about 25 ms a run). The counters stay at zero."""
         self.is_free(pose, pose)
+        self.steer.distance(pose, pose)
+        self.steer.interpolate(pose, pose, np.array([0.0, 1.0]))
+        self.checker.are_free(np.asarray(pose, dtype=float).reshape(1, 3))
         self.reset()
 
     def reset(self) -> None:
