@@ -24,7 +24,7 @@ from ompl import geometric as og
 from benchmr.backends.ompl import OMPL
 from benchmr.backends.ompl.objectives import PYTHON_OBJECTIVE_DEADLOCKS, is_python_objective
 from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
-from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices, uses_bridge
+from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
 from benchmr.steering.base import SteerFunction
 
@@ -192,7 +192,6 @@ class OmplPlanner(Planner):
         progress = list(sampler.progress)
         if self.optimizing and status == "exact" and cost is not None and math.isfinite(cost):
             progress.append((planning_time, cost))  # the final best cost
-        bridged = uses_bridge(problem)
         counters = problem.counters()
         return PlanResult(
             status=status,
@@ -202,8 +201,8 @@ class OmplPlanner(Planner):
             cost=cost,
             collision_checks=counters.collision_checks,
             collision_time_s=counters.collision_time_s,
-            steer_calls=counters.steer_calls if bridged else None,  # OMPL's own spaces steer inside C++
-            steer_time_s=counters.steer_time_s if bridged else None,
+            steer_calls=counters.steer_calls,
+            steer_time_s=counters.steer_time_s,
             nearest_metric=setup.metric.describe(),
             progress=progress,
             message=message,

@@ -3,15 +3,11 @@
 Every function here creates OMPL objects and must run only inside the run's child process (see
 ``benchmr.isolation``), after :func:`seed_ompl`. Nothing here is created at import time.
 
-Motions are checked in one of two ways, both with the rotation-aware spacing of the dense re-check:
-
-* through the bridge (:class:`~benchmr.backends.ompl.bridge.SteerMotionValidator`): the steer function's own
-  curve, sampled by its compiled kernel and tested by the collision kernel, counted by the problem's motion
-  checker. Used for every steer function that is not an OMPL space itself.
-* by OMPL's own ``DiscreteMotionValidator`` when the steer function *is* an OMPL space
-  (:class:`~benchmr.backends.ompl.steering.OmplSteerFunction`): its resolution is set so that no point of the
-  footprint moves more than ``motion_check_step`` between checks (the heading turns at most 1/r rad per metre of
-  a Dubins or Reeds-Shepp curve, and at most 2 rad per unit of SE(2) distance).
+OMPL samples states and searches nearest neighbours in the space of the steer function's nearest metric; every
+motion is checked through the bridge (:class:`~benchmr.backends.ompl.bridge.SteerMotionValidator`): the steer
+function's own curve, sampled by its compiled kernel with the rotation-aware spacing of the dense re-check, tested
+by the collision kernel, counted by the problem's motion checker. So the planners' checks and the dense re-check
+sample the same poses at the default step, and collision checks and steering are counted as in every backend.
 """
 
 from __future__ import annotations
@@ -27,10 +23,9 @@ from ompl import util as ou
 
 from benchmr.backends.ompl.bridge import SteerMotionValidator
 from benchmr.backends.ompl.objectives import ompl_objective
-from benchmr.backends.ompl.steering import OmplSteerFunction, get_pose, set_pose, state_space
+from benchmr.backends.ompl.steering import get_pose, set_pose, state_space
 from benchmr.core.problem import Problem
 from benchmr.steering.base import NearestMetric
-from benchmr.steering.linear import HEADING_WEIGHT
 
 #: OMPL console log levels by name
 LOG_LEVELS = ("debug", "info", "warn", "error", "none")
@@ -68,13 +63,8 @@ class OmplSetup:
     space: Any
     space_information: Any
     objective: Any
-    motion_validator: Any  # the bridge's validator, or None when OMPL's own checks the motions
+    motion_validator: Any  # the bridge's validator
     metric: NearestMetric
-
-
-def uses_bridge(problem: Problem) -> bool:
-    """Whether motions are checked through the bridge (every steer function that is not an OMPL space)."""
-    return not isinstance(problem.steer, OmplSteerFunction)
 
 
 def make_setup(problem: Problem, who: str) -> OmplSetup:
@@ -93,14 +83,11 @@ def make_setup(problem: Problem, who: str) -> OmplSetup:
 
     simple_setup.setStateValidityChecker(is_valid)
     space_information = simple_setup.getSpaceInformation()
-    validator = None
-    if uses_bridge(problem):
-        validator = SteerMotionValidator(space_information, problem.motion)
-        space_information.setMotionValidator(validator)
-        step = problem.motion_check_step
-    else:
-        step = problem.motion_check_step / rotation_factor(metric, problem.rotation_radius)
-    space_information.setStateValidityCheckingResolution(resolution_fraction(step, space.getMaximumExtent(), who))
+    validator = SteerMotionValidator(space_information, problem.motion)
+    space_information.setMotionValidator(validator)
+    # OMPL's own resolution now only spaces the states some planners add along motions (RRT's intermediate states)
+    space_information.setStateValidityCheckingResolution(
+        resolution_fraction(problem.motion_check_step, space.getMaximumExtent(), who))
     scenario = problem.scenario
     simple_setup.setStartAndGoalStates(
         set_pose(space.allocState(), np.asarray(scenario.start, dtype=float)),
@@ -110,18 +97,6 @@ def make_setup(problem: Problem, who: str) -> OmplSetup:
     objective = ompl_objective(problem, space_information, who)
     simple_setup.setOptimizationObjective(objective)
     return OmplSetup(simple_setup, space, space_information, objective, validator, metric)
-
-
-def rotation_factor(metric: NearestMetric, rotation_radius: float) -> float:
-    """The most a footprint point moves (m) per unit of ``metric``'s distance along its curves.
-
-    Dubins and Reeds-Shepp curves turn at most 1/r rad per metre, so a point at ``rotation_radius`` R moves at
-    most 1 + R/r; SE(2)'s distance ‖Δp‖ + w·|Δθ| (w = 0.5 m/rad) bounds it by max(1, R/w).
-    """
-    if metric.kind == "se2":
-        return max(1.0, rotation_radius / HEADING_WEIGHT)
-    assert metric.turning_radius is not None
-    return 1.0 + rotation_radius / metric.turning_radius
 
 
 def resolution_fraction(step: float, maximum_extent: float, who: str) -> float:

@@ -21,7 +21,7 @@ import numpy as np
 from ompl import geometric as og
 
 from benchmr.backends.ompl import OMPL
-from benchmr.backends.ompl.setup import array_to_path, make_setup, path_to_array, uses_bridge
+from benchmr.backends.ompl.setup import array_to_path, make_setup, path_to_array
 from benchmr.geometry import as_path
 from benchmr.planners.base import Problem
 from benchmr.smoothers.base import Smoother, SmoothResult
@@ -62,7 +62,6 @@ class OmplSmoother(Smoother):
             f"{length_before:.4g} -> {path.cost(setup.objective).value():.4g}; re-validated with path.check(): "
             f"{verdict}"
         )
-        counters.steer_measured = uses_bridge(problem)  # OMPL's own spaces steer inside C++, unmeasured
         return SmoothResult(path_to_array(path), elapsed, message, counters)
 
 

@@ -19,9 +19,6 @@ from omegaconf.errors import ConfigKeyError
 
 from benchmr.backends.ompl.planners import OMPL_PLANNERS, REVERSE_EDGE_PLANNERS, OmplPlanner, declared_parameters
 from benchmr.backends.ompl.setup import seed_ompl
-from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
-from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
-from benchmr.backends.ompl.steering import OmplSteerFunction
 from benchmr.components import build
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
@@ -31,7 +28,9 @@ from benchmr.planners.base import PlanResult, Problem
 from benchmr.robots import Robot, point_robot, polygon_robot
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.steering.base import SteerFunction
+from benchmr.steering.dubins import DubinsSteer
 from benchmr.steering.linear import LinearSteer
+from benchmr.steering.reeds_shepp import ReedsSheppSteer
 
 CONF = Path(__file__).resolve().parents[3] / "conf"
 START = Pose(5.0, 5.0, 0.0)
@@ -113,10 +112,8 @@ def test_every_planner_with_every_steer_function(ompl_name: str, steer_name: str
     assert result.cost is not None and result.cost > 0
     assert result.nodes is not None and result.nodes >= 2
     assert result.collision_checks is not None and result.collision_checks > 0
-    if isinstance(steer, OmplSteerFunction):  # OMPL's own space steers in C++: not measured
-        assert result.steer_calls is None and result.steer_time_s is None
-    else:  # the bridge: every motion along the steer function's kernel, counted
-        assert result.steer_calls is not None and result.steer_calls > 0 and result.steer_time_s is not None
+    # the bridge: every motion along the steer function's kernel, counted
+    assert result.steer_calls is not None and result.steer_calls > 0 and result.steer_time_s is not None
     assert result.nearest_metric == steer.nearest_metric.describe()
     assert set(result.parameters) == set(declared_parameters(ompl_name))
     assert result.planning_time_s < time_limit + 0.2

@@ -23,8 +23,6 @@ from benchmr.backends.ompl.smoothers import (
     ShortcutSmoother,
     SimplifyMaxSmoother,
 )
-from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
-from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
 from benchmr.components import CONF_DIR, build
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
@@ -36,7 +34,9 @@ from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.smoothers.base import Smoother
 from benchmr.smoothers.none import NoSmoother
 from benchmr.steering.base import SteerFunction
+from benchmr.steering.dubins import DubinsSteer
 from benchmr.steering.linear import LinearSteer
+from benchmr.steering.reeds_shepp import ReedsSheppSteer
 
 START = Pose(5.0, 5.0, 0.0)
 GOAL = Pose(35.0, 35.0, math.pi / 2)

@@ -15,14 +15,14 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from benchmr.backends.ompl.steering import OmplDubinsSteer as DubinsSteer
-from benchmr.backends.ompl.steering import OmplReedsSheppSteer as ReedsSheppSteer
-from benchmr.backends.ompl.steering import OmplSteerFunction, ompl_yaw, state_space
+from benchmr.backends.ompl.steering import ompl_yaw, state_space
 from benchmr.components import CONF_DIR, build
 from benchmr.environments.base import Bounds
 from benchmr.isolation import run_isolated
 from benchmr.steering.base import SteerFunction
+from benchmr.steering.dubins import DubinsSteer
 from benchmr.steering.linear import LinearSteer
+from benchmr.steering.reeds_shepp import ReedsSheppSteer
 
 RADIUS = 2.5  # m
 STEERS: dict[str, Callable[[], SteerFunction]] = {
@@ -46,7 +46,7 @@ def test_flags() -> None:
 
 @pytest.mark.parametrize("radius", [0.0, -1.0, math.nan, math.inf])
 @pytest.mark.parametrize("cls", [DubinsSteer, ReedsSheppSteer])
-def test_turning_radius_must_be_positive(cls: type[OmplSteerFunction], radius: float) -> None:
+def test_turning_radius_must_be_positive(cls: type[SteerFunction], radius: float) -> None:
     with pytest.raises(ValueError, match="turning_radius must be a finite number > 0"):
         cls(radius)  # type: ignore[call-arg]
 
@@ -161,21 +161,24 @@ def test_resample_matches_ompl_path_interpolate(name: str) -> None:
     np.testing.assert_allclose(ours_short, theirs_short, atol=1e-12)  # more waypoints than asked: unchanged
 
 
-def test_state_space_is_fresh_bounded_and_never_pickled() -> None:
+def test_state_space_is_the_nearest_metric_fresh_and_bounded() -> None:
     def target() -> tuple[list[float], list[float], bool, float, float, bytes]:
         steer = ReedsSheppSteer(RADIUS)
-        before = steer.distance(np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 1.0]))
+        a, b = np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 1.0])
         space = state_space(steer, Bounds(-1.0, 2.0, 30.0, 40.0))
         other = state_space(steer)
         bounds = space.getBounds()
-        after = steer.distance(np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 1.0]))
-        return list(bounds.low), list(bounds.high), space is not other, before, after, pickle.dumps(steer)
+        start, goal = space.allocState(), space.allocState()
+        for state, pose in ((start, a), (goal, b)):
+            state.setX(pose[0]), state.setY(pose[1]), state.setYaw(pose[2])
+        return (list(bounds.low), list(bounds.high), space is not other, steer.distance(a, b),
+                space.distance(start, goal), pickle.dumps(steer))
 
-    low, high, fresh, before, after, pickled = in_child(target)
+    low, high, fresh, ours, theirs, pickled = in_child(target)
     assert low == [-1.0, 2.0] and high == [30.0, 40.0]
-    assert fresh and before == after
+    assert fresh and ours == theirs  # the Reeds-Shepp metric is exact: OMPL's space measures the same
     copy = pickle.loads(pickled)
-    assert isinstance(copy, ReedsSheppSteer) and copy.turning_radius == RADIUS and copy._space is None
+    assert isinstance(copy, ReedsSheppSteer) and copy.turning_radius == RADIUS
 
 
 @pytest.mark.parametrize("name", list(STEERS))
@@ -184,7 +187,6 @@ def test_steer_yaml_builds_with_the_robot_turning_radius(name: str) -> None:
     cfg = OmegaConf.create({"robot": {"turning_radius": 3.5}, "steer": node})
     steer = build(cfg.steer, "steer", name)
     assert isinstance(steer, SteerFunction) and steer.name == name
-    if isinstance(steer, OmplSteerFunction):
-        assert steer._space is None  # nothing of OMPL was created in this process
+    assert steer.nearest_metric.exact
     if name != "linear":
         assert steer.turning_radius == 3.5  # type: ignore[attr-defined]
