@@ -30,7 +30,11 @@ import numpy as np
 
 from benchmr.metrics.definitions import MetricMapping
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: the keys of ``paths.raw`` and ``paths.smoothed``
+PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions")
+#: path kinds (:mod:`benchmr.core.path`); null when there is no path
+PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
 
 #: every status a run can end with
@@ -54,8 +58,10 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "metrics": ("object", "{raw: metric block, smoothed: metric block or null when no smoother ran}"),
     "planner_parameters": ("object", "the planner's effective parameters, as the planner reports them"),
     "progress": ("list", "anytime progress: [{time (s since the solve started), best_cost}] for optimizing planners"),
-    "paths": ("object", "{raw, smoothed}: each {waypoints, trajectory} as [[x, y, yaw], ...]; the trajectory is "
-              "the path resampled as Bench-MR evaluates it (500 states); empty lists when there is no path"),
+    "paths": ("object", "{raw, smoothed}: each {kind, waypoints, trajectory, directions}; kind 'waypoints' (poses "
+              "joined by the steer function: trajectory = the path resampled as Bench-MR evaluates it, 500 states) "
+              "or 'trajectory' (a dense pose sequence evaluated as it is: waypoints empty, directions +1/-1 per "
+              "pose); poses as [[x m, y m, yaw rad], ...]; kind null and empty lists when there is no path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
                    "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
     "config": ("object", "the resolved configuration that ran"),
@@ -131,6 +137,9 @@ def read_record(path: Path) -> dict[str, Any]:
     except (OSError, json.JSONDecodeError) as exc:
         raise RecordError(f"{path}: not a readable JSON record ({exc})") from exc
     version = record.get("schema_version") if isinstance(record, dict) else None
+    if version in UPGRADES:
+        record = UPGRADES[version](record)
+        version = record["schema_version"]
     if version != SCHEMA_VERSION:
         raise RecordError(f"{path}: schema_version {version!r}, but this benchmr reads version {SCHEMA_VERSION}")
     try:
@@ -138,6 +147,27 @@ def read_record(path: Path) -> dict[str, Any]:
     except RecordError as exc:
         raise RecordError(f"{path}: {exc}") from exc
     return record
+
+
+def path_record(kind: str | None = None, waypoints: list[list[float]] | None = None,
+                trajectory: list[list[float]] | None = None, directions: list[float] | None = None) -> dict[str, Any]:
+    """One entry of ``paths`` (plain rows, see :func:`path_rows`); no arguments: no path."""
+    return {"kind": kind, "waypoints": waypoints or [], "trajectory": trajectory or [], "directions": directions or []}
+
+
+def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:
+    """Schema 1 -> 2: paths gained ``kind`` (every version-1 path is waypoints) and ``directions``."""
+    for variant in ("raw", "smoothed"):
+        path = record.get("paths", {}).get(variant)
+        if isinstance(path, dict):
+            path["kind"] = "waypoints" if path.get("waypoints") else None
+            path["directions"] = []
+    record["schema_version"] = 2
+    return record
+
+
+#: schema version -> the function that lifts such a record one version up (old sweeps stay readable)
+UPGRADES = {1: _upgrade_1}
 
 
 _TYPE_CHECKS = {
@@ -187,8 +217,11 @@ def validate_record(record: Mapping[str, Any]) -> None:
         if key not in record["provenance"]:
             raise RecordError(f"provenance.{key} is missing")
     for variant in ("raw", "smoothed"):
-        if not isinstance(record["paths"].get(variant), dict):
-            raise RecordError(f"paths.{variant} should be an object with waypoints and trajectory")
+        path = record["paths"].get(variant)
+        if not (isinstance(path, dict) and set(path) == set(PATH_FIELDS)):
+            raise RecordError(f"paths.{variant} should be an object with {', '.join(PATH_FIELDS)}")
+        if path["kind"] not in (None, *PATH_KINDS):
+            raise RecordError(f"paths.{variant}.kind {path['kind']!r} is not null or one of {PATH_KINDS}")
     for entry in record["progress"]:
         if not (isinstance(entry, dict) and set(entry) == {"time", "best_cost"}):
             raise RecordError(f"progress entries must be {{time, best_cost}}, got {entry!r}")

@@ -26,13 +26,15 @@ from benchmr.backends.base import Backend
 from benchmr.components import GROUPS, ConfigError, build
 from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
-from benchmr.core.path import WaypointPath
+from benchmr.core.path import Trajectory, WaypointPath
 from benchmr.geometry import Pose
 from benchmr.isolation import run_isolated
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
+    SCHEMA_VERSION,
     empty_metrics,
+    path_record,
     path_rows,
     provenance,
     run_id,
@@ -165,12 +167,8 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str,
     if plan.nearest_metric is not None:
         record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
     record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
-    record["paths"] = {
-        "raw": {"waypoints": path_rows(child.raw.waypoints), "trajectory": path_rows(child.raw.trajectory)},
-        "smoothed": {"waypoints": path_rows(child.smoothed.waypoints),
-                     "trajectory": path_rows(child.smoothed.trajectory)} if child.smoothed else
-                    {"waypoints": [], "trajectory": []},
-    }
+    record["paths"] = {"raw": _path_record(child.raw),
+                       "smoothed": _path_record(child.smoothed) if child.smoothed else path_record()}
     status, message = _status(plan, record["metrics"]["raw"])
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
@@ -240,6 +238,16 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 
+def _path_record(variant: PathVariant) -> dict[str, Any]:
+    path = variant.path
+    if len(path.poses) == 0:
+        return path_record()
+    if isinstance(path, Trajectory):
+        assert path.directions is not None
+        return path_record("trajectory", None, path_rows(variant.trajectory), path.directions.tolist())
+    return path_record("waypoints", path_rows(path.waypoints), path_rows(variant.trajectory))
+
+
 def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
     if not raw["found"]:
         return "failed", plan.message or "no path found within the time limit"
@@ -275,7 +283,7 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         target = (config.get(group) or {}).get("_target_")
         components[group] = {"name": choices.get(group, target or "unknown"), "target": target, "params": params}
     return {
-        "schema_version": 1,
+        "schema_version": SCHEMA_VERSION,
         "run_id": run_id(config),
         "status": "error",
         "message": "",
@@ -286,7 +294,7 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         "metrics": {"raw": empty_metrics(), "smoothed": None},
         "planner_parameters": {},
         "progress": [],
-        "paths": {"raw": {"waypoints": [], "trajectory": []}, "smoothed": {"waypoints": [], "trajectory": []}},
+        "paths": {"raw": path_record(), "smoothed": path_record()},
         "provenance": {},
         "config": config,
     }

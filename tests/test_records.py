@@ -18,6 +18,7 @@ from benchmr.records import (
     SCHEMA_VERSION,
     RecordError,
     empty_metrics,
+    path_record,
     provenance,
     read_record,
     run_id,
@@ -40,7 +41,7 @@ def minimal_record() -> dict[str, Any]:
         "metrics": {"raw": empty_metrics(), "smoothed": None},
         "planner_parameters": {},
         "progress": [{"time": 0.1, "best_cost": 12.0}],
-        "paths": {"raw": {"waypoints": [], "trajectory": []}, "smoothed": {"waypoints": [], "trajectory": []}},
+        "paths": {"raw": path_record(), "smoothed": path_record()},
         "provenance": provenance(datetime.now(UTC), 0.1, None),
         "config": {"seed": 1},
     }

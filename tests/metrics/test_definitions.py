@@ -31,7 +31,7 @@ def record_with(block: dict[str, Any]) -> dict[str, Any]:
         "schema_version": records.SCHEMA_VERSION, "run_id": run_id({"seed": 1}), "status": "failed", "message": "",
         "seed": 1, "time_limit": 1.0, "components": {}, "scenario": {}, "metrics": {"raw": block, "smoothed": None},
         "planner_parameters": {}, "progress": [],
-        "paths": {"raw": {"waypoints": [], "trajectory": []}, "smoothed": {"waypoints": [], "trajectory": []}},
+        "paths": {"raw": records.path_record(), "smoothed": records.path_record()},
         "provenance": provenance(datetime.now(UTC), 0.1, None), "config": {"seed": 1},
     }
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from benchmr.records import METRIC_BLOCK, empty_metrics, validate_record, write_record
+from benchmr.records import METRIC_BLOCK, SCHEMA_VERSION, empty_metrics, path_record, validate_record, write_record
 
 PLANNERS = ("rrt", "rrt_star")
 RATIOS = (0.1, 0.2)
@@ -134,7 +134,7 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
     )
     path = _trajectory((1.0 + seed) * (1 if planner == "rrt" else -1)) if flags["found"] and not invalid else []
     record = {
-        "schema_version": 1,
+        "schema_version": SCHEMA_VERSION,
         "run_id": f"{planner}-{ratio}-{seed}-{status or 'run'}",
         "status": status or ("failed" if not flags["found"] else "solved" if flags["exact"] else "approximate"),
         "message": "",
@@ -155,8 +155,8 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
         "planner_parameters": {"range": 1.0},
         "progress": [] if invalid else progress,
         "paths": {
-            "raw": {"waypoints": path[::4], "trajectory": path},
-            "smoothed": {"waypoints": path[::4] if smoothed else [], "trajectory": path if smoothed else []},
+            "raw": path_record("waypoints" if path else None, path[::4], path),
+            "smoothed": path_record("waypoints", path[::4], path) if smoothed and path else path_record(),
         },
         "provenance": {
             "benchmr_version": "0.1.0",

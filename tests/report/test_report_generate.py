@@ -94,9 +94,9 @@ def test_main_fails_clearly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert main([str(tmp_path / "absent")]) == 1
     assert "no such sweep folder" in capsys.readouterr().err
     record = make_record("rrt", 0.1, 1)
-    record["schema_version"] = 2
+    record["schema_version"] = 99
     path = tmp_path / "old" / "job" / "record.json"
     path.parent.mkdir(parents=True)
     path.write_text(json.dumps(record))
     assert main([str(tmp_path / "old")]) == 1
-    assert f"{path}: schema_version 2" in capsys.readouterr().err
+    assert f"{path}: schema_version 99" in capsys.readouterr().err

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, write_record
+from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, path_record, write_record
 from benchmr.report.figures import step_values
 from benchmr.report.table import (
     ReportWarning,
@@ -309,7 +309,7 @@ def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
         scenario={},
         metrics={"raw": empty_metrics(), "smoothed": None},
         progress=[],
-        paths={"raw": {"waypoints": [], "trajectory": []}, "smoothed": {"waypoints": [], "trajectory": []}},
+        paths={"raw": path_record(), "smoothed": path_record()},
     )
     write_record(record, sweep / "broken")
     runs, _ = collect(sweep)
