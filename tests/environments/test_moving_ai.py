@@ -17,7 +17,7 @@ from benchmr.environments.moving_ai import (
     read_scenarios,
     select_scenario,
 )
-from benchmr.planners.grid_search import grid_astar
+from benchmr.search.grid import grid_astar
 from benchmr.robots import point_robot
 
 FIXTURES = Path(__file__).resolve().parents[1] / "data" / "moving_ai"

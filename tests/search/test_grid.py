@@ -10,7 +10,7 @@ import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from benchmr.planners.grid_search import grid_astar
+from benchmr.search.grid import grid_astar
 
 SQRT2 = math.sqrt(2.0)
 
@@ -122,3 +122,16 @@ def test_bad_cells_are_rejected() -> None:
         grid_astar(occupied, (0, 0), (3, 0))
     with pytest.raises(ValueError, match="non-empty 2-D array"):
         grid_astar(np.zeros(5, dtype=bool), (0, 0), (0, 1))
+
+
+def test_grid_distances_agree_with_astar_from_every_cell() -> None:
+    from benchmr.search.grid import grid_distances
+
+    rng = np.random.default_rng(5)
+    occupied = rng.random((12, 15)) < 0.25
+    occupied[0, 0] = False
+    field = grid_distances(occupied, (0, 0))
+    assert field[0, 0] == 0.0 and np.all(np.isinf(field[occupied]))
+    for row, col in zip(*np.nonzero(~occupied), strict=True):
+        length, _ = grid_astar(occupied, (0, 0), (int(row), int(col)))
+        assert field[row, col] == pytest.approx(length) if np.isfinite(length) else np.isinf(field[row, col])

@@ -1,4 +1,5 @@
-"""Exact shortest paths on an 8-connected occupancy grid (A* with the octile heuristic).
+"""Exact shortest paths on an 8-connected occupancy grid: A* with the octile heuristic between two cells, and
+Dijkstra's distances from one cell to every cell (an exact heuristic for planners on the same grid).
 
 Moves cost 1 cell straight and sqrt(2) cells diagonally. By default a diagonal move needs both orthogonal
 cells beside it to be free (no corner cutting), which is how the Moving AI benchmark defines the optimal
@@ -15,6 +16,8 @@ import math
 import numpy as np
 from numba import njit
 
+from benchmr.search.heap import heap_grown, heap_pop, heap_push
+
 _SQRT2 = math.sqrt(2.0)
 # the 8 moves (row step, column step): 4 straight, then 4 diagonal
 _MOVES = np.array([[-1, 0], [1, 0], [0, -1], [0, 1], [-1, -1], [-1, 1], [1, -1], [1, 1]], dtype=np.int64)
@@ -28,63 +31,14 @@ def _octile(row: int, col: int, goal_row: int, goal_col: int) -> float:
 
 
 @njit(cache=True)
-def _heap_push(keys: np.ndarray, items: np.ndarray, size: int, key: float, item: int) -> int:
-    """Push onto a binary min-heap stored in ``keys``/``items``; returns the new size."""
-    position = size
-    keys[position] = key
-    items[position] = item
-    while position > 0:
-        parent = (position - 1) // 2
-        if keys[parent] <= keys[position]:
-            break
-        keys[parent], keys[position] = keys[position], keys[parent]
-        items[parent], items[position] = items[position], items[parent]
-        position = parent
-    return size + 1
-
-
-@njit(cache=True)
-def _heap_pop(keys: np.ndarray, items: np.ndarray, size: int) -> tuple[float, int, int]:
-    """Pop the smallest key; returns (key, item, new size)."""
-    key, item = keys[0], items[0]
-    size -= 1
-    keys[0] = keys[size]
-    items[0] = items[size]
-    position = 0
-    while True:
-        left = 2 * position + 1
-        if left >= size:
-            break
-        smallest = left
-        if left + 1 < size and keys[left + 1] < keys[left]:
-            smallest = left + 1
-        if keys[position] <= keys[smallest]:
-            break
-        keys[smallest], keys[position] = keys[position], keys[smallest]
-        items[smallest], items[position] = items[position], items[smallest]
-        position = smallest
-    return key, item, size
-
-
-@njit(cache=True)
-def _grown(keys: np.ndarray, items: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The heap's arrays copied into arrays of twice the capacity."""
-    new_keys = np.empty(2 * keys.size)
-    new_items = np.empty(2 * items.size, dtype=np.int64)
-    new_keys[: keys.size] = keys
-    new_items[: items.size] = items
-    return new_keys, new_items
-
-
-@njit(cache=True)
-def _astar(
+def _search(
     occupied: np.ndarray,
     start: int,
     goal: int,
     corner_cutting: bool,
     moves: np.ndarray,
-) -> tuple[float, np.ndarray]:
-    """A* over cell indices ``row * W + col``; returns (length in cells, parent array)."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """A* over cell indices ``row * W + col`` (``goal`` < 0: Dijkstra to every cell); returns (g, parents)."""
     height, width = occupied.shape
     cells = height * width
     g = np.full(cells, np.inf)
@@ -92,16 +46,18 @@ def _astar(
     closed = np.zeros(cells, dtype=np.bool_)
     keys = np.empty(1024)
     items = np.empty(1024, dtype=np.int64)
-    goal_row, goal_col = goal // width, goal % width
+    informed = goal >= 0
+    goal_row, goal_col = (goal // width, goal % width) if informed else (0, 0)
     g[start] = 0.0
     parent[start] = start
-    size = _heap_push(keys, items, 0, _octile(start // width, start % width, goal_row, goal_col), start)
+    first_key = _octile(start // width, start % width, goal_row, goal_col) if informed else 0.0
+    size = heap_push(keys, items, 0, first_key, start)
     while size > 0:
-        _, cell, size = _heap_pop(keys, items, size)
+        _, cell, size = heap_pop(keys, items, size)
         if closed[cell]:
             continue
         if cell == goal:
-            return g[goal], parent
+            return g, parent
         closed[cell] = True
         row, col = cell // width, cell % width
         for m in range(8):
@@ -125,11 +81,10 @@ def _astar(
                 g[neighbour] = candidate
                 parent[neighbour] = cell
                 if size == keys.size:
-                    keys, items = _grown(keys, items)
-                size = _heap_push(
-                    keys, items, size, candidate + _octile(next_row, next_col, goal_row, goal_col), neighbour
-                )
-    return np.inf, parent
+                    keys, items = heap_grown(keys, items)
+                estimate = _octile(next_row, next_col, goal_row, goal_col) if informed else 0.0
+                size = heap_push(keys, items, size, candidate + estimate, neighbour)
+    return g, parent
 
 
 def grid_astar(
@@ -152,20 +107,12 @@ def grid_astar(
 
     Raises ``ValueError`` if the grid is not 2-D or a cell is outside the grid or blocked.
     """
-    grid = np.ascontiguousarray(np.asarray(occupied, dtype=bool))
-    if grid.ndim != 2 or grid.size == 0:
-        raise ValueError(f"grid_astar: occupied must be a non-empty 2-D array, got shape {grid.shape}")
-    height, width = grid.shape
-    indices = []
-    for label, cell in (("start_cell", start_cell), ("goal_cell", goal_cell)):
-        row, col = (int(v) for v in cell)
-        if not (0 <= row < height and 0 <= col < width):
-            raise ValueError(f"grid_astar: {label} {(row, col)} is outside the {height} x {width} grid")
-        if grid[row, col]:
-            raise ValueError(f"grid_astar: {label} {(row, col)} is an occupied cell")
-        indices.append(row * width + col)
-    start, goal = indices
-    length, parent = _astar(grid, start, goal, bool(corner_cutting), _MOVES)
+    grid = _checked_grid(occupied, "grid_astar")
+    start, goal = (_cell_index(grid, cell, label, "grid_astar")
+                   for label, cell in (("start_cell", start_cell), ("goal_cell", goal_cell)))
+    width = grid.shape[1]
+    g, parent = _search(grid, start, goal, bool(corner_cutting), _MOVES)
+    length = g[goal]
     if not math.isfinite(length):
         return math.inf, np.zeros((0, 2), dtype=np.int64)
     chain = [goal]
@@ -174,3 +121,30 @@ def grid_astar(
     chain.reverse()
     flat = np.array(chain, dtype=np.int64)
     return float(length), np.stack([flat // width, flat % width], axis=1)
+
+
+def grid_distances(occupied: np.ndarray, source_cell: tuple[int, int], corner_cutting: bool = False) -> np.ndarray:
+    """Exact 8-connected path length (cells) from ``source_cell`` to every cell; ``inf`` where unreachable or
+    blocked. On a symmetric grid this is also the cost-to-go to ``source_cell``: an admissible and consistent
+    heuristic for any planner whose moves are no shorter than the grid's (lattice planners)."""
+    grid = _checked_grid(occupied, "grid_distances")
+    source = _cell_index(grid, source_cell, "source_cell", "grid_distances")
+    g, _ = _search(grid, source, -1, bool(corner_cutting), _MOVES)
+    return g.reshape(grid.shape)
+
+
+def _checked_grid(occupied: np.ndarray, who: str) -> np.ndarray:
+    grid = np.ascontiguousarray(np.asarray(occupied, dtype=bool))
+    if grid.ndim != 2 or grid.size == 0:
+        raise ValueError(f"{who}: occupied must be a non-empty 2-D array, got shape {grid.shape}")
+    return grid
+
+
+def _cell_index(grid: np.ndarray, cell: tuple[int, int], label: str, who: str) -> int:
+    height, width = grid.shape
+    row, col = (int(v) for v in cell)
+    if not (0 <= row < height and 0 <= col < width):
+        raise ValueError(f"{who}: {label} {(row, col)} is outside the {height} x {width} grid")
+    if grid[row, col]:
+        raise ValueError(f"{who}: {label} {(row, col)} is an occupied cell")
+    return row * width + col
