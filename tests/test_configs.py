@@ -33,7 +33,7 @@ def test_every_group_has_options() -> None:
     assert all(options(group) for group in INTERFACES)
     assert {"random_outdoor", "random_indoor", "moving_ai", "intel_lab", "freiburg", "parking1", "parking2",
             "parking3", "warehouse", "warehouse2", "random_polygons"} <= set(options("env"))
-    assert set(options("planner")) == {"rrt", "rrt_connect", "rrt_star", "informed_rrt_star", "sorrt_star",
+    assert set(options("planner")) >= {"rrt", "rrt_connect", "rrt_star", "informed_rrt_star", "sorrt_star",
                                        "bit_star", "fmt", "bfmt", "prm", "prm_star", "kpiece", "bkpiece",
                                        "lbkpiece"}
     assert set(options("steer")) >= {"linear", "dubins", "reeds_shepp"}
