@@ -1,0 +1,49 @@
+"""``benchmr-bench``: measurements that the README and the issues quote, each printed with its setup.
+
+    benchmr-bench collision env=random_indoor robot=car        # validity checks per second
+    benchmr-bench rrt env=random_indoor robot=car steer=reeds_shepp --runs 30
+    benchmr-bench isolation                                      # per-run cost of the forked child
+    benchmr-bench load env=boston_1_1024                         # environment load and distance field
+
+Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
+environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Sequence
+
+from benchmr.bench.collision import bench_collision
+from benchmr.bench.isolation import bench_isolation
+from benchmr.bench.load import bench_load
+from benchmr.bench.rrt import bench_rrt
+from benchmr.records import machine_provenance
+
+#: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
+#: module of this package with its function, listed here
+BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
+    "collision": lambda a: bench_collision(a.overrides, a.count),
+    "rrt": lambda a: bench_rrt(a.overrides, a.runs),
+    "isolation": lambda a: bench_isolation(a.runs * 10),
+    "load": lambda a: bench_load(a.overrides),
+}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="benchmr-bench", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("what", choices=sorted(BENCHES))
+    parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr")
+    parser.add_argument("--count", type=int, default=200_000, help="poses for 'collision'")
+    parser.add_argument("--runs", type=int, default=30, help="seeds for 'rrt', attempts for 'isolation'")
+    arguments = parser.parse_args(argv)
+    machine = machine_provenance()
+    print(f"# {machine['cpu_model']}, host {machine['host']}, Python {machine['python_version']}, "
+          f"OMPL {machine['ompl_version']}, benchmr {machine['benchmr_version']}")
+    BENCHES[arguments.what](arguments)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
