@@ -1,17 +1,26 @@
 """One benchmark run, from a resolved config to a record: the whole data flow in one place.
 
-    compose scenario → build problem (in a forked child) → plan → smooth → evaluate → write record
+    validate values → compose scenario (cached) → warm kernels → fork: build components, check them, plan,
+    smooth, evaluate → write record
 
-The parent process builds the scenario (environment, robot, start and goal) and the components from the config,
-and lets the components' backends prepare it (imports, compiled kernels), but creates no planning-library object:
-everything that plans runs in a forked child (:mod:`benchmr.isolation`), where each backend is prepared first
-(OMPL is seeded before any OMPL object exists), so that (scenario, planner, seed) is reproducible and a crash or a
-hang becomes a record instead of taking the caller down. Paths are densified, re-checked and evaluated by their
-kind (:mod:`benchmr.core.path`).
+The parent validates the run's values, composes the scenario (environment, robot, start and goal; reused while
+its config stays the same), builds the steer function and lets the backends prepare the process (imports,
+compiled kernels), but creates no planning-library object. Everything else runs in one forked child
+(:mod:`benchmr.isolation`) under one hard wall-clock limit until the planner returns and a post-processing limit
+after it, with a memory limit: building the planner, smoother and objective, their compatibility check, planning
+(each backend is prepared first: OMPL is seeded before any OMPL object exists, so (scenario, planner, seed) is
+reproducible), validating the planner's result, smoothing and evaluating. A crash, a hang or a memory hog becomes
+a record instead of taking the caller down. Paths are densified, re-checked and evaluated by their kind
+(:mod:`benchmr.core.path`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import importlib
+import json
+import math
+import os
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -28,7 +37,7 @@ from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
 from benchmr.core.path import Trajectory, WaypointPath
 from benchmr.geometry import Pose
-from benchmr.isolation import run_isolated
+from benchmr.isolation import ExpectedError, mark_planned, run_isolated
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
@@ -85,9 +94,11 @@ class PathVariant:
 
 @dataclass
 class ChildResult:
-    plan: PlanResult
-    raw: PathVariant
-    smoothed: PathVariant | None
+    """What the child sends back: the record's computed parts (plain data), its status and message."""
+
+    record: dict[str, Any]
+    status: str
+    message: str
     elapsed_s: float  # time spent in the child from its first line to its result (s)
 
 
@@ -125,89 +136,262 @@ def identity_config(cfg: DictConfig) -> dict[str, Any]:
 def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str, Any]:
     """Run one benchmark run and write its record into ``output_dir``; return the record.
 
-    Never raises for a failing planner, an invalid scenario or a bad component: those end as a record with the
-    matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
+    Never raises for a failing planner, an invalid scenario, a bad value or a bad component: those end as a
+    record with the matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
+    The parent composes the scenario (cached while it does not change) and the steer function, and warms the
+    compiled kernels; the planner, smoother and objective are built, checked, run and evaluated in the child.
     """
     started_at = datetime.now(UTC)
     clock = time.perf_counter()
     config = identity_config(cfg)
     record = _skeleton(config, choices)
-    isolation_time: float | None = None
     try:
-        scenario = compose_scenario(cfg, choices)
+        limits = run_limits(cfg)
+        scenario = _cached_scenario(cfg, choices)
         record["scenario"] = _scenario_summary(scenario, cfg)
-        components = build_components(cfg, choices)
-        components.planner.check_compatible(components.steer)
         motion_step = _motion_check_step(cfg, scenario)
-        time_limit = _time_limit(cfg)
+        steer = build(cfg.steer, "steer", choices.get("steer"))
     except (ConfigError, ValueError, FileNotFoundError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
     reason = scenario.invalid_reason()
     if reason is not None:
         return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
     try:
-        _prepare_parent(scenario, components, motion_step)
+        _prepare_parent(cfg, scenario, steer, motion_step)
     except (ValueError, NotImplementedError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
 
+    planner_name = choices.get("planner", "planner")
     outcome = run_isolated(
-        lambda: _plan_in_child(scenario, components, time_limit, motion_step, int(cfg.seed)),
-        hard_limit_s=time_limit + float(cfg.isolation.grace) + float(cfg.isolation.grace_fraction) * time_limit,
-    )
+        lambda: _run_in_child(cfg, choices, scenario, steer, limits, motion_step),
+        hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s, memory_limit=limits.memory_limit)
     if outcome.status != "ok" or outcome.value is None:
-        return _finish(record, outcome.status, outcome.message, output_dir, started_at, clock, outcome.wall_time_s)
+        status, message = outcome.status, outcome.message
+        if outcome.stage == "post" and status == "timeout":
+            # the planner returned within its limits: what ran out was the post-processing of its result
+            status = "error"
+            message = (f"{planner_name} returned within its time limit, but smoothing and evaluating its result "
+                       f"took longer than isolation.post_limit={limits.post_limit_s:g} s; killed")
+        return _finish(record, status, message, output_dir, started_at, clock, outcome.wall_time_s,
+                       planning_time=outcome.value if isinstance(outcome.value, float) else None)
     child: ChildResult = outcome.value
-    plan = child.plan
+    record.update(child.record)
     isolation_time = max(0.0, outcome.wall_time_s - child.elapsed_s)
-
-    record["metrics"]["raw"] = _evaluate(child.raw, scenario, plan)
-    if child.smoothed is not None:
-        record["metrics"]["smoothed"] = _evaluate(child.smoothed, scenario, plan)
-    record["planner_parameters"] = to_plain(plan.parameters)
-    if plan.nearest_metric is not None:
-        record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
-    record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
-    record["paths"] = {"raw": _path_record(child.raw),
-                       "smoothed": _path_record(child.smoothed) if child.smoothed else path_record()}
-    status, message = _status(plan, record["metrics"]["raw"])
-    if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
-        step = scenario.environment.dense_check_step
-        message += f"; the path collides when re-checked densely (poses at most {step:g} m apart)"
-    if child.smoothed is not None and child.smoothed.message:
-        message = f"{message}; smoother: {child.smoothed.message}" if message else f"smoother: {child.smoothed.message}"
-    return _finish(record, status, message, output_dir, started_at, clock, isolation_time)
+    return _finish(record, child.status, child.message, output_dir, started_at, clock, isolation_time)
 
 
-def _prepare_parent(scenario: Scenario, components: Components, motion_step: float) -> None:
+@dataclass(frozen=True)
+class RunLimits:
+    """The validated limits of one run. ``hard_limit_s`` runs from the fork to the planner's return (building
+    and checking the components included), ``post_limit_s`` from there to the evaluated result."""
+
+    time_limit: float  # s, the planner's budget
+    seed: int
+    hard_limit_s: float
+    post_limit_s: float
+    memory_limit: int | None  # bytes of address space of the run's child, None: unlimited
+
+
+def _number(cfg: DictConfig, key: str, expected: str, minimum: float = 0.0, strict: bool = True,
+            allow_null: bool = False) -> float | None:
+    """``cfg[key]`` as a finite float >= (or >, ``strict``) ``minimum``; else a ConfigError naming the key."""
+    value = OmegaConf.select(cfg, key, throw_on_missing=False)
+    if value is None and allow_null:
+        return None
+    number = float("nan")
+    if not isinstance(value, bool):
+        try:
+            number = float(value)
+        except (TypeError, ValueError, OverflowError):
+            number = float("nan")
+    if not math.isfinite(number) or number < minimum or (strict and number == minimum):
+        raise ConfigError(f"{key}: expected {expected}, got {value!r}")
+    return number
+
+
+def run_seed(cfg: DictConfig) -> int:
+    """The run's seed: an integer >= 0 (a ConfigError naming ``seed`` otherwise)."""
+    value = cfg.get("seed")
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ConfigError(f"seed: expected an integer >= 0, got {value!r}")
+    return int(value)
+
+
+def run_limits(cfg: DictConfig) -> RunLimits:
+    """Validate ``seed``, ``time_limit``, ``isolation.*``, ``motion_check_step`` and ``goal_tolerance`` (finite,
+    positive where they must be); return the run's limits. Raises ConfigError naming the key."""
+    seed = run_seed(cfg)
+    time_limit = cast(float, _number(cfg, "time_limit", "a positive number of seconds"))
+    grace = cast(float, _number(cfg, "isolation.grace", "a number of seconds >= 0", strict=False))
+    fraction = cast(float, _number(cfg, "isolation.grace_fraction", "a number >= 0", strict=False))
+    post = cast(float, _number(cfg, "isolation.post_limit", "a positive number of seconds"))
+    if OmegaConf.select(cfg, "isolation.memory_limit") == "auto":
+        memory_gib: float | None = default_memory_limit_gib()
+    else:
+        memory_gib = _number(cfg, "isolation.memory_limit", "a positive number of GiB, auto, or null for no limit",
+                             allow_null=True)
+    _number(cfg, "motion_check_step", "a positive length in metres, or null", allow_null=True)
+    _number(cfg, "goal_tolerance.position", "a positive distance in metres")
+    _number(cfg, "goal_tolerance.heading", "a positive angle in radians")
+    memory = None if memory_gib is None else int(memory_gib * 2**30)
+    return RunLimits(time_limit=time_limit, seed=seed, hard_limit_s=time_limit * (1 + fraction) + grace,
+                     post_limit_s=post, memory_limit=memory)
+
+
+def default_memory_limit_gib(workers: int | None = None) -> float:
+    """A memory limit per run below the machine's memory divided by the workers (GiB): 80 % of that share.
+
+    ``workers`` defaults to the sweep's worker count (``BENCHMR_SWEEP_WORKERS``), else the number of cores.
+    """
+    if workers is None:
+        with contextlib.suppress(ValueError):
+            workers = int(os.environ.get("BENCHMR_SWEEP_WORKERS", "0")) or None
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError):
+        return 4.0
+    share = total / max(1, workers or os.cpu_count() or 1)
+    return round(0.8 * share / 2**30, 1)
+
+
+_scenario_cache: tuple[str, Scenario] | None = None
+
+
+def _cached_scenario(cfg: DictConfig, choices: dict[str, str]) -> Scenario:
+    """:func:`compose_scenario`, reusing the last scenario while its config (environment, robot, goal
+    tolerance, all resolved: a seeded environment changes with the seed) stays the same."""
+    global _scenario_cache
+    key = json.dumps([OmegaConf.to_container(cfg[k], resolve=True) if k in cfg else None
+                      for k in ("env", "robot", "goal_tolerance")] + [choices.get("env"), choices.get("robot")],
+                     sort_keys=True, default=str)
+    if _scenario_cache is not None and _scenario_cache[0] == key:
+        return _scenario_cache[1]
+    scenario = compose_scenario(cfg, choices)
+    _scenario_cache = (key, scenario)
+    return scenario
+
+
+def _target_backends(cfg: DictConfig) -> list[Backend]:
+    """The backends that the planner's and the smoother's classes name, found without building them."""
+    backends: dict[int, Backend] = {}
+    for group in ("planner", "smoother"):
+        target = OmegaConf.select(cfg, f"{group}._target_")
+        if not isinstance(target, str) or "." not in target:
+            continue
+        module, _, name = target.rpartition(".")
+        try:
+            backend = getattr(importlib.import_module(module), name).backend
+        except Exception:  # a bad target is reported by the child's build, with the file and the key
+            continue
+        if isinstance(backend, Backend):
+            backends.setdefault(id(backend), backend)
+    return list(backends.values())
+
+
+def _prepare_parent(cfg: DictConfig, scenario: Scenario, steer: SteerFunction, motion_step: float) -> None:
     """Let the backends import what the child should inherit, and compile the motion check's kernels here, once
     per process, instead of in every child. Raises ``NotImplementedError`` for a checker without a kernel."""
-    for backend in components.backends:
+    for backend in _target_backends(cfg):
         backend.prepare_parent()
     start = np.asarray(scenario.start, dtype=float)
-    MotionChecker(components.steer, scenario.collision_checker, motion_step,
-                  scenario.robot.circumscribed_radius).warm_up(start)
+    MotionChecker(steer, scenario.collision_checker, motion_step, scenario.robot.circumscribed_radius).warm_up(start)
 
 
-def _plan_in_child(scenario: Scenario, components: Components, time_limit: float, motion_step: float,
-                   seed: int) -> ChildResult:
-    """Everything that touches the planning backends: runs in the forked child only."""
+def _run_in_child(cfg: DictConfig, choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
+                  limits: RunLimits, motion_step: float) -> ChildResult:
+    """Build the planner, smoother and objective, check them, plan, smooth and evaluate: in the forked child only.
+
+    Calls :func:`mark_planned` with the planning time when the planner returns (the post-processing limit
+    applies from then on). A configuration problem or an invalid planner result raises ExpectedError.
+    """
     clock = time.perf_counter()
+    try:
+        components = Components(
+            planner=build(cfg.planner, "planner", choices.get("planner")), steer=steer,
+            smoother=build(cfg.smoother, "smoother", choices.get("smoother")),
+            objective=build(cfg.objective, "objective", choices.get("objective")))
+        components.planner.check_compatible(steer)
+    except (ConfigError, ValueError) as exc:
+        raise ExpectedError(str(exc)) from None
     for backend in components.backends:
-        backend.prepare_child(seed)
-    problem = Problem(scenario=scenario, steer=components.steer, checker=scenario.collision_checker,
-                      objective=components.objective, time_limit=time_limit, motion_check_step=motion_step,
-                      seed=seed)
+        backend.prepare_child(limits.seed)
+    problem = Problem(scenario=scenario, steer=steer, checker=scenario.collision_checker,
+                      objective=components.objective, time_limit=limits.time_limit, motion_check_step=motion_step,
+                      seed=limits.seed)
     problem.reset_counters()
     plan = components.planner.solve(problem)
-    raw = _variant(plan.path, scenario, components.steer, _plan_counters(plan))
+    planning_time = plan.planning_time_s if isinstance(plan, PlanResult) else None
+    mark_planned(float(planning_time) if isinstance(planning_time, (int, float)) else None)
+    violation = plan_violation(plan)
+    if violation is not None:
+        raise ExpectedError(f"planner {choices.get('planner', components.planner.name)!r} returned an invalid "
+                            f"result: {violation}")
+    raw = _variant(plan.path, scenario, steer, _plan_counters(plan))
     smoothed = None
     if len(plan.waypoints) >= 2 and components.smoother.name != "none":
         problem.reset_counters()
         result = components.smoother.smooth(plan.waypoints, problem)
-        smoothed = _variant(WaypointPath(result.waypoints), scenario, components.steer, result.counters)
+        smoothed = _variant(WaypointPath(result.waypoints), scenario, steer, result.counters)
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
-    return ChildResult(plan=plan, raw=raw, smoothed=smoothed, elapsed_s=time.perf_counter() - clock)
+    record, status, message = _evaluated(plan, raw, smoothed, scenario)
+    return ChildResult(record=record, status=status, message=message, elapsed_s=time.perf_counter() - clock)
+
+
+def plan_violation(plan: object) -> str | None:
+    """What is wrong with a planner's result (status, finite times, counts, path shape, finite states), or None."""
+    if not isinstance(plan, PlanResult):
+        return f"expected a PlanResult, got {type(plan).__name__}"
+    if plan.status not in ("exact", "approximate", "failed"):
+        return f"status {plan.status!r} is not one of exact, approximate, failed"
+    checks: list[tuple[str, Any, bool]] = [("planning_time_s", plan.planning_time_s, False),
+                                           ("collision_time_s", plan.collision_time_s, True),
+                                           ("steer_time_s", plan.steer_time_s, True)]
+    for name, value, optional in checks:
+        if value is None and optional:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
+                or not math.isfinite(float(value)) or float(value) < 0:
+            return f"{name} is {value!r} (expected a finite number of seconds >= 0)"
+    for name, value in (("nodes", plan.nodes), ("collision_checks", plan.collision_checks),
+                        ("steer_calls", plan.steer_calls)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0):
+            return f"{name} is {value!r} (expected an integer >= 0 or None)"
+    if plan.cost is not None and not (isinstance(plan.cost, (int, float, np.floating)) and not math.isnan(plan.cost)):
+        return f"cost is {plan.cost!r} (expected a number or None)"
+    if not isinstance(plan.path, PlannedPath):
+        return f"path is a {type(plan.path).__name__}, not a WaypointPath or a Trajectory"
+    poses = np.asarray(plan.path.poses)
+    if poses.ndim != 2 or poses.shape[1] != 3:
+        return f"the path's poses have shape {poses.shape} (expected (N, 3): x, y, yaw)"
+    if not np.all(np.isfinite(poses)):
+        return "the path has non-finite states (NaN or infinity)"
+    if plan.status != "failed" and len(poses) == 0:
+        return f"status {plan.status!r} with an empty path"
+    for entry in plan.progress:
+        if len(entry) != 2 or not all(math.isfinite(float(v)) for v in entry):
+            return f"progress entry {entry!r} is not a pair of finite numbers (s, cost)"
+    return None
+
+
+def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
+               scenario: Scenario) -> tuple[dict[str, Any], str, str]:
+    """The record's metrics, parameters, progress and paths, with the run's status and message."""
+    record: dict[str, Any] = {"metrics": {"raw": _evaluate(raw, scenario, plan), "smoothed": None}}
+    if smoothed is not None:
+        record["metrics"]["smoothed"] = _evaluate(smoothed, scenario, plan)
+    record["planner_parameters"] = to_plain(plan.parameters)
+    if plan.nearest_metric is not None:
+        record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
+    record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
+    record["paths"] = {"raw": _path_record(raw), "smoothed": _path_record(smoothed) if smoothed else path_record()}
+    status, message = _status(plan, record["metrics"]["raw"])
+    if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
+        step = scenario.environment.dense_check_step
+        message += f"; the path collides when re-checked densely (poses at most {step:g} m apart)"
+    if smoothed is not None and smoothed.message:
+        message = f"{message}; smoother: {smoothed.message}" if message else f"smoother: {smoothed.message}"
+    return record, status, message
 
 
 def _plan_counters(plan: PlanResult) -> Counters | None:
@@ -256,24 +440,12 @@ def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
     return "approximate", plan.message or "the path does not reach the goal within the goal tolerance"
 
 
-def _time_limit(cfg: DictConfig) -> float:
-    value = cfg.get("time_limit")
-    try:
-        seconds = float(value)
-    except (TypeError, ValueError):
-        seconds = float("nan")
-    if not (seconds > 0 and seconds < float("inf")):
-        raise ConfigError(f"time_limit: expected a positive number of seconds, got {value!r}")
-    return seconds
-
-
 def _motion_check_step(cfg: DictConfig, scenario: Scenario) -> float:
     step = cfg.get("motion_check_step")
     if step is None:
         return scenario.environment.motion_check_step
-    if not float(step) > 0:
-        raise ConfigError(f"motion_check_step: expected a positive length in metres, got {step}")
-    return float(step)
+    value = _number(cfg, "motion_check_step", "a positive length in metres, or null")
+    return cast(float, value)
 
 
 def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]:
@@ -303,9 +475,10 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
 def _as_number(value: Any, kind: type) -> Any:
     """``value`` as ``kind`` for the record's header, or 0 when it is not a number (the run then ends as error)."""
     try:
-        return kind(value)
+        number = kind(value)
     except (TypeError, ValueError, OverflowError):
         return kind(0)
+    return number if math.isfinite(number) else kind(0)
 
 
 def _scenario_summary(scenario: Scenario, cfg: DictConfig) -> dict[str, Any]:
@@ -333,7 +506,9 @@ def _safe_step(cfg: DictConfig, scenario: Scenario) -> float | None:
 
 
 def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path, started_at: datetime,
-            clock: float, isolation_time: float | None) -> dict[str, Any]:
+            clock: float, isolation_time: float | None, planning_time: float | None = None) -> dict[str, Any]:
+    if planning_time is not None:  # the planner returned, what came after it failed
+        record["metrics"]["raw"]["planning_time"] = planning_time
     record["status"] = status
     record["message"] = message
     record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time)

@@ -19,9 +19,11 @@ motion_check_step: null    # m between collision checks along a motion while pla
 goal_tolerance:            # a path is exact when its last pose is this close to the goal
   position: 0.1            # m
   heading: 0.1             # rad
-isolation:                 # each planning attempt runs in a forked child, killed after
-  grace: 5.0               #   time_limit + grace + grace_fraction * time_limit seconds
-  grace_fraction: 0.5
+isolation:                 # each run's components, planning and evaluation run in a forked child, killed
+  grace: 5.0               #   when the planner has not returned after time_limit + grace + grace_fraction *
+  grace_fraction: 0.5      #   time_limit seconds (s; building and checking the components count here)
+  post_limit: 60.0         # s for smoothing and evaluating after the planner returned (then: error, not timeout)
+  memory_limit: auto       # GiB of address space per run; auto: 80 % of the machine's memory / workers; null: none
 
 experiment:               # set by an experiment file in sweeps/ (part of the run id: bump the version to re-run)
   name: null

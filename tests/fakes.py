@@ -57,3 +57,86 @@ class ArcPlanner(Planner):
         poses = np.column_stack([cx + 5.0 * np.sin(yaw - angles), cy - 5.0 * np.cos(yaw - angles), yaw - angles])
         poses[:, 2] = (poses[:, 2] + math.pi) % (2 * math.pi) - math.pi
         return PlanResult("approximate", Trajectory(poses, -np.ones(len(poses))), planning_time_s=0.001)
+
+
+class SegfaultingConstructorPlanner(Planner):
+    """Dies from a segmentation fault while it is built (a binding that crashes in its constructor)."""
+
+    def __init__(self) -> None:
+        ctypes.string_at(0)
+
+    def solve(self, problem: Problem) -> PlanResult:
+        raise AssertionError("unreachable")
+
+
+class HangingConstructorPlanner(Planner):
+    """Never finishes being built."""
+
+    def __init__(self) -> None:
+        time.sleep(3600)
+
+    def solve(self, problem: Problem) -> PlanResult:
+        raise AssertionError("unreachable")
+
+
+class SegfaultingCheckPlanner(RaisingPlanner):
+    """Dies from a segmentation fault in its compatibility check."""
+
+    def check_compatible(self, steer: object) -> None:
+        ctypes.string_at(0)
+
+
+class HangingCheckPlanner(RaisingPlanner):
+    """Hangs in its compatibility check."""
+
+    def check_compatible(self, steer: object) -> None:
+        time.sleep(3600)
+
+
+class MemoryHogPlanner(Planner):
+    """Allocates memory until something stops it."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        hoard = []
+        while True:
+            hoard.append(bytearray(256 * 2**20))
+
+
+class SpawningPlanner(Planner):
+    """Starts a helper process (writing its pid to ``pid_file``), then ignores its time limit."""
+
+    def __init__(self, pid_file: str) -> None:
+        self.pid_file = pid_file
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import subprocess
+
+        helper = subprocess.Popen(["sleep", "600"])
+        with open(self.pid_file, "w") as stream:
+            stream.write(str(helper.pid))
+        time.sleep(3600)
+        raise AssertionError("unreachable")
+
+
+class NanTimePlanner(Planner):
+    """Returns a planning time of NaN."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        return PlanResult("failed", planning_time_s=float("nan"))
+
+
+class HugePathPlanner(Planner):
+    """Returns, at once, a straight path of ``waypoints`` waypoints, 0.5 m along the start's heading."""
+
+    def __init__(self, waypoints: int = 2_000_000) -> None:
+        self.waypoints = waypoints
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import numpy as np
+
+        from benchmr.core.path import WaypointPath
+
+        x, y, yaw = problem.scenario.start
+        steps = np.linspace(0.0, 0.5, self.waypoints)
+        poses = np.column_stack([x + steps * np.cos(yaw), y + steps * np.sin(yaw), np.full(len(steps), yaw)])
+        return PlanResult("approximate", WaypointPath(poses), planning_time_s=0.01)

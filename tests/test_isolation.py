@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -51,3 +52,46 @@ def test_unpicklable_result_is_error() -> None:
     outcome = run_isolated(lambda: (lambda: None), hard_limit_s=10)
     assert outcome.status == "error"
     assert "could not be sent back" in outcome.message
+
+
+def test_memory_limit_ends_as_crashed() -> None:
+    def hog() -> None:
+        hoard = []
+        while True:
+            hoard.append(np.ones(2**24))
+
+    outcome = run_isolated(hog, hard_limit_s=60, memory_limit=3 * 2**30)
+    assert outcome.status == "crashed"
+    assert "memory limit of 3.00 GiB" in outcome.message
+
+
+def test_post_processing_has_its_own_limit() -> None:
+    from benchmr.isolation import mark_planned
+
+    def plan_then_work(work_s: float) -> str:
+        mark_planned(0.01)
+        time.sleep(work_s)
+        return "done"
+
+    outcome = run_isolated(lambda: plan_then_work(1.0), hard_limit_s=0.5, post_limit_s=10)
+    assert outcome.status == "ok" and outcome.value == "done" and outcome.planned_s is not None
+    outcome = run_isolated(lambda: plan_then_work(60), hard_limit_s=10, post_limit_s=0.3)
+    assert outcome.status == "timeout" and outcome.stage == "post" and outcome.value == 0.01
+
+
+def test_processes_the_child_started_end_with_it() -> None:
+    import subprocess
+
+    def spawn() -> int:
+        return subprocess.Popen(["sleep", "600"]).pid
+
+    outcome = run_isolated(spawn, hard_limit_s=10)
+    assert outcome.status == "ok" and isinstance(outcome.value, int)
+    for _ in range(50):
+        status = f"/proc/{outcome.value}/status"
+        if not os.path.exists(status) or "State:\tZ" in Path(status).read_text():
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(outcome.value, 9)
+        raise AssertionError("a process started in the child outlived it")

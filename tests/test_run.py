@@ -107,3 +107,91 @@ def test_bad_time_limit_is_an_error_record(compose_run: Composer, tmp_path: Path
     record = run(cfg, choices, tmp_path)
     assert record["status"] == "error"
     assert record["message"].startswith("time_limit: expected a positive number of seconds")
+
+
+def _with_planner(cfg, target: str, **params: object):  # type: ignore[no-untyped-def]
+    with open_dict(cfg):
+        cfg.planner = OmegaConf.create({"_target_": target, **params})
+    return cfg
+
+
+@pytest.mark.parametrize(("planner", "status", "words"), [
+    ("fakes.SegfaultingConstructorPlanner", "crashed", "SIGSEGV"),
+    ("fakes.HangingConstructorPlanner", "timeout", "hard limit"),
+    ("fakes.SegfaultingCheckPlanner", "crashed", "SIGSEGV"),
+    ("fakes.HangingCheckPlanner", "timeout", "hard limit"),
+])
+def test_building_and_checking_the_planner_runs_in_the_child(compose_run: Composer, tmp_path: Path, planner: str,
+                                                             status: str, words: str) -> None:
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=0.5")
+    record = run(_with_planner(cfg, planner), choices, tmp_path)
+    assert record["status"] == status
+    assert words in record["message"]
+    assert read_record(tmp_path / "record.json")["status"] == status
+
+
+def test_memory_hog_is_crashed_at_the_memory_limit(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=30", "isolation.memory_limit=3")
+    record = run(_with_planner(cfg, "fakes.MemoryHogPlanner"), choices, tmp_path)
+    assert record["status"] == "crashed"
+    assert "memory limit" in record["message"] and "3.00 GiB" in record["message"]
+
+
+def test_helper_process_is_killed_with_the_run(compose_run: Composer, tmp_path: Path) -> None:
+    import os
+    import time
+
+    pid_file = tmp_path / "helper.pid"
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=1")
+    record = run(_with_planner(cfg, "fakes.SpawningPlanner", pid_file=str(pid_file)), choices, tmp_path)
+    assert record["status"] == "timeout"
+    helper = int(pid_file.read_text())
+    for _ in range(50):  # the helper was SIGKILLed; it is gone once init reaps it
+        if not Path(f"/proc/{helper}").exists() or "State:\tZ" in Path(f"/proc/{helper}/status").read_text():
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(helper, 9)
+        raise AssertionError("the planner's helper process survived its run")
+
+
+def test_nan_planning_time_is_an_error_naming_the_planner(compose_run: Composer, tmp_path: Path) -> None:
+    cfg, choices = compose_run(*QUICK)
+    record = run(_with_planner(cfg, "fakes.NanTimePlanner"), choices, tmp_path)
+    assert record["status"] == "error"
+    assert "planner 'rrt' returned an invalid result: planning_time_s is nan" in record["message"]
+    from benchmr.app import summary_line
+
+    assert "[error]" in summary_line(record, tmp_path / "record.json")
+
+
+def test_slow_post_processing_is_not_a_planner_timeout(compose_run: Composer, tmp_path: Path) -> None:
+    # 200,000 waypoints take seconds to densify and evaluate: far beyond the 0.8 s hard limit of the planner,
+    # which returned at once
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=0.5")
+    record = run(_with_planner(cfg, "fakes.HugePathPlanner", waypoints=200_000), choices, tmp_path)
+    assert record["status"] == "approximate", record["message"]
+    assert len(record["paths"]["raw"]["waypoints"]) == 200_000
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=0.5", "isolation.post_limit=0.3")
+    record = run(_with_planner(cfg, "fakes.HugePathPlanner", waypoints=200_000), choices, tmp_path / "short")
+    assert record["status"] == "error"
+    assert "returned within its time limit" in record["message"] and "isolation.post_limit" in record["message"]
+    assert record["metrics"]["raw"]["planning_time"] == pytest.approx(0.01)
+
+
+@pytest.mark.parametrize(("override", "key"), [
+    ("time_limit=inf", "time_limit"), ("time_limit=nan", "time_limit"), ("time_limit=1e400", "time_limit"),
+    ("seed=abc", "seed"), ("seed=-1", "seed"), ("isolation.grace=abc", "isolation.grace"),
+    ("isolation.grace=-10", "isolation.grace"), ("isolation.grace_fraction=nan", "isolation.grace_fraction"),
+    ("isolation.memory_limit=0", "isolation.memory_limit"), ("isolation.post_limit=-1", "isolation.post_limit"),
+    ("motion_check_step=0", "motion_check_step"), ("motion_check_step=inf", "motion_check_step"),
+    ("goal_tolerance.position=-0.1", "goal_tolerance.position"), ("goal_tolerance.heading=nan",
+                                                                  "goal_tolerance.heading"),
+])
+def test_bad_value_is_an_error_record_naming_the_key(compose_run: Composer, tmp_path: Path, override: str,
+                                                     key: str) -> None:
+    cfg, choices = compose_run(*QUICK, override)
+    record = run(cfg, choices, tmp_path)
+    assert record["status"] == "error"
+    assert record["message"].startswith(f"{key}: expected"), record["message"]
+    assert read_record(tmp_path / "record.json")["status"] == "error"
