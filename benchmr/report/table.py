@@ -343,3 +343,25 @@ def physical_parameters(runs: pd.DataFrame) -> tuple[list[str], dict[str, str]]:
         else:
             quantities.append(column)
     return quantities, others
+
+
+def swept_axes(runs: pd.DataFrame) -> list[str]:
+    """The parameter columns the sweep varies besides the component choices: ``time_limit`` (within an
+    environment) and every scalar
+    ``<group>.<key>`` that takes more than one value among the runs of one option of its group (a planner
+    parameter that only differs between planners is not swept); seeds left out."""
+    axes = (
+        ["time_limit"]
+        if "time_limit" in runs.columns and _parameter_varies_within_an_environment(runs, "time_limit")
+        else []
+    )
+    for column in runs.columns:
+        group = column.split(".", 1)[0]
+        if "." not in column or group not in GROUPS or group not in runs.columns:
+            continue
+        if column.rsplit(".", 1)[-1] == "seed" or pd.api.types.is_bool_dtype(runs[column]):
+            continue
+        values = runs[column].astype(object).where(runs[column].notna(), "<none>").astype(str)
+        if bool((values.groupby(runs[group]).nunique() > 1).any()):
+            axes.append(column)
+    return axes

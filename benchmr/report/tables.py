@@ -1,34 +1,45 @@
-"""Summary tables like the paper's: per planner (and steer function / smoother where the sweep varies them).
+"""Summary tables: per planner (and per environment, swept parameter, steer function and smoother where the sweep
+varies them), with intervals and tests (:mod:`benchmr.report.statistics`).
 
-Shares (found, exact, collision-free) are percentages of the runs that count (status not invalid_scenario or
-error); exact and collision-free also require a path. The planning time is the mean ± std over those runs
-(for a smoothed path, planning time plus smoothing time, as Bench-MR's smoother statistics); the path metrics
-are the mean ± std over the paths found. A standard deviation needs two values; with one it is left out.
+Which runs count: every run whose status is not invalid_scenario or error. Success is an exact path (found and
+within the goal tolerance); its share gets Wilson's 95 % interval. Quality metrics are taken over the exact paths
+only (an approximate path that stops short of the goal would look short: its quality is missing, never pooled);
+the planning time over every run that counts, an unsolved run censored at its time limit (it enters medians and
+rank tests as larger than every measured time). Medians carry a 95 % interval from order statistics (ten runs or
+more per group: six at the least), n stated. Planners are compared pairwise within each group (Wilcoxon
+signed-rank over runs on the same scenario and seed, Mann-Whitney otherwise; Holm-adjusted over the comparisons
+of one metric; Cliff's delta), and ranked over all scenarios with Friedman's test (Nemenyi's critical
+difference). The mean ± std table of the paper stays, over the same rows.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
 from benchmr.metrics.definitions import Metric, MetricMapping
-from benchmr.report.table import counted, variant_view, varying
+from benchmr.metrics.definitions import metric as metric_definition
+from benchmr.report import statistics
+from benchmr.report.table import counted, swept_axes, variant_view, varying
 
 #: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
-#: metric's decimals; effort metrics over all the runs that count, the others over the paths found)
+#: metric's decimals; effort metrics over all the runs that count, the others over the exact paths)
 SUMMARY_METRICS: Mapping[str, Metric] = MetricMapping(lambda m: m, where=lambda m: "summary" in m.shown_in)
 #: the share columns: the outcome metrics, by name, with their headings
 SHARES: Mapping[str, str] = MetricMapping(lambda m: f"{m.label} %", where=lambda m: m.kind == "outcome")
+#: the metric that an unsolved run enters as censored at its time limit (the others: missing)
+CENSORED_METRIC = "planning_time"
 
 
 def summary_keys(runs: pd.DataFrame) -> list[str]:
     """The grouping of the summary: the environment where it varies (as the paper's tables, one block per
-    environment: path lengths of different maps do not pool), the planner, then steer and smoother where they
-    vary, then the path variant where smoothers ran."""
+    environment: path lengths of different maps do not pool), the swept parameters
+    (:func:`benchmr.report.table.swept_axes`), the planner, then steer and smoother where they vary, then the
+    path variant where smoothers ran."""
     rows = counted(runs)
-    keys = (["env"] if varying(rows, "env") else []) + ["planner"]
+    keys = (["env"] if varying(rows, "env") else []) + swept_axes(rows) + ["planner"]
     keys += [c for c in ("steer", "smoother") if varying(rows, c)]
     if (rows["variant"] == "smoothed").any():
         keys.append("variant")
@@ -48,27 +59,81 @@ def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
+def solved(rows: pd.DataFrame) -> pd.Series:
+    """Rows with an exact path (found and within the goal tolerance)."""
+    return rows["found"].fillna(False).astype(bool) & rows["exact"].fillna(False).astype(bool)
+
+
+def statistic_rows(runs: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
+    """The rows the statistics are taken over: the counted runs (raw and, where ``keys`` has ``variant``,
+    smoothed), each summary metric as a float; quality metrics NaN where the path is not exact, the planning
+    time +inf (censored) where the run is unsolved."""
+    rows = variant_rows(runs, smoothed="variant" in keys).copy()
+    exact = solved(rows)
+    for metric, definition in SUMMARY_METRICS.items():
+        values = rows[metric].astype(float)
+        if metric == CENSORED_METRIC:
+            rows[metric] = values.where(exact, math.inf)
+        elif definition.kind != "effort":
+            rows[metric] = values.where(exact)
+        else:
+            rows[metric] = values
+    rows["seed"] = rows["seed"].astype(int)
+    return rows
+
+
+def _key_dict(keys: Sequence[str], key: object) -> dict[str, object]:
+    return dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
+
+
 def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
-    """Numbers of the summary: per group, ``runs``, the three shares (%) and ``<metric>_mean``/``<metric>_std``."""
+    """Numbers of the summary, per group: ``runs``, the three shares (%), ``success_low``/``success_high`` (%,
+    Wilson's interval of the exact share), ``exact_paths``, and for each summary metric ``<metric>_median``,
+    ``<metric>_low``, ``<metric>_high`` (95 %; +inf: censored), ``<metric>_n`` and ``<metric>_mean`` /
+    ``<metric>_std`` (quality over the exact paths; the planning time's mean over the runs, its median censored)."""
     keys = summary_keys(runs)
-    rows = variant_rows(runs, smoothed="variant" in keys)
+    rows = statistic_rows(runs, keys)
+    raw_times = variant_rows(runs, smoothed="variant" in keys)["planning_time"].astype(float)
     found = rows["found"].fillna(False).astype(bool)
     table = []
-    for key, group in rows.groupby(keys, sort=True):
-        entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
+    for key, group in rows.groupby(keys, sort=True, dropna=False):
+        entry = _key_dict(keys, key)
         entry["runs"] = len(group)
         ok = found.loc[group.index]
         for column in SHARES:
             hit = ok if column == "found" else ok & group[column].fillna(False).astype(bool)
             entry[column] = 100.0 * hit.mean()
-        for metric, definition in SUMMARY_METRICS.items():
-            over = group if definition.kind == "effort" else group.loc[ok]
-            values = over[metric].astype(float)
-            values = values.dropna()
-            entry[f"{metric}_mean"] = values.mean() if len(values) else math.nan
-            entry[f"{metric}_std"] = values.std() if len(values) > 1 else math.nan
+        exact = int(solved(group).sum())
+        low, high = statistics.wilson_interval(exact, len(group))
+        entry["success_low"], entry["success_high"] = 100.0 * low, 100.0 * high
+        entry["exact_paths"] = exact
+        for metric in SUMMARY_METRICS:
+            values = group[metric].dropna()
+            entry[f"{metric}_n"] = len(values)
+            median, low, high = statistics.median_interval(values.to_numpy())
+            entry[f"{metric}_median"], entry[f"{metric}_low"], entry[f"{metric}_high"] = median, low, high
+            plain = raw_times.loc[group.index].dropna() if metric == CENSORED_METRIC else values
+            entry[f"{metric}_mean"] = plain.mean() if len(plain) else math.nan
+            entry[f"{metric}_std"] = plain.std() if len(plain) > 1 else math.nan
         table.append(entry)
     return pd.DataFrame(table)
+
+
+def _number(value: float, decimals: int, limit: str = "> limit") -> str:
+    if math.isnan(value):
+        return "–"
+    if math.isinf(value):
+        return limit
+    return f"{value:.{decimals}f}"
+
+
+def _median_cell(row: Mapping[str, object], metric: str, decimals: int) -> str:
+    median = float(row[f"{metric}_median"])  # type: ignore[arg-type]
+    if math.isnan(median):
+        return "–"
+    low, high = float(row[f"{metric}_low"]), float(row[f"{metric}_high"])  # type: ignore[arg-type]
+    interval = "" if math.isnan(low) else f" [{_number(low, decimals)}, {_number(high, decimals)}]"
+    return f"{_number(median, decimals)}{interval}"
 
 
 def _mean_std(mean: float, std: float, decimals: int, plus_minus: str) -> str:
@@ -79,10 +144,33 @@ def _mean_std(mean: float, std: float, decimals: int, plus_minus: str) -> str:
     return f"{mean:.{decimals}f}{plus_minus}{std:.{decimals}f}"
 
 
-def _formatted(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[list[str]]:
+def _key_cells(row: Mapping[str, object], keys: Sequence[str]) -> list[str]:
+    from benchmr.report.figures.common import value_text
+
+    return ["–" if pd.isna(row[k]) else value_text(row[k]) for k in keys]
+
+
+def _median_rows(stats: pd.DataFrame, keys: list[str]) -> list[list[str]]:
     lines = []
     for _, row in stats.iterrows():
-        cells = [str(row[k]) for k in keys] + [str(int(row["runs"]))]
+        cells = [*_key_cells(row, keys), str(int(row["runs"]))]
+        cells.append(f"{row['exact']:.0f} [{row['success_low']:.0f}, {row['success_high']:.0f}]")
+        cells += [f"{row[c]:.0f}" for c in SHARES if c != "exact"]
+        cells.append(str(int(row["exact_paths"])))
+        cells += [_median_cell(row, m, d.decimals) for m, d in SUMMARY_METRICS.items()]
+        lines.append(cells)
+    return lines
+
+
+def _median_headings(keys: list[str]) -> list[str]:
+    shares = [heading for column, heading in SHARES.items() if column != "exact"]
+    return [*keys, "runs", "success % [95 % CI]", *shares, "exact paths", *(d.label for d in SUMMARY_METRICS.values())]
+
+
+def _mean_rows(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[list[str]]:
+    lines = []
+    for _, row in stats.iterrows():
+        cells = [*_key_cells(row, keys), str(int(row["runs"]))]
         cells += [f"{row[c]:.0f}" for c in SHARES]
         cells += [
             _mean_std(row[f"{m}_mean"], row[f"{m}_std"], d.decimals, plus_minus) for m, d in SUMMARY_METRICS.items()
@@ -95,21 +183,165 @@ def _headings(keys: list[str]) -> list[str]:
     return [*keys, "runs", *SHARES.values(), *(d.label for d in SUMMARY_METRICS.values())]
 
 
-#: what the summary's numbers are, printed under the Markdown table and as a comment above the LaTeX one
+#: what the median table's numbers are, printed under it
+MEDIAN_CAPTION = (
+    "Success: exact paths, % of the runs that count, with Wilson's 95 % interval. Path metrics: median "
+    "[95 % interval from order statistics] over the exact paths (approximate paths are left out, not pooled; an "
+    "interval needs 6 paths or more). Planning time: median over every run that counts, an unsolved run censored "
+    "at its time limit ('> limit': the value lies beyond it)."
+)
+#: what the paper-style table's numbers are
 SUMMARY_CAPTION = (
-    "Shares in % of the runs that count (exact and collision-free need a path found); planning time mean ± std "
-    "over those runs (with the smoothing time for smoothed paths), path metrics mean ± std over the paths found."
+    "As the paper's tables: shares in % of the runs that count (exact and collision-free need a path found); "
+    "planning time mean ± std over those runs (with the smoothing time for smoothed paths), path metrics mean ± "
+    "std over the exact paths."
+)
+
+
+def _markdown_table(headings: list[str], rows: list[list[str]], keys: int) -> list[str]:
+    rules = [":---" if i < keys else "---:" for i in range(len(headings))]
+    lines = ["| " + " | ".join(headings) + " |", "| " + " | ".join(rules) + " |"]
+    return lines + ["| " + " | ".join(cells) + " |" for cells in rows]
+
+
+def comparison_groups(keys: Sequence[str]) -> list[str]:
+    """What the pairwise comparisons are made within: the summary's groups without the planner."""
+    return [k for k in keys if k != "planner"]
+
+
+def all_comparisons(runs: pd.DataFrame) -> list[statistics.Comparison]:
+    """Every pairwise comparison of planners on each summary metric within each group, Holm-adjusted per metric."""
+    keys = summary_keys(runs)
+    rows = statistic_rows(runs, keys)
+    found: list[statistics.Comparison] = []
+    for metric in SUMMARY_METRICS:
+        found += statistics.compare_pairs(rows, metric, comparison_groups(keys))
+    return found
+
+
+def friedman_groups(keys: Sequence[str]) -> list[str]:
+    """What the Friedman ranks are taken within: the comparison groups without the environment (ranks pool
+    scenarios)."""
+    return [k for k in comparison_groups(keys) if k != "env"]
+
+
+def all_friedman(runs: pd.DataFrame) -> list[tuple[dict[str, object], statistics.FriedmanResult]]:
+    """Friedman's test of each summary metric within each group of :func:`friedman_groups` (3 planners or more)."""
+    keys = summary_keys(runs)
+    rows = statistic_rows(runs, keys)
+    groups = friedman_groups(keys)
+    results = []
+    for key, group in rows.groupby(groups, sort=True, dropna=False) if groups else [((), rows)]:
+        for metric, definition in SUMMARY_METRICS.items():
+            result = statistics.friedman_ranks(group, metric, lower_is_better=definition.lower_is_better is not False)
+            if result is not None:
+                results.append((_key_dict(groups, key) if groups else {}, result))
+    return results
+
+
+def _p_text(p: float) -> str:
+    if math.isnan(p):
+        return "–"
+    return "< 0.001" if p < 0.001 else f"{p:.3f}"
+
+
+def _p_equation(p: float) -> str:
+    """``< 0.001`` or ``= 0.012``."""
+    text = _p_text(p)
+    return text if text.startswith("<") else f"= {text}"
+
+
+def _group_words(group: Sequence[str], keys: Sequence[str]) -> str:
+    return ", ".join(f"{k} {v}" for k, v in zip(keys, group, strict=True))
+
+
+def significance_statements(comparisons: Sequence[statistics.Comparison], keys: Sequence[str]) -> list[str]:
+    """One sentence per comparison significant at 5 % after Holm's correction, in the field's words."""
+    lines = []
+    for c in comparisons:
+        if math.isnan(c.p_holm) or c.p_holm >= statistics.ALPHA:
+            continue
+        definition = metric_definition(c.metric)
+        better = definition.lower_is_better is not False
+        lower, higher = (c.a, c.b) if c.delta < 0 else (c.b, c.a)
+        median = {c.a: c.median_a, c.b: c.median_b}
+        unit = "" if definition.unit in ("1", "count") else f" {definition.unit}"
+        where = _group_words(c.group, keys)
+        winner = lower if better else higher
+        name = definition.label.split(" (")[0]
+        test = (
+            f"Wilcoxon signed-rank over {c.pairs} paired runs"
+            if c.test == "wilcoxon"
+            else f"Mann-Whitney U, n = {c.n_a} and {c.n_b}"
+        )
+        lines.append(
+            f"{where + ': ' if where else ''}{lower}'s {name} is lower than {higher}'s "
+            f"(median {_number(median[lower], definition.decimals)}{unit} vs "
+            f"{_number(median[higher], definition.decimals)}{unit}; {test}; Holm-adjusted p {_p_equation(c.p_holm)}; "
+            f"Cliff's δ = {-abs(c.delta):+.2f}, {statistics.effect_size_words(c.delta)}): {winner} is better."
+        )
+    return lines
+
+
+def _comparison_rows(comparisons: Sequence[statistics.Comparison]) -> list[list[str]]:
+    rows = []
+    for c in comparisons:
+        decimals = metric_definition(c.metric).decimals
+        rows.append([
+            *c.group, metric_definition(c.metric).label, f"{c.a} vs {c.b}",
+            f"{_number(c.median_a, decimals)} vs {_number(c.median_b, decimals)}",
+            f"{c.n_a} / {c.n_b}" + (f" ({c.pairs} paired)" if c.test == "wilcoxon" else ""),
+            c.test, _p_text(c.p), _p_text(c.p_holm),
+            "–" if math.isnan(c.delta) else f"{c.delta:+.2f} ({statistics.effect_size_words(c.delta)})",
+        ])  # fmt: skip
+    return rows
+
+
+COMPARISON_CAPTION = (
+    "Two-sided tests of a against b within each group: Wilcoxon signed-rank over runs on the same scenario and "
+    f"seed (at least {statistics.MIN_PAIRS} pairs), Mann-Whitney U otherwise; p adjusted with Holm's method over "
+    "the comparisons of one metric; Cliff's δ = P(a > b) − P(a < b) (negligible < 0.147 ≤ small < 0.33 ≤ medium "
+    "< 0.474 ≤ large). Unsolved runs: censored at the time limit for the planning time, missing for path metrics."
 )
 
 
 def summary_markdown(runs: pd.DataFrame) -> str:
-    """The summary as a Markdown table (mean ± std; numbers right-aligned), with a one-line caption."""
+    """The summary in Markdown: medians with intervals, the paper's mean ± std table, the significant
+    differences in words, every pairwise comparison and Friedman's ranks."""
     keys = summary_keys(runs)
-    headings = _headings(keys)
-    rules = [":---" if i < len(keys) else "---:" for i in range(len(headings))]
-    lines = ["| " + " | ".join(headings) + " |", "| " + " | ".join(rules) + " |"]
-    lines += ["| " + " | ".join(cells) + " |" for cells in _formatted(summary_statistics(runs), keys, " ± ")]
-    return "\n".join([*lines, "", SUMMARY_CAPTION]) + "\n"
+    stats = summary_statistics(runs)
+    lines = _markdown_table(_median_headings(keys), _median_rows(stats, keys), len(keys))
+    lines += ["", MEDIAN_CAPTION, "", "#### Mean ± std (the paper's tables)", ""]
+    lines += _markdown_table(_headings(keys), _mean_rows(stats, keys, " ± "), len(keys))
+    lines += ["", SUMMARY_CAPTION]
+    comparisons = all_comparisons(runs)
+    groups = comparison_groups(keys)
+    statements = significance_statements(comparisons, groups)
+    lines += ["", "#### Significant differences (5 %, Holm-adjusted)", ""]
+    lines += [f"- {text}" for text in statements] or ["(none: no pairwise difference is significant at 5 %)"]
+    if comparisons:
+        headings = [*groups, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
+        lines += ["", "#### Pairwise comparisons", ""]
+        lines += _markdown_table(headings, _comparison_rows(comparisons), len(groups) + 2)
+        lines += ["", COMPARISON_CAPTION]
+    lines += _friedman_markdown(runs, keys)
+    return "\n".join(lines) + "\n"
+
+
+def _friedman_markdown(runs: pd.DataFrame, keys: Sequence[str]) -> list[str]:
+    results = all_friedman(runs)
+    lines = ["", "#### Ranks over scenarios (Friedman)", ""]
+    if not results:
+        return [*lines, "(left out: Friedman's test needs 3 planners or more with values on 2 scenarios or more)"]
+    for group, result in results:
+        where = _group_words([str(v) for v in group.values()], list(group))
+        ranks = ", ".join(f"{p} {r:.2f}" for p, r in sorted(result.mean_ranks.items(), key=lambda item: item[1]))
+        lines.append(
+            f"- {where + ', ' if where else ''}{metric_definition(result.metric).label}: mean ranks {ranks} "
+            f"(1 is best) over {result.blocks} scenario-seed blocks; χ² = {result.statistic:.2f}, "
+            f"p {_p_equation(result.p)}; Nemenyi's critical difference {result.critical_difference:.2f}"
+        )
+    return lines
 
 
 def latex_escape(text: str) -> str:
@@ -129,29 +361,42 @@ def latex_escape(text: str) -> str:
     return "".join(replacements.get(ch, ch) for ch in text)
 
 
-def summary_latex(runs: pd.DataFrame) -> str:
-    """The summary as a LaTeX ``tabular`` (booktabs rules, a rule between environments), mean ± std in math
-    mode."""
-    keys = summary_keys(runs)
-    headings = [latex_escape(h) for h in _headings(keys)]
+def _latex_table(headings: list[str], rows: list[list[str]], keys: list[str], caption: str) -> list[str]:
     lines = [
-        r"% benchmr summary: needs \usepackage{booktabs}",
-        f"% {SUMMARY_CAPTION}",
+        f"% {caption}",
         r"\begin{tabular}{" + "l" * len(keys) + "r" * (len(headings) - len(keys)) + "}",
         r"\toprule",
-        " & ".join(headings) + r" \\",
+        " & ".join(latex_escape(h) for h in headings) + r" \\",
         r"\midrule",
     ]
     block = None
-    for cells in _formatted(summary_statistics(runs), keys, r" \pm "):
-        if keys[0] == "env" and block is not None and cells[0] != block:
+    for cells in rows:
+        if keys and keys[0] == "env" and block is not None and cells[0] != block:
             lines.append(r"\midrule")  # one block per environment
         block = cells[0]
         text = [latex_escape(c) for c in cells[: len(keys)]]
-        text += [c if c == "–" else f"${c}$" for c in cells[len(keys) :]]
-        lines.append(" & ".join(text).replace("–", "--") + r" \\")
-    lines += [r"\bottomrule", r"\end{tabular}"]
-    return "\n".join(lines) + "\n"
+        text += [c if c == "–" else f"${latex_escape(c)}$" for c in cells[len(keys) :]]
+        lines.append(" & ".join(text).replace("–", "--").replace("±", r"\pm") + r" \\")
+    return [*lines, r"\bottomrule", r"\end{tabular}"]
+
+
+def summary_latex(runs: pd.DataFrame) -> str:
+    """The summary as LaTeX ``tabular`` s (booktabs rules, a rule between environments): the medians with their
+    intervals, the paper's mean ± std, and the pairwise comparisons."""
+    keys = summary_keys(runs)
+    stats = summary_statistics(runs)
+    lines = [r"% benchmr summary: needs \usepackage{booktabs}"]
+    lines += _latex_table(_median_headings(keys), _median_rows(stats, keys), keys, MEDIAN_CAPTION)
+    lines += [""]
+    lines += _latex_table(_headings(keys), _mean_rows(stats, keys, " ± "), keys, SUMMARY_CAPTION)
+    comparisons = all_comparisons(runs)
+    if comparisons:
+        groups = comparison_groups(keys)
+        headings = [*groups, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
+        rows = [[c.replace("δ", "") for c in row] for row in _comparison_rows(comparisons)]
+        lines += [""]
+        lines += _latex_table(headings, rows, [*groups, "metric", "pair"], COMPARISON_CAPTION)
+    return "\n".join(lines).replace("δ", r"$\delta$").replace("χ²", r"$\chi^2$") + "\n"
 
 
 #: the most rows :func:`console_summary` prints before it pools a factor
@@ -178,12 +423,12 @@ def console_keys(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> tuple[
 
 def console_statistics(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     """The numbers of :func:`console_summary` grouped by ``keys``: ``runs``, the shares ``found``, ``exact`` and
-    ``collision_free`` (%), ``median_length`` (m, over the paths found) and ``median_time`` (s, over the runs)."""
+    ``collision_free`` (%), ``median_length`` (m, over the exact paths) and ``median_time`` (s, over the runs)."""
     rows = variant_rows(runs, smoothed="variant" in keys)
     table = []
-    for key, group in rows.groupby(keys, sort=True):
+    for key, group in rows.groupby(keys, sort=True, dropna=False):
         found = group["found"].fillna(False).astype(bool)
-        lengths = group.loc[found, "path_length"].astype(float).dropna()
+        lengths = group.loc[solved(group), "path_length"].astype(float).dropna()
         entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
         entry["runs"] = len(group)
         for column in SHARES:
@@ -198,15 +443,15 @@ def console_statistics(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
 def console_summary(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> str:
     """A one-screen table grouped as the summary (:func:`summary_keys`: environment, planner, steer function
     and smoother where they vary, raw and smoothed paths where smoothers ran): runs, found, exact and
-    collision-free shares (%), median path length (m, over the paths found) and median planning time (s, with
+    collision-free shares (%), median path length (m, over the exact paths) and median planning time (s, with
     the smoothing time for smoothed paths). With more than ``max_rows`` rows, the least important factors are
     pooled (:data:`CONSOLE_POOLING_ORDER`) and a footer line says which."""
     keys, pooled = console_keys(runs, max_rows)
     stats = console_statistics(runs, keys)
-    headings = [*keys, "runs", *SHARES.values(), "median length m", "median time s"]
+    headings = [*keys, "runs", *SHARES.values(), "median exact length m", "median time s"]
     rows = [
         [
-            *(str(entry[k]) for k in keys),
+            *_key_cells(entry, keys),
             str(int(entry["runs"])),
             *(f"{entry[c]:.0f}" for c in SHARES),
             "-" if math.isnan(entry["median_length"]) else f"{entry['median_length']:.2f}",

@@ -69,25 +69,28 @@ def test_golden_counts_and_means(tables: tuple[pd.DataFrame, pd.DataFrame]) -> N
     assert berlin["reference_ratio"].tolist() == pytest.approx(
         (berlin["path_length"] / berlin["reference_length"]).tolist()
     )
-    assert "| random_outdoor | rrt | dubins | shortcut | raw | 4 | 100 | 50 | 25 |" in summary_markdown(runs)
+    # random_outdoor at obstacle ratio 0.2: both planners end approximate, so no exact path has a length
+    assert "| random_outdoor | 0.2 | rrt | dubins | shortcut | raw | 2 | 0 [0, 66] | 100 | 0 | 0 | – |" in (
+        summary_markdown(runs)
+    )
 
 
 def test_summary_has_a_block_per_environment(tables: tuple[pd.DataFrame, pd.DataFrame]) -> None:
     runs, _ = tables
-    assert summary_keys(runs) == ["env", "planner", "steer", "smoother", "variant"]
+    # the obstacle ratio is swept on random_outdoor (berlin has none: "–")
+    assert summary_keys(runs) == ["env", "env.obstacle_ratio", "planner", "steer", "smoother", "variant"]
     lines = summary_markdown(runs).splitlines()
-    assert (
-        lines[1]
-        == "| :--- | :--- | :--- | :--- | :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
-    )
-    envs = [line.split(" | ")[0].removeprefix("| ") for line in lines[2:] if line.startswith("| ")]
-    assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 4  # berlin: no smoother; outdoor: raw and smoothed
-    assert lines[-1].startswith("Shares in % of the runs that count")
+    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 10) + " |"
+    table = lines[: lines.index("")]
+    envs = [line.split(" | ")[0].removeprefix("| ") for line in table[2:]]
+    assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 8  # berlin: no smoother; outdoor: raw and smoothed
+    assert [line.split(" | ")[1] for line in table[2:4]] == ["–", "–"]
+    assert lines[lines.index("") + 1].startswith("Success: exact paths")
     latex = summary_latex(runs).splitlines()
     body = latex[latex.index(r"\midrule") + 1 : latex.index(r"\bottomrule")]
     assert [line.split(" & ")[0] for line in body] == ["berlin\\_0\\_256"] * 2 + [r"\midrule"] + [
         "random\\_outdoor"
-    ] * 4
+    ] * 8
 
 
 def test_maps_and_reference_lengths_of_real_records(tmp_path: Path) -> None:

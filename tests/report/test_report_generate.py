@@ -43,7 +43,7 @@ def test_tables_are_written_and_read_back(full_report: tuple[Path, Path]) -> Non
     pd.testing.assert_frame_equal(back, runs, check_dtype=False)
     assert len(pd.read_csv(folder / "runs.csv")) == len(runs) == 24
     assert len(pd.read_parquet(folder / "progress.parquet")) == len(progress) == 18
-    assert "| rrt_star | smoothed | 6 | 100 |" in (folder / "summary.md").read_text()
+    assert "| 0.1 | rrt_star | smoothed | 3 | 100 [44, 100] |" in (folder / "summary.md").read_text()
     assert (folder / "summary.tex").read_text().startswith("% benchmr summary")
 
 

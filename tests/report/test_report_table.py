@@ -13,6 +13,7 @@ import pytest
 
 from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, path_record, write_record
 from benchmr.report.figures import step_values
+from benchmr.report.statistics import wilson_interval
 from benchmr.report.table import (
     ReportWarning,
     collect,
@@ -204,31 +205,49 @@ def test_step_values_hold_the_best_cost_until_it_improves() -> None:
     assert np.isinf(step_values(np.array([]), np.array([]), grid)).all()
 
 
-def test_summary_statistics_by_planner_and_variant(sweep: Path) -> None:
+def test_summary_statistics_by_swept_parameter_planner_and_variant(sweep: Path) -> None:
     runs, _ = collect(sweep)
-    stats = summary_statistics(runs).set_index(["planner", "variant"])
-    assert stats.loc[("rrt", "raw"), "runs"] == 6
-    assert stats.loc[("rrt", "raw"), "found"] == pytest.approx(500 / 6)
-    assert stats.loc[("rrt", "raw"), "collision_free"] == pytest.approx(400 / 6)
-    assert stats.loc[("rrt", "smoothed"), "collision_free"] == pytest.approx(500 / 6)
-    assert stats.loc[("rrt_star", "raw"), "exact"] == pytest.approx(500 / 6)
-    assert stats.loc[("rrt", "raw"), "planning_time_mean"] == pytest.approx(0.02)
-    assert stats.loc[("rrt", "smoothed"), "planning_time_mean"] == pytest.approx(0.018 + 0.005)
-    assert stats.loc[("rrt", "raw"), "path_length_mean"] == pytest.approx(61.8)
-    assert stats.loc[("rrt", "raw"), "path_length_std"] == pytest.approx(np.std([61, 62, 63, 61, 62], ddof=1))
-    assert stats.loc[("rrt_star", "raw"), "cusps_mean"] == 0
+    stats = summary_statistics(runs).set_index(["env.obstacle_ratio", "planner", "variant"])
+    assert len(stats) == 8  # the swept obstacle ratio is a key of its own
+    assert stats.loc[(0.1, "rrt", "raw"), "runs"] == 3
+    assert stats.loc[(0.2, "rrt", "raw"), "found"] == pytest.approx(200 / 3)
+    assert stats.loc[(0.1, "rrt", "raw"), "collision_free"] == pytest.approx(200 / 3)
+    assert stats.loc[(0.1, "rrt", "smoothed"), "collision_free"] == 100
+    assert stats.loc[(0.2, "rrt_star", "raw"), "exact"] == pytest.approx(200 / 3)
+    low, high = wilson_interval(2, 3)
+    assert stats.loc[(0.2, "rrt_star", "raw"), ["success_low", "success_high"]].tolist() == pytest.approx(
+        [100 * low, 100 * high]
+    )
+    assert stats.loc[(0.1, "rrt", "raw"), "planning_time_mean"] == pytest.approx(0.02)
+    assert stats.loc[(0.1, "rrt", "smoothed"), "planning_time_mean"] == pytest.approx(0.025)
+    # quality over the exact paths only: rrt_star at 0.2 is approximate for seed 2, so its lengths are 51 and 53
+    assert stats.loc[(0.2, "rrt_star", "raw"), "path_length_n"] == 2
+    assert stats.loc[(0.2, "rrt_star", "raw"), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))
+    assert stats.loc[(0.1, "rrt", "raw"), "path_length_median"] == 62.0
+    # the planning time censors the unsolved run (rrt, 0.2, seed 3) at the limit: median of 0.01, 0.02 and > limit
+    assert stats.loc[(0.2, "rrt", "raw"), "planning_time_median"] == pytest.approx(0.02)
+    assert stats.loc[(0.2, "rrt", "raw"), "planning_time_n"] == 3
+    assert np.isnan(stats.loc[(0.1, "rrt", "raw"), "path_length_low"])  # 3 paths: no 95 % interval
+    assert stats.loc[(0.1, "rrt_star", "raw"), "cusps_mean"] == 0
 
 
 def test_summary_texts(sweep: Path) -> None:
     runs, _ = collect(sweep)
     markdown = summary_markdown(runs)
-    # the metric columns in the order of the metric table: path metrics, then the planning time
-    row = "| rrt | raw | 6 | 83 | 83 | 67 | 61.80 ± 0.84 | 0.180 ± 0.084 | 0.60 ± 0.55 | 2.14 ± 0.05 | 0.020 ± 0.009 |"
+    # medians with Wilson's interval of the exact share (3 of 3: 44-100 %), then the paper's mean ± std
+    assert "| 0.1 | rrt | raw | 3 | 100 [44, 100] | 100 | 67 | 3 | 62.00 | 0.200 | 1.00 | 2.10 | 0.020 |" in markdown
+    assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 100 | 2 | 52.00 |" in markdown
+    row = "| 0.1 | rrt | raw | 3 | 100 | 100 | 67 | 62.00 ± 1.00 | 0.200 ± 0.100 | 0.67 ± 0.58 | 2.10 ± 0.00 | 0.020 ± 0.010 |"
     assert row in markdown
+    assert (
+        "| 0.1 | raw | path length (m) | rrt vs rrt_star | 62.00 vs 52.00 | 3 / 3 | mann-whitney | 0.100 |" in markdown
+    )
+    assert "(none: no pairwise difference is significant at 5 %)" in markdown
+    assert "Friedman's test needs 3 planners or more" in markdown
     latex = summary_latex(runs)
-    assert r"rrt\_star & raw & $6$ & $100$ & $83$ & $100$ & $52.00 \pm 0.89$ & $0.200 \pm 0.089$" in latex
-    assert r"& $2.15 \pm 0.05$ & $1.000 \pm 0.000$ \\" in latex
-    assert latex.count(r"\\") == 1 + 4  # heading and four rows
+    assert r"0.2 & rrt\_star & raw & $3$ & $100$ & $67$ & $100$ & $52.00 \pm 1.41$ & $0.200 \pm 0.141$" in latex
+    assert r"0.1 & rrt & raw & $3$ & $100 [44, 100]$ & $100$ & $67$ & $3$ & $62.00$" in latex
+    assert latex.count(r"\begin{tabular}") == 3
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
 
@@ -236,30 +255,16 @@ def test_console_summary_rows_are_the_summarys_groups(sweep: Path) -> None:
     text = console_summary(collect(sweep)[0])
     lines = text.splitlines()
     assert lines[0].split() == [
-        "planner",
-        "variant",
-        "runs",
-        "found",
-        "%",
-        "exact",
-        "%",
-        "collision-free",
-        "%",
-        "median",
-        "length",
-        "m",
-        "median",
-        "time",
-        "s",
-    ]
-    assert lines[2].split() == ["rrt", "raw", "6", "83", "83", "67", "62.00", "0.020"]
-    # smoothed: 5 m shorter, always collision free; planning time with the 0.005 s of smoothing (the failed run
-    # has no smoothed path and no time)
-    assert lines[3].split() == ["rrt", "smoothed", "6", "83", "83", "83", "57.00", "0.025"]
-    assert lines[4].split() == ["rrt_star", "raw", "6", "100", "83", "100", "52.00", "1.000"]
-    assert lines[5].split() == ["rrt_star", "smoothed", "6", "100", "83", "100", "47.00", "1.005"]
+        "env.obstacle_ratio", "planner", "variant", "runs", "found", "%", "exact", "%", "collision-free", "%",
+        "median", "exact", "length", "m", "median", "time", "s",
+    ]  # fmt: skip
+    assert lines[2].split() == ["0.1", "rrt", "raw", "3", "100", "100", "67", "62.00", "0.020"]
+    # smoothed: 5 m shorter, always collision free; planning time with the 0.005 s of smoothing
+    assert lines[3].split() == ["0.1", "rrt", "smoothed", "3", "100", "100", "100", "57.00", "0.025"]
+    # rrt_star at 0.2: the median length over its two exact paths (51 and 53 m; seed 2 is approximate)
+    assert lines[8].split() == ["0.2", "rrt_star", "raw", "3", "100", "67", "100", "52.00", "1.000"]
     assert "1 run(s) with status invalid_scenario or error not counted" in lines[-1]
-    assert len(lines) == 7
+    assert len(lines) == 11
 
 
 def _two_environments(sweep: Path) -> pd.DataFrame:

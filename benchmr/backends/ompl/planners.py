@@ -49,8 +49,6 @@ REVERSE_EDGE_PLANNERS = frozenset({"BFMT", "PRM", "PRMstar", "BKPIECE1", "LBKPIE
 #: improvement for RRTstar, InformedRRTstar and SORRTstar; BITstar improves)
 ONE_WAY_REWIRING_PLANNERS = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar"})
 FORWARD_ONLY_PLANNERS = ("RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "KPIECE1")
-#: spacing (s) of the anytime best-cost samples
-PROGRESS_PERIOD_S = 0.05
 #: OMPL setters whose name does not follow ``set`` + CamelCase(parameter name); lists are tried in order
 SETTER_ALIASES: dict[str, tuple[str, ...]] = {
     "use_k_nearest": ("setKNearest", "setUseKNearest", "setNearestK"),
@@ -161,8 +159,7 @@ class OmplPlanner(Planner):
         problem.checker.is_free(*start)
         problem.motion.warm_up(start)
         problem.reset_counters()
-        sampler = _ProgressSampler(problem.time_limit, best_cost if self.ompl_name in BEST_COST_PLANNERS else None,
-                                   PROGRESS_PERIOD_S)
+        sampler = _ProgressSampler(problem.time_limit, best_cost if self.ompl_name in BEST_COST_PLANNERS else None)
         if self.ompl_name in CPP_TERMINATION_PLANNERS:
             termination = ob.timedPlannerTerminationCondition(problem.time_limit)  # its clock starts here
         else:
@@ -245,24 +242,25 @@ def _same_value(held: Any, wanted: ParameterValue) -> bool:
 class _ProgressSampler:
     """A Python termination condition: true once ``time_limit`` s have passed since ``started``.
 
-    Between calls at least ``period`` s apart it records ``(elapsed s, best cost)`` whenever the best cost is
-    finite; OMPL calls it once per planner iteration.
+    OMPL polls it once per planner iteration; at every poll it asks the planner's best cost and records
+    ``(elapsed s, best cost)`` whenever that cost is finite and lower than the last one recorded, so each
+    improvement is time-stamped at the first poll after the iteration that made it (at most one iteration late),
+    not on a fixed sampling period.
     """
 
-    def __init__(self, time_limit: float, best_cost: Callable[[], float] | None, period: float) -> None:
+    def __init__(self, time_limit: float, best_cost: Callable[[], float] | None) -> None:
         self.time_limit = time_limit
         self.best_cost = best_cost
-        self.period = period
         self.started = time.perf_counter()
-        self.next_sample = period
         self.progress: list[tuple[float, float]] = []
+        self._last_cost = math.inf
 
     def __call__(self) -> bool:
         elapsed = time.perf_counter() - self.started
-        if self.best_cost is not None and elapsed >= self.next_sample:
-            self.next_sample = elapsed + self.period
+        if self.best_cost is not None:
             cost = self.best_cost()
-            if math.isfinite(cost):
+            if cost < self._last_cost:  # NaN and +inf (no solution yet) never compare lower
+                self._last_cost = cost
                 self.progress.append((elapsed, cost))
         return elapsed >= self.time_limit
 

@@ -150,9 +150,10 @@ def test_anytime_progress_of_rrt_star_uses_the_whole_time_limit() -> None:
     times = [t for t, _ in result.progress]
     costs = [c for _, c in result.progress]
     assert len(result.progress) >= 3
-    sampled = times[:-1]  # the last entry is the final cost at the end of the solve
-    assert all(b - a >= 0.05 - 1e-9 for a, b in itertools.pairwise(sampled)), "samples at least 0.05 s apart"
+    improvements = costs[:-1]  # the last entry is the final cost at the end of the solve
+    assert all(b < a for a, b in itertools.pairwise(improvements)), "one entry per improvement, none repeated"
     assert times == sorted(times)
+    assert times[0] < time_limit / 2, "the first solution is stamped when it was found"
     assert all(b <= a + 1e-9 for a, b in itertools.pairwise(costs)), "the best cost never rises"
     assert result.progress[-1] == (result.planning_time_s, result.cost)
     assert all(math.isfinite(c) for c in costs)
