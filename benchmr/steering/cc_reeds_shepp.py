@@ -1,0 +1,19 @@
+"""Continuous-curvature Reeds-Shepp curves (Fraichard & Scheuer 2004): curvature 0 at both ends and at every cusp.
+
+The words and their closed-form solution are in :mod:`benchmr.steering.clothoid`; the shortest solved word is
+the curve, its length the distance (m). Start and goal have curvature 0: benchmr's poses carry no curvature
+(Bench-MR also tried start and goal curvature ±κ and kept the shortest; those variants are not built here).
+"""
+
+from __future__ import annotations
+
+from benchmr.steering.clothoid import ContinuousCurvatureSteer, reeds_shepp_words
+
+
+class CCReedsSheppSteer(ContinuousCurvatureSteer):
+    """Continuous-curvature Reeds-Shepp curves of maximum curvature ``kappa`` (1/m) and sharpness ``sigma`` (1/m²)."""
+
+    name = "cc_reeds_shepp"
+    reverses = True
+    symmetric = True
+    words = reeds_shepp_words(hybrid=False)
