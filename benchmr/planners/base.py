@@ -45,6 +45,9 @@ class PlanResult:
     message: str = ""
     parameters: dict[str, Any] = field(default_factory=dict)  # effective planner parameters
     nearest_metric: str | None = None  # the metric nearest-neighbour search used, when it is not the steer's own
+    #: forward-propagated paths: one row ``[u_1, ..., u_m, duration s]`` per control applied, in order (the
+    #: model's controls in its units, see benchmr.dynamics.models); ``None`` for pose-to-pose paths
+    controls: np.ndarray | None = None
 
     @property
     def waypoints(self) -> np.ndarray:

@@ -1,0 +1,67 @@
+"""Fixed-step integration of a model's ODE with the classical fourth-order Runge-Kutta method (RK4), compiled.
+
+A model is two numba functions over float64 arrays (SI units: m, rad, s):
+
+* ``derivative(state f8[:], control f8[:], params f8[:]) -> f8[:]``, the state's time derivative;
+* ``bound(state f8[:], params f8[:]) -> None``, applied after every step: wraps the heading into [-π, π) and
+  keeps bounded state components inside their bounds (in place).
+
+Both are passed to the kernels here as first-class functions, so one compiled specialisation serves each model.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def wrap(angle: float) -> float:
+    """``angle`` (rad) wrapped into [-π, π)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True)
+def rk4_step(derivative: Any, state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarray) -> np.ndarray:
+    """One RK4 step of ``dt`` seconds from ``state`` under the constant ``control``; a new array."""
+    k1 = derivative(state, control, params)
+    k2 = derivative(state + 0.5 * dt * k1, control, params)
+    k3 = derivative(state + 0.5 * dt * k2, control, params)
+    k4 = derivative(state + dt * k3, control, params)
+    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@njit(cache=True)
+def step_count(duration: float, step: float) -> int:
+    """The number of equal integration steps, none longer than ``step`` s, that cover ``duration`` s (>= 1)."""
+    return max(1, math.ceil(duration / step - 1e-9))
+
+
+@njit(cache=True)
+def integrate(derivative: Any, bound: Any, state: np.ndarray, control: np.ndarray, duration: float, step: float,
+              params: np.ndarray) -> np.ndarray:
+    """The states ``(n + 1, dim)`` of ``duration`` s under constant ``control``, in ``n`` equal RK4 steps of at
+    most ``step`` s (see :func:`step_count`); row 0 is ``state``, each row after the step is bounded."""
+    count = step_count(duration, step)
+    dt = duration / count
+    out = np.empty((count + 1, state.shape[0]))
+    out[0] = state
+    current = state.copy()
+    for i in range(count):
+        current = rk4_step(derivative, current, control, dt, params)
+        bound(current, params)
+        out[i + 1] = current
+    return out
+
+
+@njit(cache=True)
+def state_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """The metric nearest-neighbour search uses: SE(2)'s ‖Δp‖ + 0.5·|Δθ| plus |Δ| of every further component
+    (OMPL's compound of SE(2) and R^k with weights 1)."""
+    total = math.hypot(b[0] - a[0], b[1] - a[1]) + 0.5 * abs(wrap(b[2] - a[2]))
+    for i in range(3, a.shape[0]):
+        total += abs(b[i] - a[i])
+    return total

@@ -1,0 +1,322 @@
+"""SST, Stable Sparse RRT (Li, Littlefield & Bekris, IJRR 2016), with forward propagation of a model: benchmr's
+own compiled planner (the ompl wheel cannot construct OMPL's ``control::SST``).
+
+Each iteration (OMPL's ``control::SST``, which follows the paper):
+
+1. *Best-first selection*: draw a state (the goal with probability ``goal_bias``); among the active nodes within
+   ``selection_radius`` (δ_BN) of it take the one of least cost, or the nearest active node when none is that
+   close.
+2. *Monte-Carlo propagation*: a uniformly random control for a uniformly random number of propagation steps in
+   [``min_control_duration``, ``max_control_duration``], collision-checked densely, keeping the valid steps
+   (at least ``min_control_duration`` of them).
+3. *Witness set*: the new state's nearest witness; a new witness at the state itself when that witness is farther
+   than ``pruning_radius`` (δ_s). The new node enters the tree only if it is cheaper than the witness's
+   representative; it then becomes the representative, the old one turns inactive, and inactive leaves are
+   removed from the tree, repeatedly up the branch. So every witness has at most one active node.
+
+The cost is the path length driven (m); the best cost only falls. Distances are the model's state metric
+(:func:`benchmr.dynamics.integrate.state_distance`); the goal is the scenario's goal tolerance on the pose. SST keeps
+improving until the time limit (or the objective's stop rule). Nearest neighbours are found exactly on a uniform grid of
+the positions (:func:`benchmr.planners.propagation.grid_nearest`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from benchmr.dynamics.steer import propagation_model
+from benchmr.objectives.path_length import PathLength
+from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
+from benchmr.planners.propagation import (
+    BATCH_ITERATIONS,
+    PropagationSettings,
+    check_durations,
+    goal_gap,
+    grid_cell,
+    grid_cheapest_within,
+    grid_insert,
+    grid_nearest,
+    make_grid,
+    propagate_while_valid,
+    reaches_goal,
+    sample_control,
+    sample_state,
+    sample_steps,
+    seed_random,
+    state_bounds,
+    trajectory_of,
+)
+from benchmr.steering.base import SteerFunction
+
+#: counts[...] slots shared between Python and the compiled batch
+NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS = range(7)
+
+
+@njit(cache=True)
+def _sst_batch(iterations: int, derivative: Any, bound: Any, params: np.ndarray, integration_step: float,
+               control_low: np.ndarray, control_high: np.ndarray, state_low: np.ndarray, state_high: np.ndarray,
+               goal_state: np.ndarray, position_tolerance: float, heading_tolerance: float, goal_bias: float,
+               selection_radius: float, pruning_radius: float, propagation_step: float, min_steps: int,
+               max_steps: int, pose_free: Any, collision_args: tuple, check_step: float, rotation_radius: float,
+               states: np.ndarray, parent: np.ndarray, controls: np.ndarray, steps: np.ndarray, cost: np.ndarray,
+               active: np.ndarray, in_tree: np.ndarray, children: np.ndarray, witness_states: np.ndarray,
+               witness_node: np.ndarray, witness_used: np.ndarray, grid: np.ndarray, node_head: np.ndarray,
+               node_next: np.ndarray, witness_head: np.ndarray, witness_next: np.ndarray, counts: np.ndarray,
+               best: np.ndarray) -> None:
+    """``iterations`` SST iterations on the arrays (capacity for ``iterations`` more nodes and witnesses)."""
+    for _ in range(iterations):
+        counts[ITERATIONS] += 1
+        sample = goal_state.copy() if np.random.random() < goal_bias else sample_state(state_low, state_high)
+        chosen = grid_cheapest_within(sample, selection_radius, grid, node_head, node_next, states, active, cost)
+        if chosen < 0:
+            chosen, _ = grid_nearest(sample, grid, node_head, node_next, states, active)
+        control = sample_control(control_low, control_high)
+        duration = sample_steps(min_steps, max_steps)
+        end, valid, tested, length = propagate_while_valid(
+            derivative, bound, params, integration_step, states[chosen], control, duration, propagation_step,
+            pose_free, collision_args, check_step, rotation_radius)
+        counts[TESTED] += tested
+        counts[PROPAGATIONS] += 1
+        if valid < min_steps:
+            continue
+        new_cost = cost[chosen] + length
+        witness, witness_distance = grid_nearest(end, grid, witness_head, witness_next, witness_states,
+                                                 witness_used)
+        if witness < 0 or witness_distance > pruning_radius:
+            witness = counts[WITNESSES]
+            witness_states[witness] = end
+            witness_node[witness] = -1
+            witness_used[witness] = True
+            grid_insert(witness_head, witness_next, witness, grid_cell(end, grid))
+            counts[WITNESSES] += 1
+        previous = witness_node[witness]
+        if previous >= 0 and not new_cost < cost[previous]:
+            continue
+        node = counts[NODES]
+        states[node] = end
+        parent[node] = chosen
+        controls[node] = control
+        steps[node] = valid
+        cost[node] = new_cost
+        active[node] = True
+        in_tree[node] = True
+        children[node] = 0
+        children[chosen] += 1
+        counts[NODES] += 1
+        grid_insert(node_head, node_next, node, grid_cell(end, grid))
+        witness_node[witness] = node
+        if reaches_goal(end, goal_state, position_tolerance, heading_tolerance) and new_cost < best[0]:
+            best[0] = new_cost
+            counts[BEST_NODE] = node
+        gap = goal_gap(end, goal_state)
+        if gap < best[1]:
+            best[1] = gap
+            counts[CLOSEST_NODE] = node
+        if previous >= 0:  # the dominated representative turns inactive; inactive leaves leave the tree
+            active[previous] = False
+            leaf = previous
+            while leaf >= 0 and not active[leaf] and children[leaf] == 0 and in_tree[leaf]:
+                in_tree[leaf] = False
+                up = parent[leaf]
+                if up >= 0:
+                    children[up] -= 1
+                leaf = up
+
+
+class SstTree:
+    """SST's arrays, grown as needed: nodes (state, parent, control, steps, cost, active, in tree, children) and
+    witnesses (state, representative node). Slots are never reused, so a removed node's branch stays readable."""
+
+    def __init__(self, root: np.ndarray, control_dim: int, grid: np.ndarray, capacity: int = 4096) -> None:
+        dim = len(root)
+        self.grid = grid
+        cells = int(grid[3] * grid[4])
+        self.node_head = np.full(cells, -1, dtype=np.int64)
+        self.witness_head = np.full(cells, -1, dtype=np.int64)
+        self.node_next = np.full(capacity, -1, dtype=np.int64)
+        self.witness_next = np.full(capacity, -1, dtype=np.int64)
+        self.witness_used = np.zeros(capacity, dtype=np.bool_)
+        self.states = np.zeros((capacity, dim))
+        self.parent = np.full(capacity, -1, dtype=np.int64)
+        self.controls = np.zeros((capacity, control_dim))
+        self.steps = np.zeros(capacity, dtype=np.int64)
+        self.cost = np.zeros(capacity)
+        self.active = np.zeros(capacity, dtype=np.bool_)
+        self.in_tree = np.zeros(capacity, dtype=np.bool_)
+        self.children = np.zeros(capacity, dtype=np.int64)
+        self.witness_states = np.zeros((capacity, dim))
+        self.witness_node = np.full(capacity, -1, dtype=np.int64)
+        self.counts = np.zeros(7, dtype=np.int64)
+        self.best = np.array([math.inf, math.inf])
+        self.states[0] = root
+        self.active[0] = self.in_tree[0] = True
+        self.witness_states[0] = root
+        self.witness_node[0] = 0
+        self.witness_used[0] = True
+        cell = grid_cell(root, grid)
+        grid_insert(self.node_head, self.node_next, 0, cell)
+        grid_insert(self.witness_head, self.witness_next, 0, cell)
+        self.counts[NODES] = self.counts[WITNESSES] = 1
+        self.counts[BEST_NODE] = -1
+        self.counts[CLOSEST_NODE] = 0
+
+    def reserve(self, more: int) -> None:
+        """Make room for ``more`` nodes and witnesses."""
+        needed = int(max(self.counts[NODES], self.counts[WITNESSES])) + more
+        capacity = len(self.parent)
+        if needed <= capacity:
+            return
+        grown = max(needed, 2 * capacity)
+        for name in ("states", "parent", "controls", "steps", "cost", "active", "in_tree", "children",
+                     "witness_states", "witness_node", "witness_used", "node_next", "witness_next"):
+            old = getattr(self, name)
+            empty = -1 if name in ("parent", "witness_node", "node_next", "witness_next") else 0
+            new = np.full((grown, *old.shape[1:]), empty, dtype=old.dtype)
+            new[:capacity] = old
+            setattr(self, name, new)
+
+    def branch(self, node: int) -> list[int]:
+        """The nodes from the root to ``node``."""
+        chain = []
+        while node >= 0:
+            chain.append(node)
+            node = int(self.parent[node])
+        return chain[::-1]
+
+
+class FpSst(Planner):
+    """SST with forward propagation (see the module doc). Parameters take OMPL's names and defaults.
+
+    Args:
+        goal_bias: probability of drawing the goal state.
+        selection_radius: δ_BN (state metric): best-first selection radius.
+        pruning_radius: δ_s (state metric): witness radius.
+        propagation_step_size: s per propagation step (Bench-MR: 0.1).
+        min_control_duration, max_control_duration: a control's duration in propagation steps (Bench-MR: 2, 10).
+        max_iterations: stop after this many iterations (0: only the time limit stops it), for reproducible runs.
+    """
+
+    name = "fp_sst"
+    optimizing = True
+
+    def __init__(self, goal_bias: float = 0.05, selection_radius: float = 0.2, pruning_radius: float = 0.1,
+                 propagation_step_size: float = 0.1, min_control_duration: int = 2, max_control_duration: int = 10,
+                 max_iterations: int = 0, name: str | None = None) -> None:
+        self.name = name or self.name
+        if not 0.0 <= goal_bias <= 1.0:
+            raise ValueError(f"planner {self.name}: goal_bias must be in [0, 1], got {goal_bias!r}")
+        for key, value in (("selection_radius", selection_radius), ("pruning_radius", pruning_radius)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"planner {self.name}: {key} must be a finite number >= 0, got {value!r}")
+        check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
+        if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 0:
+            raise ValueError(f"planner {self.name}: max_iterations must be an integer >= 0, got {max_iterations!r}")
+        self.goal_bias = float(goal_bias)
+        self.selection_radius = float(selection_radius)
+        self.pruning_radius = float(pruning_radius)
+        self.propagation_step_size = float(propagation_step_size)
+        self.min_control_duration = int(min_control_duration)
+        self.max_control_duration = int(max_control_duration)
+        self.max_iterations = int(max_iterations)
+        self.last_tree: SstTree | None = None  # the tree of the last solve (for tests and inspection)
+
+    def check_compatible(self, steer: SteerFunction) -> None:
+        propagation_model(steer, self.name)
+
+    def parameters(self) -> dict[str, Any]:
+        return {"goal_bias": self.goal_bias, "selection_radius": self.selection_radius,
+                "pruning_radius": self.pruning_radius, "propagation_step_size": self.propagation_step_size,
+                "min_control_duration": self.min_control_duration,
+                "max_control_duration": self.max_control_duration, "max_iterations": self.max_iterations}
+
+    def solve(self, problem: Problem) -> PlanResult:
+        model = propagation_model(problem.steer, self.name)
+        if not isinstance(problem.objective, PathLength):
+            raise ValueError(f"planner {self.name} minimises the path length driven; objective "
+                             f"{problem.objective.name!r} is not supported")
+        scenario = problem.scenario
+        kernel = model.kernel()
+        collision = problem.checker.kernel()
+        settings = PropagationSettings(self.propagation_step_size, self.min_control_duration,
+                                       self.max_control_duration, problem.motion_check_step,
+                                       problem.rotation_radius)
+        low, high = state_bounds(problem, model)
+        root = model.initial_state(np.asarray(scenario.start, dtype=float))
+        goal = model.initial_state(np.asarray(scenario.goal, dtype=float))
+        tolerance = scenario.goal_tolerance
+        grid = make_grid(problem)
+        tree = SstTree(root, model.control_dim, grid)
+        stop_first = problem.objective.stop_at_first_solution
+        threshold = problem.objective.cost_threshold
+
+        def batch(count: int) -> None:
+            _sst_batch(count, kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+                       kernel.control_low, kernel.control_high, low, high, goal, tolerance.position,
+                       tolerance.heading, self.goal_bias, self.selection_radius, self.pruning_radius,
+                       settings.propagation_step_size, settings.min_control_duration,
+                       settings.max_control_duration, collision.pose_free, collision.args, settings.check_step,
+                       settings.rotation_radius, tree.states, tree.parent, tree.controls, tree.steps, tree.cost,
+                       tree.active, tree.in_tree, tree.children, tree.witness_states, tree.witness_node,
+                       tree.witness_used, tree.grid, tree.node_head, tree.node_next, tree.witness_head,
+                       tree.witness_next, tree.counts, tree.best)
+
+        warm = SstTree(root, model.control_dim, grid, capacity=4)  # compile (or load) before the clock starts
+        seed_random(problem.seed)
+        _sst_batch(1, kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+                   kernel.control_low, kernel.control_high, low, high, goal, tolerance.position, tolerance.heading,
+                   self.goal_bias, self.selection_radius, self.pruning_radius, settings.propagation_step_size,
+                   settings.min_control_duration, settings.max_control_duration, collision.pose_free,
+                   collision.args, settings.check_step, settings.rotation_radius, warm.states, warm.parent,
+                   warm.controls, warm.steps, warm.cost, warm.active, warm.in_tree, warm.children,
+                   warm.witness_states, warm.witness_node, warm.witness_used, warm.grid, warm.node_head,
+                   warm.node_next, warm.witness_head, warm.witness_next, warm.counts, warm.best)
+        seed_random(problem.seed)
+        progress: list[tuple[float, float]] = []
+        started = time.perf_counter()
+        while True:
+            count = BATCH_ITERATIONS
+            if self.max_iterations:
+                count = min(count, self.max_iterations - int(tree.counts[ITERATIONS]))
+                if count <= 0:
+                    break
+            tree.reserve(count)
+            batch(count)
+            elapsed = time.perf_counter() - started
+            best = float(tree.best[0])
+            if math.isfinite(best) and (not progress or best < progress[-1][1]):
+                progress.append((elapsed, best))
+            if elapsed >= problem.time_limit:
+                break
+            if math.isfinite(best) and (stop_first or (threshold is not None and best <= threshold)):
+                break
+        planning_time = time.perf_counter() - started
+        self.last_tree = tree
+        return self._result(model, settings, tree, planning_time, progress, collision_time=None)
+
+    def _result(self, model: Any, settings: PropagationSettings, tree: SstTree, planning_time: float,
+                progress: list[tuple[float, float]], collision_time: float | None) -> PlanResult:
+        best_node = int(tree.counts[BEST_NODE])
+        status: PlanStatus = "exact" if best_node >= 0 else "approximate"
+        node = best_node if best_node >= 0 else int(tree.counts[CLOSEST_NODE])
+        chain = tree.branch(node)
+        message = f"{int(tree.counts[ITERATIONS])} iterations, {int(tree.counts[WITNESSES])} witnesses, " \
+                  f"{int(np.count_nonzero(tree.in_tree[:int(tree.counts[NODES])]))} nodes in the tree"
+        if len(chain) < 2:
+            return PlanResult(status="failed", planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
+                              collision_checks=int(tree.counts[TESTED]), steer_calls=int(tree.counts[PROPAGATIONS]),
+                              message=message + "; no propagation left the start", parameters=self.parameters())
+        if status == "approximate":
+            message += f"; approximate solution, {float(tree.best[1]):.4g} from the goal (‖Δp‖ + 0.5·|Δθ|)"
+        path, controls = trajectory_of(model, settings, tree.states[chain[:-1]], tree.controls[chain[1:]],
+                                       tree.steps[chain[1:]])
+        return PlanResult(status=status, path=path, planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
+                          cost=float(tree.cost[node]), collision_checks=int(tree.counts[TESTED]),
+                          collision_time_s=collision_time, steer_calls=int(tree.counts[PROPAGATIONS]),
+                          progress=progress if status == "exact" else [], message=message,
+                          parameters=self.parameters(), controls=controls,
+                          nearest_metric="state metric: ‖Δp‖ + 0.5·|Δθ| + Σ|Δ others|")

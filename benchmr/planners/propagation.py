@@ -1,0 +1,301 @@
+"""What benchmr's forward-propagation planners share: the collision-checked propagation of one control, the
+random draws, the goal test and the extraction of a path as the integrated :class:`Trajectory`, all compiled.
+
+Units: metres, radians, seconds. A control is applied for an integer number of *propagation steps*
+(``propagation_step_size`` s each, OMPL's name); each propagation step is integrated with RK4 in equal steps of at
+most the model's integration step (:mod:`benchmr.dynamics.integrate`). Collision is tested at every integrated
+state and, between consecutive integrated states, at straight-line samples so that no point of the robot moves
+more than ``motion_check_step`` between two tested poses (the rotation-aware rule of :mod:`benchmr.core.motion`).
+A propagation stops at its first propagation step that collides and keeps the valid steps before it, as OMPL's
+``propagateWhileValid`` does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from benchmr.core.path import Trajectory
+from benchmr.core.problem import Problem
+from benchmr.dynamics.integrate import rk4_step, state_distance, step_count, wrap
+from benchmr.dynamics.models import Model, ModelKernel
+
+#: planner iterations between two looks at the clock (each iteration takes microseconds)
+BATCH_ITERATIONS = 256
+
+
+@njit(cache=True)
+def _segment_free(pose_free: Any, collision_args: tuple, a: np.ndarray, b: np.ndarray, check_step: float,
+                  rotation_radius: float) -> tuple[bool, int]:
+    """Whether the straight samples after ``a`` up to ``b`` (included) are free; ``(free, poses tested)``."""
+    span = math.hypot(b[0] - a[0], b[1] - a[1]) + rotation_radius * abs(wrap(b[2] - a[2]))
+    count = max(1, math.ceil(span / check_step)) if span > 0.0 else 1
+    turn = wrap(b[2] - a[2])
+    for i in range(1, count + 1):
+        t = i / count
+        x = a[0] + t * (b[0] - a[0])
+        y = a[1] + t * (b[1] - a[1])
+        yaw = wrap(a[2] + t * turn)
+        if not pose_free(x, y, yaw, *collision_args):
+            return False, i
+    return True, count
+
+
+@njit(cache=True)
+def propagate_while_valid(derivative: Any, bound: Any, params: np.ndarray, integration_step: float,
+                          state: np.ndarray, control: np.ndarray, steps: int, propagation_step: float,
+                          pose_free: Any, collision_args: tuple, check_step: float,
+                          rotation_radius: float) -> tuple[np.ndarray, int, int, float]:
+    """Apply ``control`` from ``state`` for up to ``steps`` propagation steps, testing collision densely.
+
+    Returns ``(end state, valid steps, poses tested, arc length m)``: the state after the last propagation step
+    whose every tested pose is free, how many such steps there were (0: the first one collides), and the path
+    length driven up to it (the sum of the integrated states' position changes).
+    """
+    sub = step_count(propagation_step, integration_step)
+    dt = propagation_step / sub
+    current = state.copy()
+    valid_state = state.copy()
+    tested = 0
+    length = 0.0
+    valid_length = 0.0
+    for k in range(steps):
+        for _ in range(sub):
+            following = rk4_step(derivative, current, control, dt, params)
+            bound(following, params)
+            free, count = _segment_free(pose_free, collision_args, current, following, check_step,
+                                        rotation_radius)
+            tested += count
+            if not free:
+                return valid_state, k, tested, valid_length
+            length += math.hypot(following[0] - current[0], following[1] - current[1])
+            current = following
+        valid_state = current.copy()
+        valid_length = length
+    return valid_state, steps, tested, valid_length
+
+
+@njit(cache=True)
+def edge_states(derivative: Any, bound: Any, params: np.ndarray, integration_step: float, state: np.ndarray,
+                control: np.ndarray, steps: int, propagation_step: float) -> np.ndarray:
+    """Every integrated state of ``steps`` propagation steps from ``state``, row 0 included: the same arithmetic
+    as :func:`propagate_while_valid`, so the last row equals its end state exactly."""
+    sub = step_count(propagation_step, integration_step)
+    dt = propagation_step / sub
+    out = np.empty((steps * sub + 1, state.shape[0]))
+    out[0] = state
+    current = state.copy()
+    row = 1
+    for _ in range(steps):
+        for _ in range(sub):
+            current = rk4_step(derivative, current, control, dt, params)
+            bound(current, params)
+            out[row] = current
+            row += 1
+    return out
+
+
+@njit(cache=True)
+def grid_cell(state: np.ndarray, grid: np.ndarray) -> int:
+    """The cell of ``state``'s position in a uniform grid ``[x0, y0, cell m, nx, ny]`` (clamped to the grid)."""
+    nx = int(grid[3])
+    ny = int(grid[4])
+    ix = min(max(int((state[0] - grid[0]) / grid[2]), 0), nx - 1)
+    iy = min(max(int((state[1] - grid[1]) / grid[2]), 0), ny - 1)
+    return iy * nx + ix
+
+
+@njit(cache=True)
+def grid_insert(head: np.ndarray, following: np.ndarray, index: int, cell: int) -> None:
+    """Put item ``index`` into ``cell``'s list (lists are ``head[cell]`` -> ``following[item]`` -> ... -> -1)."""
+    following[index] = head[cell]
+    head[cell] = index
+
+
+@njit(cache=True)
+def grid_nearest(query: np.ndarray, grid: np.ndarray, head: np.ndarray, following: np.ndarray,
+                 states: np.ndarray, usable: np.ndarray) -> tuple[int, float]:
+    """The usable item nearest to ``query`` in the state metric, ``(index, distance)`` (-1 when there is none).
+
+    Exact: rings of cells around the query's cell are scanned until the planar distance to the next ring, a
+    lower bound of the state metric, exceeds the best distance found.
+    """
+    nx = int(grid[3])
+    ny = int(grid[4])
+    cell = grid_cell(query, grid)
+    cx = cell % nx
+    cy = cell // nx
+    best = -1
+    best_distance = math.inf
+    for ring in range(max(nx, ny) + 1):
+        if best >= 0 and (ring - 1) * grid[2] > best_distance:
+            break
+        for iy in range(cy - ring, cy + ring + 1):
+            if iy < 0 or iy >= ny:
+                continue
+            edge = iy == cy - ring or iy == cy + ring
+            ix = cx - ring
+            while ix <= cx + ring:
+                if 0 <= ix < nx:
+                    item = head[iy * nx + ix]
+                    while item >= 0:
+                        if usable[item]:
+                            distance = state_distance(states[item], query)
+                            if distance < best_distance:
+                                best = item
+                                best_distance = distance
+                        item = following[item]
+                ix += 1 if edge or ring == 0 else 2 * ring
+    return best, best_distance
+
+
+@njit(cache=True)
+def grid_cheapest_within(query: np.ndarray, radius: float, grid: np.ndarray, head: np.ndarray,
+                         following: np.ndarray, states: np.ndarray, usable: np.ndarray, cost: np.ndarray) -> int:
+    """The usable item of least ``cost`` within ``radius`` (state metric) of ``query``; -1 when there is none."""
+    nx = int(grid[3])
+    low = np.array([query[0] - radius, query[1] - radius])
+    high = np.array([query[0] + radius, query[1] + radius])
+    first = grid_cell(low, grid)
+    last = grid_cell(high, grid)
+    best = -1
+    best_cost = math.inf
+    for iy in range(first // nx, last // nx + 1):
+        for ix in range(first % nx, last % nx + 1):
+            item = head[iy * nx + ix]
+            while item >= 0:
+                if usable[item] and cost[item] < best_cost and state_distance(states[item], query) <= radius:
+                    best = item
+                    best_cost = cost[item]
+                item = following[item]
+    return best
+
+
+def make_grid(problem: Problem, cells: int = 64) -> np.ndarray:
+    """A grid ``[x0, y0, cell m, nx, ny]`` over the environment, about ``cells`` cells along its longer side."""
+    bounds = problem.scenario.environment.bounds
+    size = max(bounds.width, bounds.height) / cells
+    nx = max(1, math.ceil(bounds.width / size))
+    ny = max(1, math.ceil(bounds.height / size))
+    return np.array([bounds.x_min, bounds.y_min, size, nx, ny], dtype=float)
+
+
+@njit(cache=True)
+def seed_random(seed: int) -> None:
+    """Seed the compiled code's random generator (numba's own, separate from numpy's in Python)."""
+    np.random.seed(seed)
+
+
+@njit(cache=True)
+def sample_state(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """A state drawn uniformly inside the box ``[low, high]`` (the heading's bounds are [-π, π))."""
+    out = np.empty(low.shape[0])
+    for i in range(low.shape[0]):
+        out[i] = np.random.uniform(low[i], high[i])
+    return out
+
+
+@njit(cache=True)
+def sample_control(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """A control drawn uniformly inside its bounds (OMPL's RealVectorControlUniformSampler)."""
+    out = np.empty(low.shape[0])
+    for i in range(low.shape[0]):
+        out[i] = np.random.uniform(low[i], high[i])
+    return out
+
+
+@njit(cache=True)
+def sample_steps(min_steps: int, max_steps: int) -> int:
+    """A control duration in propagation steps, uniform in [min_steps, max_steps] (OMPL's sampleStepCount)."""
+    return np.random.randint(min_steps, max_steps + 1)
+
+
+@njit(cache=True)
+def reaches_goal(state: np.ndarray, goal: np.ndarray, position_tolerance: float, heading_tolerance: float) -> bool:
+    """The scenario's goal test on the pose part of ``state`` (as :meth:`Scenario.reaches_goal`)."""
+    return (math.hypot(state[0] - goal[0], state[1] - goal[1]) <= position_tolerance
+            and abs(wrap(state[2] - goal[2])) <= heading_tolerance)
+
+
+@njit(cache=True)
+def goal_gap(state: np.ndarray, goal: np.ndarray) -> float:
+    """How far ``state``'s pose is from the goal pose: ‖Δp‖ + 0.5·|Δθ| (m), for approximate solutions."""
+    return math.hypot(state[0] - goal[0], state[1] - goal[1]) + 0.5 * abs(wrap(state[2] - goal[2]))
+
+
+@dataclass(frozen=True)
+class PropagationSettings:
+    """OMPL's control-planning settings (``SpaceInformation``) and benchmr's checking, for one problem.
+
+    Attributes:
+        propagation_step_size: s per propagation step.
+        min_control_duration, max_control_duration: bounds of a control's duration, in propagation steps.
+        check_step: ``motion_check_step`` (m); rotation_radius: the robot's circumscribed radius (m).
+    """
+
+    propagation_step_size: float
+    min_control_duration: int
+    max_control_duration: int
+    check_step: float
+    rotation_radius: float
+
+
+def check_durations(planner: str, propagation_step_size: float, min_control_duration: int,
+                    max_control_duration: int) -> None:
+    """Refuse invalid propagation settings with one line naming the parameter."""
+    if not (math.isfinite(propagation_step_size) and propagation_step_size > 0):
+        raise ValueError(f"planner {planner}: propagation_step_size must be a number > 0 (s), "
+                         f"got {propagation_step_size!r}")
+    for key, value in (("min_control_duration", min_control_duration), ("max_control_duration",
+                                                                        max_control_duration)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"planner {planner}: {key} must be an integer >= 1 (propagation steps), got {value!r}")
+    if min_control_duration > max_control_duration:
+        raise ValueError(f"planner {planner}: min_control_duration {min_control_duration} exceeds "
+                         f"max_control_duration {max_control_duration}")
+
+
+def state_bounds(problem: Problem, model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """The box states are sampled in: the environment's bounds, θ in [-π, π), further components in their
+    bounds (the single-track's v and δ)."""
+    bounds = problem.scenario.environment.bounds
+    low = [bounds.x_min, bounds.y_min, -math.pi]
+    high = [bounds.x_max, bounds.y_max, math.pi]
+    extra = model.kernel().params
+    for i in range(3, model.state_dim):  # the single-track's params: [L, v_min, v_max, δ_min, δ_max]
+        low.append(float(extra[1 + 2 * (i - 3)]))
+        high.append(float(extra[2 + 2 * (i - 3)]))
+    return np.array(low), np.array(high)
+
+
+def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarray, controls: np.ndarray,
+                  steps: np.ndarray) -> tuple[Trajectory, np.ndarray]:
+    """The integrated trajectory of a control sequence from ``starts[0]``, and the controls with durations.
+
+    ``starts`` are the states each control begins at (the tree's nodes along the path), ``controls`` ``(K, m)``
+    and ``steps`` ``(K,)`` the controls and their durations in propagation steps. Returns the
+    :class:`Trajectory` (poses at every integration step, directions from the sign of v) and the ``(K, m + 1)``
+    rows ``[u_1, ..., u_m, duration s]``.
+    """
+    kernel: ModelKernel = model.kernel()
+    pieces: list[np.ndarray] = []
+    directions: list[np.ndarray] = []
+    for start, control, count in zip(starts, controls, steps, strict=True):
+        states = np.asarray(edge_states(kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+                                        np.ascontiguousarray(start), np.ascontiguousarray(control), int(count),
+                                        settings.propagation_step_size))
+        speeds = model.speeds(states[1:], control)
+        pieces.append(states[1:] if pieces else states)
+        signs = np.where(speeds < 0.0, -1.0, 1.0)
+        directions.append(signs if directions else np.concatenate([signs[:1], signs]))
+    if not pieces:
+        start = np.asarray(starts[0]) if len(starts) else np.zeros(3)
+        return Trajectory(start[:3].reshape(1, 3)), np.zeros((0, model.control_dim + 1))
+    states = np.concatenate(pieces)
+    durations = np.asarray(steps, dtype=float) * settings.propagation_step_size
+    rows = np.column_stack([np.asarray(controls, dtype=float), durations])
+    return Trajectory(states[:, :3], np.concatenate(directions)), rows
