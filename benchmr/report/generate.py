@@ -9,6 +9,7 @@ from pathlib import Path
 
 from benchmr.records import RecordError
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
+from benchmr.report.html import HTML_FILE, html_page
 from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, write_tables
 from benchmr.report.tables import console_summary, summary_latex, summary_markdown
 
@@ -42,7 +43,8 @@ def generate_report(
             A figure the data cannot support is left out and noted in ``index.md``.
         output: the report folder; ``<sweep_dir>/report`` by default.
 
-    Writes runs.parquet/csv, progress.parquet/csv, summary.md/tex, ``<figure>.png``/``.pdf`` and index.md.
+    Writes runs.parquet/csv, progress.parquet/csv, summary.md/tex, ``<figure>.png``/``.pdf``, index.md and
+    index.html (one self-contained page, :mod:`benchmr.report.html`).
     """
     return _generate(Path(sweep_dir), report_items(figures), output)[0]
 
@@ -70,26 +72,42 @@ def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[
             continue
         written += save_figure(figure, folder, name)
         drawn[name] = data.notes
-    (folder / INDEX_FILE).write_text(_index(root, collection, written, drawn, left_out))
+    index = _index(root, collection, written, drawn, left_out)
+    (folder / INDEX_FILE).write_text(index)
+    summary = (folder / "summary.md").read_text() if "summary" in items else None
+    page = html_page(
+        title=f"Report of {root}",
+        overview=_overview(root, collection),
+        summary_markdown=summary,
+        figures={name: (folder / f"{name}.png", notes) for name, notes in drawn.items()},
+        left_out=left_out,
+        sweep_dir=root,
+        runs=collection.runs,
+        files=[p for p in written if p.suffix in (".parquet", ".csv", ".md", ".tex")],
+    )
+    (folder / HTML_FILE).write_text(page)
     return folder, collection
 
 
-def _index(
-    root: Path, collection: Collection, written: list[Path], drawn: dict[str, list[str]], left_out: dict[str, str]
-) -> str:
+def _overview(root: Path, collection: Collection) -> list[str]:
+    """The first lines of the index: what was read, and which runs count."""
     runs = collection.runs
     raw = runs[runs["variant"] == "raw"]
     statuses = raw["status"].value_counts().sort_index()
-    lines = [
-        f"# Report of {root}",
-        "",
+    return [
         f"{collection.record_count} records read ({len(raw)} runs, "
         f"{int((runs['variant'] == 'smoothed').sum())} with a smoothed path); statuses: "
         + ", ".join(f"{status} {count}" for status, count in statuses.items())
         + ".",
         f"Runs with status {' or '.join(EXCLUDED_STATUSES)} are left out of the shares and the summary.",
-        "",
     ]
+
+
+def _index(
+    root: Path, collection: Collection, written: list[Path], drawn: dict[str, list[str]], left_out: dict[str, str]
+) -> str:
+    raw = collection.runs[collection.runs["variant"] == "raw"]
+    lines = [f"# Report of {root}", "", *_overview(root, collection), ""]
     hosts = sorted(raw["host"].dropna().astype(str).unique())
     cpus = sorted(raw["cpu"].dropna().astype(str).unique())
     lines += [f"Hardware: {', '.join(hosts) or 'unknown host'} ({'; '.join(cpus) or 'unknown CPU'}).", ""]
@@ -124,6 +142,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"comma-separated names (default: all that apply): {', '.join([*FIGURES, *TABLES])}",
     )
     parser.add_argument("--output", type=Path, default=None, help="the report folder (default SWEEP_DIR/report)")
+    parser.add_argument(
+        "--plannerarena",
+        type=Path,
+        default=None,
+        metavar="FILE.db",
+        help="also write OMPL's benchmark database (what Planner Arena and ompl_benchmark_statistics read)",
+    )
+    parser.add_argument(
+        "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
+    )
     arguments = parser.parse_args(argv)
     figures = None if arguments.figures is None else arguments.figures.split(",")
     try:
@@ -132,5 +160,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"benchmr-report: {exc}", file=sys.stderr)
         return 1
     print(console_summary(collection.runs))
-    print(f"report: {folder / INDEX_FILE}")
+    if arguments.plannerarena is not None or arguments.ompl_log is not None:
+        from benchmr.report import plannerarena
+
+        found = plannerarena.experiments(collection.runs, collection.progress)
+        if arguments.plannerarena is not None:
+            print(f"Planner Arena database: {plannerarena.write_database(found, arguments.plannerarena)}")
+        if arguments.ompl_log is not None:
+            print(
+                f"OMPL benchmark logs: {len(plannerarena.write_log(found, arguments.ompl_log))} in {arguments.ompl_log}"
+            )
+    print(f"report: {folder / HTML_FILE} ({INDEX_FILE} beside it)")
     return 0

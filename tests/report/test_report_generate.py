@@ -73,9 +73,10 @@ def test_main_end_to_end(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     output = tmp_path / "out"
     assert main([str(sweep), "--figures", "success,summary", "--output", str(output)]) == 0
     printed = capsys.readouterr().out
-    assert "rrt_star" in printed and f"report: {output / 'index.md'}" in printed
+    assert "rrt_star" in printed and f"report: {output / 'index.html'} (index.md beside it)" in printed
     assert sorted(p.name for p in output.iterdir()) == sorted(
         [
+            "index.html",
             "index.md",
             "progress.csv",
             "progress.parquet",
@@ -100,3 +101,21 @@ def test_main_fails_clearly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     path.write_text(json.dumps(record))
     assert main([str(tmp_path / "old")]) == 1
     assert f"{path}: schema_version 99" in capsys.readouterr().err
+
+
+def test_main_writes_the_planner_arena_database_and_ompl_logs(
+    sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import sqlite3
+
+    database, logs = tmp_path / "arena" / "sweep.db", tmp_path / "logs"
+    arguments = [str(sweep), "--figures", "summary", "--output", str(tmp_path / "out")]
+    assert main([*arguments, "--plannerarena", str(database), "--ompl-log", str(logs)]) == 0
+    printed = capsys.readouterr().out
+    assert f"Planner Arena database: {database}" in printed and f"OMPL benchmark logs: 2 in {logs}" in printed
+    with sqlite3.connect(database) as connection:
+        # two experiments (obstacle ratios 0.1 and 0.2), 12 counted runs and the invalid scenario
+        assert connection.execute("SELECT COUNT(*) FROM experiments").fetchone() == (2,)
+        assert connection.execute("SELECT COUNT(*) FROM runs").fetchone() == (13,)
+        assert connection.execute("SELECT COUNT(*) FROM runs WHERE status = 1").fetchone() == (1,)
+    assert sorted(p.name for p in logs.iterdir()) == ["000.log", "001.log"]
