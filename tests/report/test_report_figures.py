@@ -150,17 +150,26 @@ def test_paths_without_a_rebuildable_map_are_drawn_with_a_note(tmp_path: Path) -
     assert len(figure.axes[0].lines) >= 2  # the raw and the smoothed path
 
 
-def test_anytime_counts_runs_without_progress_as_unsolved(data: ReportData) -> None:
+def test_anytime_solution_times_and_costs_over_the_solved_runs(data: ReportData) -> None:
     raw = variant_view(data.runs, "raw")
     progress = data.progress[data.progress["seed"] != 3]  # two of six rrt_star runs lose their progress
-    curve = anytime_curves(raw, progress)["rrt_star"]
-    assert curve.runs == 6 and curve.grid[-1] == pytest.approx(1.0)  # the time limit
-    assert curve.solved[curve.grid < 0.1].max() == 0 and curve.solved[-1] == pytest.approx(400 / 6)
-    # six scenarios: costs over each scenario's best final cost; the unsolved runs count as infinite, so the
-    # median lies between two solved runs and the 75th percentile falls on an unsolved one
+    curves = anytime_curves(raw, progress)
+    curve = curves["rrt_star"]
+    # a log grid from half the first solution (rrt, 0.01 s) to the time limit
+    assert curve.runs == 6 and curve.grid[0] == pytest.approx(0.005) and curve.grid[-1] == pytest.approx(1.0)
+    assert np.all(np.diff(np.log(curve.grid)) == pytest.approx(np.log(200) / 199))
+    # solved from the first progress entry (0.1 s); without progress, from the planning time (1 s) when exact
+    assert curve.solved[curve.grid < 0.1].max() == 0
+    assert curve.solved[(curve.grid >= 0.1) & (curve.grid < 1.0)] == pytest.approx(400 / 6)
+    assert curve.solved[-1] == 100
+    # six scenarios: costs over each scenario's best final cost, quantiles over the runs solved by then only
     at = int(np.searchsorted(curve.grid, 0.3))
-    assert curve.median[at] == pytest.approx(71 / 51) and np.isnan(curve.high[at])  # seed 1: 71 / 51 > 72 / 52
-    assert curve.low[-1] == pytest.approx(1.0) and curve.median[-1] == pytest.approx(1.0)
+    assert curve.median[at] == pytest.approx((71 / 51 + 72 / 52) / 2)
+    assert curve.low[at] == pytest.approx(72 / 52) and curve.high[at] == pytest.approx(71 / 51)
+    assert curve.median[-1] == pytest.approx(1.0) and np.isnan(curve.median[0])
+    rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times
+    assert not rrt.has_cost and np.isnan(rrt.median).all()
+    assert rrt.solved[rrt.grid < 0.01].max() == 0 and rrt.solved[-1] == pytest.approx(500 / 6)
 
 
 def test_anytime_of_one_scenario_keeps_the_costs(data: ReportData) -> None:
@@ -168,10 +177,16 @@ def test_anytime_of_one_scenario_keeps_the_costs(data: ReportData) -> None:
     one = raw[(raw["env.obstacle_ratio"] == 0.1) & (raw["seed"] == 2)]
     curve = anytime_curves(one, data.progress)["rrt_star"]
     assert curve.runs == 1
-    values = dict(zip(np.round(curve.grid, 6), curve.median, strict=True))
-    assert values[0.0] != values[0.0]  # NaN: no solution yet
+    assert np.isnan(curve.median[0])  # no solution yet
     assert curve.median[np.searchsorted(curve.grid, 0.3)] == pytest.approx(72.0)
     assert curve.median[-1] == pytest.approx(52.0)
+
+
+def test_anytime_legend_and_titles_state_n_per_panel(data: ReportData) -> None:
+    figure = FIGURES["anytime"](data)
+    assert figure.axes[0].get_title().endswith("n = 6 runs per planner")
+    assert figure.axes[0].get_xscale() == "log" and figure.axes[1].get_xlabel() == "time (s, log scale)"
+    assert [t.get_text() for t in figure.legends[0].get_texts()] == ["rrt", "rrt_star"]
 
 
 def test_unsolved_quantiles_are_exact_next_to_infinity() -> None:
@@ -264,14 +279,15 @@ def test_metric_vs_parameter_has_a_row_per_steer_function(data: ReportData) -> N
 
 def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
     steers = data.runs.assign(steer=np.where(data.runs["seed"] == 1, "reeds_shepp", "dubins"))
-    # reeds_shepp (seed 1): no progress at all; dubins: two of four rrt_star runs keep theirs (median undefined)
+    # reeds_shepp (seed 1): no progress at all; dubins: two of four rrt_star runs keep theirs (drawn over them)
     progress = data.progress[data.progress["seed"] == 2]
-    figure = FIGURES["anytime"](_subset(data, steers, progress))
+    subset = _subset(data, steers, progress)
+    figure = FIGURES["anytime"](subset)
     dubins, reeds_shepp = figure.axes[0], figure.axes[1]
-    assert [t.get_text() for t in reeds_shepp.texts] == ["no solution within the time limit"]
-    assert "no median cost" in dubins.texts[0].get_text()
-    for ax in (dubins, reeds_shepp):
-        assert list(ax.get_yticks()) == [] and ax.get_ylabel() == ""
+    assert [t.get_text() for t in reeds_shepp.texts] == ["no anytime progress in this panel's runs"]
+    assert list(reeds_shepp.get_yticks()) == [] and reeds_shepp.get_ylabel() == ""
+    assert not dubins.texts and len(dubins.get_yticks()) > 0
+    assert any("steer reeds_shepp" in note and "no cost curve" in note for note in subset.notes)
     solved = _subset(data, steers)
     figure = FIGURES["anytime"](solved)
     assert not figure.axes[0].texts and len(figure.axes[0].get_yticks()) > 0

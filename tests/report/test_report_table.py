@@ -237,7 +237,10 @@ def test_summary_texts(sweep: Path) -> None:
     # medians with Wilson's interval of the exact share (3 of 3: 44-100 %), then the paper's mean ± std
     assert "| 0.1 | rrt | raw | 3 | 100 [44, 100] | 100 | 67 | 3 | 62.00 | 0.200 | 1.00 | 2.10 | 0.020 |" in markdown
     assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 100 | 2 | 52.00 |" in markdown
-    row = "| 0.1 | rrt | raw | 3 | 100 | 100 | 67 | 62.00 ± 1.00 | 0.200 ± 0.100 | 0.67 ± 0.58 | 2.10 ± 0.00 | 0.020 ± 0.010 |"
+    row = (
+        "| 0.1 | rrt | raw | 3 | 100 | 100 | 67 | 62.00 ± 1.00 | 0.200 ± 0.100 | 0.67 ± 0.58 | 2.10 ± 0.00 "
+        "| 0.020 ± 0.010 |"
+    )
     assert row in markdown
     assert (
         "| 0.1 | raw | path length (m) | rrt vs rrt_star | 62.00 vs 52.00 | 3 / 3 | mann-whitney | 0.100 |" in markdown

@@ -1,10 +1,11 @@
-"""The ``anytime`` figure: best cost against time per planner (median and quartiles over runs) and the share of
-runs solved, from the records' anytime progress."""
+"""The ``anytime`` figure as the field draws it: the share of runs solved against time (log axis) and the median
+best cost with a percentile band over the solved runs, per planner, from the records' anytime progress."""
 
 from __future__ import annotations
 
 import math
 import textwrap
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -44,11 +45,13 @@ def unsolved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[n
 
 @dataclass
 class AnytimeCurve:
-    """One planner's best cost over time, over its runs: quantiles and the share of runs with a solution.
+    """One planner's anytime behaviour over its runs, on a logarithmic time grid.
 
-    ``low``, ``median`` and ``high`` (25th, 50th and 75th percentiles; NaN where more than that share of the runs
-    has no solution yet) are costs, or costs relative to the best final cost of the run's scenario when the runs
-    are of several scenarios; ``solved`` is the share (%) of the runs with a solution at each time of ``grid``.
+    ``solved`` is the share (%) of the runs with a solution at each time of ``grid`` (a run is solved from its first
+    anytime progress entry on, or, without progress, from its planning time when its path is exact).
+    ``low``, ``median`` and ``high`` (25th, 50th and 75th percentiles) are taken over the runs solved by then (NaN
+    before the first), of the best cost, or of the best cost relative to the best final cost of the run's scenario
+    when the runs are of several scenarios; all NaN for a planner without anytime progress (``has_cost`` False).
     """
 
     grid: np.ndarray  # s
@@ -57,25 +60,59 @@ class AnytimeCurve:
     high: np.ndarray
     solved: np.ndarray  # %
     runs: int
+    has_cost: bool
+
+
+def solution_times(runs: pd.DataFrame, by_run: dict[str, pd.DataFrame]) -> dict[str, float]:
+    """Per run, the time (s) of its first solution: its first anytime progress entry, else its planning time when
+    its path is exact, else +inf."""
+    exact = runs["found"].fillna(False).astype(bool) & runs["exact"].fillna(False).astype(bool)
+    times = {}
+    for run_id, is_exact, planning_time in zip(runs["run_id"], exact, runs["planning_time"], strict=True):
+        steps = by_run.get(run_id)
+        if steps is not None and len(steps):
+            times[run_id] = float(steps["time"].min())
+        elif is_exact and not pd.isna(planning_time):
+            times[run_id] = float(planning_time)
+        else:
+            times[run_id] = math.inf
+    return times
+
+
+def time_grid(first_times: Sequence[float], end: float, points: int) -> np.ndarray:
+    """A logarithmic grid (s) from half the earliest solution time (1 ms without one) to ``end``."""
+    finite = [t for t in first_times if math.isfinite(t) and t > 0]
+    start = max(min(finite) / 2 if finite else 1e-3, 1e-6)
+    end = max(end, start * 10)
+    return np.geomspace(start, end, points)
+
+
+def solved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[np.ndarray]:
+    """Column-wise quantiles over the finite entries only (the runs solved by then); NaN where none is."""
+    finite = np.where(np.isfinite(values), values, np.nan)
+    result = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: no run solved yet
+        for q in quantiles:
+            result.append(np.nanquantile(finite, q, axis=0))
+    return result
 
 
 def anytime_curves(
     runs: pd.DataFrame, progress: pd.DataFrame, points: int = TIME_GRID_POINTS
 ) -> dict[str, AnytimeCurve]:
-    """Per planner of ``progress``, the :class:`AnytimeCurve` over its runs in ``runs`` (one row per run).
+    """Per planner of ``runs`` (one row per run), its :class:`AnytimeCurve`.
 
-    Each run's best cost is a step function on a common time grid from 0 to the latest time limit or progress
-    sample (s); a run without progress counts as unsolved throughout. When the runs are of more than one
-    scenario, each run's cost is divided by the best final cost any run reached in its scenario (so that the
-    runs of different maps can be pooled; 1 is the best cost found).
+    Each run's best cost is a step function on a common logarithmic time grid up to the latest time limit or
+    progress sample (s). When the runs are of more than one scenario, each run's cost is divided by the best final
+    cost any run reached in its scenario (so that the runs of different maps can be pooled; 1 is the best found).
     """
-    planners = sorted(progress["planner"].unique())
-    runs = runs[runs["planner"].isin(planners)]
     by_run = dict(iter(progress.groupby("run_id")))
+    first = solution_times(runs, by_run)
     end = max(
         [float(runs["time_limit"].max()), *(float(by_run[r]["time"].max()) for r in runs["run_id"] if r in by_run)]
     )
-    grid = np.linspace(0.0, end, points)
+    grid = time_grid(list(first.values()), end, points)
     values = {}
     for run_id in runs["run_id"]:
         steps = by_run.get(run_id)
@@ -90,38 +127,44 @@ def anytime_curves(
             if np.isfinite(best) and best > 0:
                 for run_id in scenario["run_id"]:
                     values[run_id] = values[run_id] / best
+    with_progress = set(progress["planner"].unique())
     curves = {}
-    for planner in planners:
+    for planner in sorted(runs["planner"].unique()):
         ids = runs.loc[runs["planner"] == planner, "run_id"]
-        if ids.empty:
-            continue
         stacked = np.vstack([values[r] for r in ids])
-        low, median, high = unsolved_quantiles(stacked, (0.25, 0.5, 0.75))
-        solved = 100.0 * np.isfinite(stacked).mean(axis=0)
-        curves[planner] = AnytimeCurve(grid, low, median, high, solved, len(ids))
+        low, median, high = solved_quantiles(stacked, (0.25, 0.5, 0.75))
+        solved = 100.0 * np.mean([grid >= first[r] for r in ids], axis=0)
+        curves[planner] = AnytimeCurve(grid, low, median, high, solved, len(ids), planner in with_progress)
     return curves
 
 
+def _counts_text(counts: dict[str, int]) -> str:
+    """``n = 10 runs per planner``, or each planner's count where they differ."""
+    if len(set(counts.values())) == 1:
+        n = next(iter(counts.values()))
+        return f"n = {n} run{'s' if n != 1 else ''} per planner"
+    return "n = " + ", ".join(f"{planner} {n}" for planner, n in counts.items())
+
+
 def anytime_figure(data: ReportData) -> Figure:
-    """Best cost against time per planner (the median over runs, with the band between the 25th and 75th
-    percentiles; relative to the best cost of each scenario when a panel pools several), and below it the share
-    of runs with a solution; a panel per environment and steer function where they vary."""
+    """Per panel (environment and steer function where they vary): above, the median best cost over the solved
+    runs with the band between their 25th and 75th percentiles (relative to the best cost of each scenario when a
+    panel pools several), per planner with anytime progress; below, the share of runs solved, per planner; time
+    on a logarithmic axis. Each panel's title states n."""
     progress = data.progress
     if progress.empty:
         raise FigureSkipped("no anytime progress in the records (no optimizing planner reported its best cost)")
     raw = require_runs(data)
-    planners = sorted(progress["planner"].unique())
-    raw = raw[raw["planner"].isin(planners)]
     panel_keys = [c for c in ("env", "steer") if varying(raw, c)]
     frames = grouped(raw, panel_keys) if panel_keys else {(): raw}
     panels = sorted(frames)
     if len(panels) > MAX_FACETS:
         data.notes.append(f"anytime: only the first {MAX_FACETS} of {len(panels)} (env, steer) panels are drawn")
         panels = panels[:MAX_FACETS]
-    colours = planner_colours(planners)
+    colours = planner_colours(list(raw["planner"].unique()))
     ncols = 2 if len(panels) == 4 else min(3, len(panels))
     nrows = math.ceil(len(panels) / ncols)
-    figure = Figure(figsize=(4.2 * ncols, 4.3 * nrows + 0.4), layout="constrained")
+    figure = Figure(figsize=(4.2 * ncols, 4.5 * nrows + 0.5), layout="constrained")
     axes = figure.subplots(2 * nrows, ncols, squeeze=False, height_ratios=[2.2, 1.0] * nrows)
     relative = False
     for k, panel in enumerate(panels):
@@ -132,52 +175,52 @@ def anytime_figure(data: ReportData) -> Figure:
         relative |= pooled
         for planner, curve in curves.items():  # quantiles of step functions: drawn as steps, not re-estimated
             colour = colours[planner]
-            cost_ax.fill_between(curve.grid, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0, step="post")
-            cost_ax.plot(curve.grid, curve.median, color=colour, linewidth=1.4, drawstyle="steps-post")
-            if np.isfinite(curve.median[-1]):  # the final median as a dot: visible even when reached at the end
-                cost_ax.plot(curve.grid[-1:], curve.median[-1:], "o", color=colour, markersize=4, clip_on=False)
+            if curve.has_cost:
+                cost_ax.fill_between(
+                    curve.grid, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0, step="post"
+                )
+                cost_ax.plot(curve.grid, curve.median, color=colour, linewidth=1.4, drawstyle="steps-post")
+                if np.isfinite(curve.median[-1]):  # the final median as a dot: visible even when reached at the end
+                    cost_ax.plot(curve.grid[-1:], curve.median[-1:], "o", color=colour, markersize=4, clip_on=False)
             solved_ax.plot(curve.grid, curve.solved, color=colour, linewidth=1.4, drawstyle="steps-post")
         title = ", ".join(f"{c} {v}" for c, v in zip(panel_keys, panel, strict=True))
         scenarios = subset["scenario_id"].nunique()
-        cost_ax.set_title(
-            f"{title}{' · ' if title else ''}{scenarios} scenario{'s' if scenarios > 1 else ''}", fontsize=9
-        )
-        cost_ax.set_ylabel("best cost / best in scenario" if pooled else "best cost", fontsize=8)
-        if not any(np.isfinite(curve.median).any() for curve in curves.values()):  # nothing drawn: say why
-            solved = any(curve.solved[-1] > 0 for curve in curves.values())
-            why = (
-                "fewer than half of the runs solved the problem\nwithin the time limit: no median cost"
-                if solved
-                else "no solution within the time limit"
-            )
+        counts = {planner: curve.runs for planner, curve in curves.items()}
+        head = f"{title}{' · ' if title else ''}{scenarios} scenario{'s' if scenarios > 1 else ''}"
+        cost_ax.set_title(f"{head}\n{_counts_text(counts)}", fontsize=8)
+        cost_ax.set_ylabel("best cost / best in scenario" if pooled else "best cost (m)", fontsize=8)
+        if not any(curve.has_cost and np.isfinite(curve.median).any() for curve in curves.values()):
+            why = "no anytime progress in this panel's runs"
             cost_ax.text(0.5, 0.5, why, transform=cost_ax.transAxes, ha="center", va="center", fontsize=8, color="0.3")
             cost_ax.set_yticks([])
             cost_ax.set_ylabel("")
-            data.notes.append(f"anytime: {title or 'the panel'}: {' '.join(why.split())} (no cost curve drawn)")
+            data.notes.append(f"anytime: {title or 'the panel'}: {why} (no cost curve drawn)")
         cost_ax.set_xlabel("")
         cost_ax.tick_params(labelbottom=False, labelsize=7)
         solved_ax.set_ylabel("runs solved (%)", fontsize=8)
-        solved_ax.set_xlabel("time (s)", fontsize=8)
+        solved_ax.set_xlabel("time (s, log scale)", fontsize=8)
         solved_ax.set_ylim(-5, 105)
         solved_ax.set_yticks([0, 50, 100])
         solved_ax.tick_params(labelsize=7)
+        grid = next(iter(curves.values())).grid
         for ax in (cost_ax, solved_ax):
-            ax.set_xlim(0.0, float(curves[next(iter(curves))].grid[-1]) if curves else 1.0)
-            ax.grid(alpha=0.3)
+            ax.set_xscale("log")
+            ax.set_xlim(float(grid[0]), float(grid[-1]))
+            ax.grid(alpha=0.3, which="both")
     for k in range(len(panels), nrows * ncols):
         axes[2 * (k // ncols), k % ncols].set_visible(False)
         axes[2 * (k // ncols) + 1, k % ncols].set_visible(False)
-    counts = raw.groupby("planner").size()
     figure.legend(
-        handles=[Patch(facecolor=c, label=f"{p} (n={counts.get(p, 0)})") for p, c in colours.items()],
+        handles=[Patch(facecolor=c, label=p) for p, c in colours.items()],
         loc="outside upper center",
         ncols=min(len(colours), 5),
         fontsize=8,
         frameon=False,
         title="\n".join(
             textwrap.wrap(
-                "line: median over runs; band: 25-75 %"
-                + ("; costs relative to the best of each scenario" if relative else ""),
+                "cost: median over the runs solved by then, band 25-75 % (planners with anytime progress)"
+                + ("; relative to the best of each scenario" if relative else "")
+                + "; below: share of all runs solved",
                 width=int(11 * figure.get_figwidth()),
             )
         ),
@@ -186,5 +229,10 @@ def anytime_figure(data: ReportData) -> Figure:
     if relative:
         data.notes.append(
             "anytime: panels pooling several scenarios show each run's cost over the best final cost in its scenario"
+        )
+    without = sorted(set(raw["planner"]) - set(progress["planner"]))
+    if without:
+        data.notes.append(
+            f"anytime: {', '.join(without)} report no anytime progress: only their share of runs solved is drawn"
         )
     return figure
