@@ -10,61 +10,164 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import signal
 import sys
+import threading
 import time
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
 from benchmr.records import RECORD_FILE
 from benchmr.records import run_id as compute_run_id
-from benchmr.run import identity_config, run
+from benchmr.run import identity_config, run, run_seed
+
+#: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
+JOB_MARKER = ".benchmr-job.json"
 
 
 def job_seeds(cfg: DictConfig) -> list[int] | None:
     """The seeds this job runs one after the other, or ``None`` for the single run of ``seed``.
 
     ``control.seeds`` lists them (a single number is a list of one); else ``control.runs=N`` gives N seeds
-    counted up from ``seed`` (as Bench-MR's ``benchmark.runs``).
+    counted up from ``seed`` (as Bench-MR's ``benchmark.runs``). Setting both is an error: an experiment file's
+    ``control.seeds`` would silently beat a ``control.runs`` given on the command line.
     """
     seeds = cfg.control.seeds
+    runs = cfg.control.runs
     if seeds is not None:
+        if runs != 1:
+            raise ConfigError(f"control.runs={runs!r} has no effect: control.seeds is set (to {seeds!r}, e.g. by the "
+                              "experiment file); give the seeds as control.seeds=[...] instead")
         values = [seeds] if isinstance(seeds, int) else list(seeds)
         if not values or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in values):
             raise ConfigError(f"control.seeds: expected a list of integers >= 0, got {seeds!r}")
         return [int(v) for v in values]
-    runs = cfg.control.runs
     if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
         raise ConfigError(f"control.runs: expected an integer >= 1, got {runs!r}")
-    return None if runs == 1 else list(range(int(cfg.seed), int(cfg.seed) + runs))
+    seed = run_seed(cfg)
+    return None if runs == 1 else list(range(seed, seed + runs))
+
+
+def job_part(cfg: DictConfig) -> tuple[int, int]:
+    """``control.part`` as (index, count): the sweeper splits a job's seeds over several launches ("i/n")."""
+    part = OmegaConf.select(cfg, "control.part")
+    if part is None:
+        return 0, 1
+    index, _, count = str(part).partition("/")
+    try:
+        i, n = int(index), int(count)
+    except ValueError:
+        i, n = -1, 0
+    if not 0 <= i < n:
+        raise ConfigError(f"control.part: expected 'i/n' with 0 <= i < n, got {part!r}")
+    return i, n
+
+
+def job_runs(cfg: DictConfig, output_dir: Path) -> list[tuple[int, Path]]:
+    """Every (seed, folder) of the job (all its parts)."""
+    seeds = job_seeds(cfg)
+    return [(run_seed(cfg), output_dir)] if seeds is None else [(s, output_dir / f"seed={s}") for s in seeds]
+
+
+def known_keys_violation(cfg: DictConfig) -> str | None:
+    """A key that nothing reads (``+time_limt=2``, ``+isolation.gracee=1``), or None. Component groups are checked
+    when they are built; ``experiment`` is free-form (experiment files keep their scales there)."""
+    primary = _primary_keys()
+    for key in cfg:
+        name = str(key)
+        if name in GROUPS or name in ("hydra", "experiment"):
+            continue
+        if name not in primary:
+            return (f"{name}: no such key in benchmr's config (conf/config.yaml); valid top-level keys: "
+                    f"{', '.join(sorted(set(primary) | set(GROUPS)))}")
+        section = primary[name]
+        node = cfg[name]
+        if isinstance(section, dict) and isinstance(node, DictConfig):
+            for inner in map(str, node):
+                if inner not in section:
+                    return f"{name}.{inner}: no such key in {name} (valid: {', '.join(sorted(section))})"
+    return None
+
+
+@cache
+def _primary_keys() -> dict[str, Any]:
+    plain = OmegaConf.to_container(OmegaConf.load(CONF_DIR / "config.yaml"), resolve=False)
+    assert isinstance(plain, dict)
+    return {str(k): v for k, v in plain.items() if k not in ("defaults", "hydra")}
 
 
 def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[dict[str, Any]]:
-    """Run the job's runs: one per seed (see :func:`job_seeds`), one record each."""
-    seeds = job_seeds(cfg)
-    plan = [(int(cfg.seed), output_dir)] if seeds is None else [(seed, output_dir / f"seed={seed}") for seed in seeds]
+    """Run the job's runs (of its ``control.part``): one per seed (see :func:`job_seeds`), one record each."""
+    violation = known_keys_violation(cfg)
+    if violation is not None:
+        raise ConfigError(violation)
+    index, count = job_part(cfg)
+    plan = job_runs(cfg, output_dir)[index::count]
+    quiet = cfg.control.quiet or os.environ.get("BENCHMR_PROGRESS") == "bar"
     records = []
-    for seed, folder in plan:
-        run_cfg = cfg.copy()
-        with open_dict(run_cfg):
-            run_cfg.seed = seed
-        existing = _existing_record(folder, compute_run_id(identity_config(run_cfg)))
-        # A record of the same run id is kept, unless it is an error (a configuration or input problem, cheap to
-        # retry once fixed outside the config, e.g. a missing map file).
-        if existing is not None and cfg.control.skip_existing and existing.get("status") != "error":
-            records.append(existing)
-            _sweep_progress(len(plan), skipped=True)
-            continue
-        record = run(run_cfg, choices, folder)
-        records.append(record)
-        if not cfg.control.quiet:
-            print(summary_line(record, folder / RECORD_FILE) + _sweep_progress(len(plan)), flush=True)
+    first_seed = cfg.seed
+    try:
+        for seed, folder in plan:
+            records.append(_run_or_skip(cfg, choices, seed, folder, len(plan), quiet))
+    finally:
+        with open_dict(cfg):
+            cfg.seed = first_seed  # the job's config is used for each run (no copy per run): give it back intact
     return records
+
+
+def _run_or_skip(cfg: DictConfig, choices: dict[str, str], seed: int, folder: Path, runs: int,
+                 quiet: bool) -> dict[str, Any]:
+    with open_dict(cfg):
+        cfg.seed = seed
+    _remove_temporary_files(folder)
+    identity = identity_config(cfg)
+    existing = _existing_record(folder, compute_run_id(identity))
+    # A record of the same run id is kept, unless it is an error (a configuration or input problem, cheap to
+    # retry once fixed outside the config, e.g. a missing map file).
+    if existing is not None and cfg.control.skip_existing and existing.get("status") != "error":
+        _sweep_progress(runs, skipped=True)
+        return existing
+    record = run(cfg, choices, folder, identity)
+    progress = _sweep_progress(runs)
+    if not quiet:
+        print(summary_line(record, folder / RECORD_FILE) + progress, flush=True)
+    return record
+
+
+def _remove_temporary_files(folder: Path) -> None:
+    """Remove what an interrupted record write left behind (``.record-*.tmp``; the folder is the run's own)."""
+    if folder.is_dir():
+        for leftover in folder.glob(".record-*.tmp"):
+            leftover.unlink(missing_ok=True)
+
+
+def write_job_marker(cfg: DictConfig, output_dir: Path, overrides: list[str], fingerprint: str) -> bool:
+    """Write the job's marker when every run of the job (all its parts) has a record that is not an error, so that
+    a rerun skips the job; the state of a sweep is on disk as each job finishes. Returns whether it wrote it."""
+    runs = job_runs(cfg, output_dir)
+    records = []
+    for _, folder in runs:
+        path = folder / RECORD_FILE
+        try:
+            status = json.loads(path.read_text()).get("status")
+        except (OSError, json.JSONDecodeError, AttributeError):
+            return False
+        if status == "error":
+            return False  # no marker: the next invocation retries the runs that ended in an error
+        records.append(str(path.relative_to(output_dir)))
+    marker = {"fingerprint": fingerprint, "overrides": sorted(overrides), "records": sorted(records)}
+    temporary = output_dir / f"{JOB_MARKER}.{os.getpid()}.tmp"
+    temporary.write_text(json.dumps(marker))
+    os.replace(temporary, output_dir / JOB_MARKER)
+    return True
 
 
 def _sweep_progress(runs_per_job: int, skipped: bool = False) -> str:
@@ -82,11 +185,18 @@ def _sweep_progress(runs_per_job: int, skipped: bool = False) -> str:
     finally:
         os.close(descriptor)
     marks = progress.read_bytes()
+    total = int(os.environ.get("BENCHMR_SWEEP_RUNS", "0")) or \
+        int(os.environ.get("BENCHMR_SWEEP_JOBS", "1")) * runs_per_job
+    return "  " + progress_text(marks, total, float(os.environ.get("BENCHMR_SWEEP_START", time.time())))
+
+
+def progress_text(marks: bytes, total: int, started: float) -> str:
+    """``[done/total runs, elapsed, ETA]`` from the progress file's bytes (the ETA uses the runs that ran)."""
     done, ran = len(marks), marks.count(b".")
-    total = max(done, int(os.environ.get("BENCHMR_SWEEP_JOBS", "1")) * runs_per_job)
-    elapsed = time.time() - float(os.environ.get("BENCHMR_SWEEP_START", time.time()))
+    total = max(done, total)
+    elapsed = time.time() - started
     eta = elapsed / ran * (total - done) if ran else 0.0
-    return f"  [{done}/{total} runs, {_clock(elapsed)} elapsed, ETA {_clock(eta)}]"
+    return f"[{done}/{total} runs, {_clock(elapsed)} elapsed, ETA {_clock(eta)}]"
 
 
 def _clock(seconds: float) -> str:
@@ -124,19 +234,26 @@ def _existing_record(folder: Path, expected_id: str) -> dict[str, Any] | None:
     return record if isinstance(record, dict) and record.get("run_id") == expected_id else None
 
 
+def _number(value: Any, spec: str) -> str:
+    """``value`` formatted with ``spec``, or ``-`` when it is not a finite number."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or value != value or abs(value) == float("inf"):
+        return "-"
+    return format(value, spec)
+
+
 def summary_line(record: dict[str, Any], path: Path) -> str:
-    """A one-line summary of a run's outcome and where its record is."""
+    """A one-line summary of a run's outcome and where its record is (never raises on missing numbers)."""
     names = record["components"]
     raw = record["metrics"]["raw"]
     parts = [f"[{record['status']}]", f"{names['planner']['name']}+{names['steer']['name']}",
              f"on {names['env']['name']} ({names['robot']['name']}) seed {record['seed']}"]
     if raw.get("found"):
-        parts.append(f"length {raw['path_length']:.2f} m, {raw['planning_time']:.3f} s,"
+        parts.append(f"length {_number(raw['path_length'], '.2f')} m, {_number(raw['planning_time'], '.3f')} s,"
                      f" cusps {raw['cusps']}, collision-free {raw['collision_free']}")
         smoothed = record["metrics"]["smoothed"]
         if smoothed and smoothed.get("found"):
-            parts.append(f"| {names['smoother']['name']}: {smoothed['path_length']:.2f} m in "
-                         f"{smoothed['smoothing_time']:.3f} s, cusps {smoothed['cusps']}, "
+            parts.append(f"| {names['smoother']['name']}: {_number(smoothed['path_length'], '.2f')} m in "
+                         f"{_number(smoothed['smoothing_time'], '.3f')} s, cusps {smoothed['cusps']}, "
                          f"collision-free {smoothed['collision_free']}")
     elif record["message"]:
         parts.append(f"- {record['message'].splitlines()[0]}")
@@ -144,17 +261,61 @@ def summary_line(record: dict[str, Any], path: Path) -> str:
     return " ".join(parts)
 
 
+def _watch_sweep_parent() -> None:
+    """End this worker when the sweep's main process ends, however it ends (a SIGKILL included): a thread notices
+    that the process was re-parented and exits; the run's child has PR_SET_PDEATHSIG and dies with it. Only for
+    a direct child of the sweep's process (local workers), not for a cluster job, which runs on by design."""
+    global _watching
+    parent = os.environ.get("BENCHMR_SWEEP_PID")
+    if _watching or parent is None or str(os.getppid()) != parent:
+        return
+    _watching = True
+
+    def watch() -> None:
+        while os.getppid() == int(parent):
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="benchmr-sweep-watch", daemon=True).start()
+
+
+_watching = False
+
+
+def _error_line(exc: Exception) -> str:
+    """One line for a configuration error (OmegaConf's messages span several lines)."""
+    lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+    key = getattr(exc, "full_key", None)
+    text = lines[0] if lines else type(exc).__name__
+    return f"{key}: {text}" if key and not text.startswith(str(key)) else text
+
+
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
-def _hydra_main(cfg: DictConfig) -> None:
+def _hydra_main(cfg: DictConfig) -> Any:
     hydra_cfg = HydraConfig.get()
     choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
+    output_dir = Path(hydra_cfg.runtime.output_dir)
+    multirun = hydra_cfg.mode == RunMode.MULTIRUN
+    if multirun:
+        _watch_sweep_parent()
     try:
-        records = run_job(cfg, choices, Path(hydra_cfg.runtime.output_dir))
-    except ConfigError as exc:
-        print(f"benchmr: {exc}", file=sys.stderr)
+        records = run_job(cfg, choices, output_dir)
+        fingerprint = os.environ.get("BENCHMR_SWEEP_FINGERPRINT")
+        if multirun and fingerprint:
+            overrides = [o for o in hydra_cfg.overrides.task if not o.startswith("control.part=")]
+            write_job_marker(cfg, output_dir, overrides, fingerprint)
+    except (ConfigError, OmegaConfBaseException) as exc:
+        if multirun:
+            return {"config_error": _error_line(exc)}  # the sweeper reports it with the job
+        print(f"benchmr: {_error_line(exc)}", file=sys.stderr)
         raise SystemExit(2) from None
     if hydra_cfg.mode == RunMode.RUN and any(record["status"] == "error" for record in records):
-        raise SystemExit(2)  # a single run with a configuration or input error: scripts see it (sweeps go on)
+        raise SystemExit(2)  # a single run with a configuration or input error
+    return [{"status": r["status"], "message": (r["message"] or "").split("\n", 1)[0]} for r in records]
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # SIGTERM (scancel, kill, a closed session) ends a sweep as Ctrl-C does
 
 
 def main() -> None:
@@ -166,6 +327,7 @@ def main() -> None:
         overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]
         position = overrides[-1] + 2 if overrides else len(sys.argv)
         sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         _hydra_main()
     except KeyboardInterrupt:

@@ -131,15 +131,18 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
         os.close(sender)
         with contextlib.suppress(OSError):  # also here, so that no helper it starts escapes the group
             os.setpgid(pid, pid)
-        status = None
         try:
             messages, ended = _wait(receiver, started, hard_limit_s, post)
         finally:
             os.close(receiver)
             _kill_group(pid)
-            status = _reap(pid)
         elapsed = time.perf_counter() - started
-        exitcode = _exitcode(status)
+        # A child that sent its result is reaped later (its exit unmaps a large address space: ms a run)
+        exitcode = None
+        if ended == "result":
+            _reap_later(pid)
+        else:
+            exitcode = _exitcode(_reap(pid))
         planned_s, planned_detail = messages.get(b"p", (None, None))
         stage = "post" if planned_s is not None else "plan"
         if ended == "timeout":
@@ -212,6 +215,21 @@ def _kill_group(pid: int) -> None:
         os.killpg(pid, signal.SIGKILL)
     with contextlib.suppress(ProcessLookupError, PermissionError):
         os.kill(pid, signal.SIGKILL)
+
+
+_unreaped: list[int] = []
+
+
+def _reap_later(pid: int) -> None:
+    """Reap ``pid`` now if it has exited, else at a later call (no zombie outlives the next attempt)."""
+    _unreaped.append(pid)
+    for waiting in list(_unreaped):
+        try:
+            done, _ = os.waitpid(waiting, os.WNOHANG)
+        except ChildProcessError:
+            done = waiting
+        if done:
+            _unreaped.remove(waiting)
 
 
 def _reap(pid: int) -> int | None:

@@ -133,24 +133,26 @@ def identity_config(cfg: DictConfig) -> dict[str, Any]:
     return {k: v for k, v in plain.items() if k not in RUN_CONTROL_KEYS and k != "hydra"}
 
 
-def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> dict[str, Any]:
+def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
+        identity: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run one benchmark run and write its record into ``output_dir``; return the record.
 
     Never raises for a failing planner, an invalid scenario, a bad value or a bad component: those end as a
     record with the matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
     The parent composes the scenario (cached while it does not change) and the steer function, and warms the
     compiled kernels; the planner, smoother and objective are built, checked, run and evaluated in the child.
+    ``identity`` is :func:`identity_config` of ``cfg`` when the caller has it already.
     """
     started_at = datetime.now(UTC)
     clock = time.perf_counter()
-    config = identity_config(cfg)
+    config = identity_config(cfg) if identity is None else identity
     record = _skeleton(config, choices)
     try:
         limits = run_limits(cfg)
-        scenario = _cached_scenario(cfg, choices)
+        scenario = _cached_scenario(cfg, choices, config)
         record["scenario"] = _scenario_summary(scenario, cfg)
         motion_step = _motion_check_step(cfg, scenario)
-        steer = build(cfg.steer, "steer", choices.get("steer"))
+        steer = _cached_steer(cfg, choices, config)
     except (ConfigError, ValueError, FileNotFoundError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
     reason = scenario.invalid_reason()
@@ -255,20 +257,34 @@ def default_memory_limit_gib(workers: int | None = None) -> float:
 
 
 _scenario_cache: tuple[str, Scenario] | None = None
+_steer_cache: tuple[str, SteerFunction] | None = None
 
 
-def _cached_scenario(cfg: DictConfig, choices: dict[str, str]) -> Scenario:
-    """:func:`compose_scenario`, reusing the last scenario while its config (environment, robot, goal
-    tolerance, all resolved: a seeded environment changes with the seed) stays the same."""
+def _cache_key(config: dict[str, Any], keys: tuple[str, ...], choices: dict[str, str]) -> str:
+    return json.dumps([config.get(k) for k in keys] + [choices.get(k) for k in keys], sort_keys=True, default=str)
+
+
+def _cached_scenario(cfg: DictConfig, choices: dict[str, str], config: dict[str, Any]) -> Scenario:
+    """:func:`compose_scenario`, reusing the last scenario while its resolved config (``config``: environment,
+    robot, goal tolerance; a seeded environment changes with the seed) stays the same."""
     global _scenario_cache
-    key = json.dumps([OmegaConf.to_container(cfg[k], resolve=True) if k in cfg else None
-                      for k in ("env", "robot", "goal_tolerance")] + [choices.get("env"), choices.get("robot")],
-                     sort_keys=True, default=str)
+    key = _cache_key(config, ("env", "robot", "goal_tolerance"), choices)
     if _scenario_cache is not None and _scenario_cache[0] == key:
         return _scenario_cache[1]
     scenario = compose_scenario(cfg, choices)
     _scenario_cache = (key, scenario)
     return scenario
+
+
+def _cached_steer(cfg: DictConfig, choices: dict[str, str], config: dict[str, Any]) -> SteerFunction:
+    """The steer function, built again only when its resolved config changes (it keeps no state between runs)."""
+    global _steer_cache
+    key = _cache_key(config, ("steer",), choices)
+    if _steer_cache is not None and _steer_cache[0] == key:
+        return _steer_cache[1]
+    steer = build(cfg.steer, "steer", choices.get("steer"))
+    _steer_cache = (key, steer)
+    return steer
 
 
 def _target_backends(cfg: DictConfig) -> list[Backend]:

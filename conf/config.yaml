@@ -35,6 +35,7 @@ control:
   runs: 1                  # without seeds: run this many seeds, counted up from `seed`, in this job
   skip_existing: true      # skip a run whose record (same run id) already exists
   quiet: false             # no per-run summary line
+  part: null               # set by the sweeper: "i/n" runs every n-th seed of the job from the i-th (both cores busy)
 show:                      # benchmr-show: where to write the scenario picture (null: scenario.png in the output folder)
   output: null
 report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
@@ -65,5 +66,5 @@ hydra:                     # sweeps run on joblib workers, one per core (hydra.l
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep, control.seeds, control.runs, control.skip_existing, control.quiet, report.figures, show.output,
+        exclude_keys: [sweep, control.seeds, control.runs, control.skip_existing, control.quiet, control.part, report.figures, show.output,
                        hydra.launcher.n_jobs]

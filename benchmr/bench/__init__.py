@@ -4,6 +4,7 @@
     benchmr-bench rrt env=random_indoor robot=car steer=reeds_shepp --runs 30
     benchmr-bench isolation                                      # per-run cost of the forked child
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
+    benchmr-bench sweep planner=rrt control.runs=50 ...          # a sweep against its ideal, overhead, resume
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -18,6 +19,7 @@ from benchmr.bench.collision import bench_collision
 from benchmr.bench.isolation import bench_isolation
 from benchmr.bench.load import bench_load
 from benchmr.bench.rrt import bench_rrt
+from benchmr.bench.sweep import bench_sweep
 from benchmr.records import machine_provenance
 
 #: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
@@ -27,6 +29,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "rrt": lambda a: bench_rrt(a.overrides, a.runs),
     "isolation": lambda a: bench_isolation(a.runs * 10),
     "load": lambda a: bench_load(a.overrides),
+    "sweep": lambda a: bench_sweep(a.overrides, a.workers),
 }
 
 
@@ -37,6 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr")
     parser.add_argument("--count", type=int, default=200_000, help="poses for 'collision'")
     parser.add_argument("--runs", type=int, default=30, help="seeds for 'rrt', attempts for 'isolation'")
+    parser.add_argument("--workers", type=int, default=None, help="workers for 'sweep' (default: one per core)")
     arguments = parser.parse_args(argv)
     machine = machine_provenance()
     print(f"# {machine['cpu_model']}, host {machine['host']}, Python {machine['python_version']}, "

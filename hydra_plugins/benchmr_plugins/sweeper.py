@@ -11,13 +11,19 @@
 """
 
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import logging
 import os
+import socket
 import sys
+import threading
 import time
+from collections import Counter
 from dataclasses import dataclass
+from importlib import metadata
 from pathlib import Path
 from typing import Any, Optional
 
@@ -26,13 +32,15 @@ from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.utils import JobReturn, JobStatus
-from omegaconf import OmegaConf
+from omegaconf import OmegaConf, open_dict
+from omegaconf.errors import OmegaConfBaseException
 
-from benchmr.components import CONF_DIR, SWEEPS_DIR, user_folder
+from benchmr.app import JOB_MARKER, progress_text
+from benchmr.components import CONF_DIR, SWEEPS_DIR, ConfigError, user_folder
 
 log = logging.getLogger(__name__)
 
-MARKER = ".benchmr-job.json"
+MARKER = JOB_MARKER
 
 
 @dataclass
@@ -45,78 +53,298 @@ class BenchmrSweeperConf:
     params: Optional[dict[str, str]] = None  # noqa: UP045
     resume: bool = True  # skip jobs finished by an earlier invocation of the same sweep
     report: bool = True  # run the report stage at the end
+    split: bool = True  # split jobs into parts of their seeds when there are fewer than four jobs per worker
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
 
 
-def config_fingerprint() -> str:
-    """A hash of every config and experiment file benchmr can load (shipped, and the working directory's)."""
+def config_fingerprint(config_sources: Any = None) -> str:
+    """A hash of every config and experiment file that can compose a run, and of benchmr's installed version.
+
+    The folders: benchmr's shipped ``conf/`` and ``sweeps/``, the working directory's ``sweeps/`` and ``conf/``,
+    and every file-based source of the composed config (``hydra.runtime.config_sources``: a user's
+    ``hydra.searchpath=[file://...]`` and ``--config-dir`` included).
+    """
     digest = hashlib.sha256()
-    folders = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
+    with contextlib.suppress(metadata.PackageNotFoundError):
+        digest.update(metadata.version("benchmr").encode())
+    folders: list[Path | None] = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
+    for source in config_sources or []:
+        if source.get("schema") in ("file", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
+            folders.append(Path(str(source["path"])))
+    seen: set[Path] = set()
     for folder in folders:
-        if folder is not None and folder.is_dir():
-            for path in sorted(folder.rglob("*.yaml")):
-                digest.update(str(path.relative_to(folder)).encode())
-                digest.update(path.read_bytes())
+        if folder is None or not folder.is_dir() or folder.resolve() in seen:
+            continue
+        seen.add(folder.resolve())
+        digest.update(str(folder.resolve()).encode())
+        for path in sorted(folder.rglob("*.yaml")):
+            digest.update(str(path.relative_to(folder)).encode())
+            digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
-def _status(record: Path) -> str | None:
+def _record_status(record: Path) -> tuple[str | None, str]:
+    """(status, first line of the message) of a record, (None, "") when there is none (or it is unreadable)."""
     try:
-        return json.loads(record.read_text()).get("status")
+        data = json.loads(record.read_text())
+        return data.get("status"), str(data.get("message") or "").split("\n", 1)[0]
     except (OSError, json.JSONDecodeError, AttributeError):
-        return None
+        return None, ""
+
+
+class SweepLock:
+    """An exclusive lock on a sweep folder (``.lock``, ``flock``): a second sweep into it says so and exits."""
+
+    def __init__(self, sweep_dir: Path) -> None:
+        self.path = sweep_dir / ".lock"
+        self.descriptor: int | None = None
+
+    def acquire(self) -> bool:
+        descriptor = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(descriptor)
+            return False
+        os.ftruncate(descriptor, 0)
+        os.write(descriptor, f"{os.getpid()} {socket.gethostname()}\n".encode())
+        self.descriptor = descriptor
+        return True
+
+    def holder(self) -> str:
+        try:
+            return self.path.read_text().strip() or "unknown"
+        except OSError:
+            return "unknown"
+
+    def release(self) -> None:
+        if self.descriptor is not None:
+            os.close(self.descriptor)
+            self.descriptor = None
+
+
+class ProgressBar:
+    """One updating line on a terminal: the sweep's progress read from its ``.progress`` file."""
+
+    def __init__(self, progress: Path, total: int, started: float) -> None:
+        self.progress, self.total, self.started = progress, total, started
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._loop, name="benchmr-progress", daemon=True)
+
+    def line(self) -> str:
+        try:
+            marks = self.progress.read_bytes()
+        except OSError:
+            marks = b""
+        done = min(len(marks), self.total) if self.total else len(marks)
+        width = 30
+        filled = int(width * done / self.total) if self.total else 0
+        return f"[benchmr] {'#' * filled}{'.' * (width - filled)} {progress_text(marks, self.total, self.started)}"
+
+    def _loop(self) -> None:
+        while not self.stop.wait(0.25):
+            sys.stdout.write("\r" + self.line())
+            sys.stdout.flush()
+
+    def __enter__(self) -> "ProgressBar":
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        self.thread.join()
+        sys.stdout.write("\r" + self.line() + "\n")
+        sys.stdout.flush()
 
 
 class BenchmrSweeper(BasicSweeper):
     def __init__(self, max_batch_size: int | None = None, params: dict[str, str] | None = None,
-                 resume: bool = True, report: bool = True) -> None:
+                 resume: bool = True, report: bool = True, split: bool = True) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
         self.resume = resume
         self.report = report
+        self.split = split
 
     def sweep(self, arguments: list[str]) -> Any:
         assert self.config is not None and self.launcher is not None and self.hydra_context is not None
         started = time.time()
+        sweep_dir = Path(self.config.hydra.sweep.dir)
+        sweep_dir.mkdir(parents=True, exist_ok=True)
+        lock = SweepLock(sweep_dir)
+        if not lock.acquire():
+            print(f"[benchmr] another sweep (pid and host: {lock.holder()}) is writing into {sweep_dir}: wait for it "
+                  "to end, or give this one another folder (hydra.sweep.dir=...)", file=sys.stderr)
+            raise SystemExit(3)
+        try:
+            return self._sweep(arguments, sweep_dir, started)
+        finally:
+            lock.release()
+
+    def _sweep(self, arguments: list[str], sweep_dir: Path, started: float) -> Any:
+        assert self.config is not None and self.launcher is not None and self.hydra_context is not None
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         overrides = parser.parse_overrides(self._parse_config() + list(arguments))
         jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
-
-        sweep_dir = Path(self.config.hydra.sweep.dir)
-        sweep_dir.mkdir(parents=True, exist_ok=True)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
-        fingerprint = config_fingerprint()
-        todo = [job for job in jobs if not (self.resume and self._finished(sweep_dir, job, parser, fingerprint))]
+        fingerprint = config_fingerprint(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
+        states = {tuple(job): self._state(sweep_dir, job, parser, fingerprint) for job in jobs}
+        todo = [job for job in jobs if not (self.resume and states[tuple(job)] == "done")]
         print(f"[benchmr] sweep {sweep_dir}: {len(jobs)} jobs, {len(jobs) - len(todo)} already done, "
-              f"{len(todo)} to run", flush=True)
+              f"{len(todo)} to run{self._reasons(states, todo)}", flush=True)
         (sweep_dir / "plan.json").write_text(json.dumps({"jobs": len(jobs), "to_run": len(todo)}))
 
         returns: list[list[JobReturn]] = []
-        failures = 0
+        problems: list[str] = []
+        expected: dict[tuple[str, ...], list[Path]] = {}
         if todo:
-            self.validate_batch_is_legal(todo[:1])
-            os.environ["BENCHMR_SWEEP_DIR"] = str(sweep_dir.resolve())
-            os.environ["BENCHMR_SWEEP_JOBS"] = str(len(todo))
-            os.environ["BENCHMR_SWEEP_START"] = str(started)
-            (sweep_dir / ".progress").write_text("")
-            batch_size = self.max_batch_size or len(todo)
-            for first in range(0, len(todo), batch_size):
-                batch = todo[first : first + batch_size]
-                results = list(self.launcher.launch(batch, initial_job_idx=first))
-                for job, result in zip(batch, results, strict=True):
-                    if result.status == JobStatus.COMPLETED:
-                        self._mark_finished(sweep_dir, job, parser, fingerprint)
-                    else:
-                        failures += 1
-                        print(f"[benchmr] job {' '.join(job)} failed: {result._return_value!r}", file=sys.stderr)
-                returns.append(results)
-        print(f"[benchmr] sweep finished in {time.time() - started:.1f} s ({failures} failed jobs)", flush=True)
+            self._validate_first(todo[0])
+            seeds = {tuple(job): self._job_seeds(job, parser) for job in todo}
+            for job in todo:
+                folder = self._job_dir(sweep_dir, job, parser)
+                job_seeds = seeds[tuple(job)]
+                if job_seeds is not None:
+                    single = job_seeds[0] is None
+                    expected[tuple(job)] = [folder / "record.json"] if single else \
+                        [folder / f"seed={s}" / "record.json" for s in job_seeds]
+            tasks = self._tasks(todo, seeds)
+            total = sum(len(v) for v in expected.values()) if len(expected) == len(todo) else 0
+            self._export(sweep_dir, started, fingerprint, len(todo), total)
+            bar = ProgressBar(sweep_dir / ".progress", total, started) if sys.stdout.isatty() and total else None
+            if bar is not None:
+                os.environ["BENCHMR_PROGRESS"] = "bar"
+            batch_size = self.max_batch_size or len(tasks)
+            with bar or contextlib.nullcontext():
+                for first in range(0, len(tasks), batch_size):
+                    batch = tasks[first : first + batch_size]
+                    results = list(self.launcher.launch(batch, initial_job_idx=first))
+                    for task, result in zip(batch, results, strict=True):
+                        problems += self._job_problems(task, result)
+                    returns.append(results)
+        problems += self._run_problems(todo, expected)
+        print(f"[benchmr] sweep finished in {time.time() - started:.1f} s", flush=True)
         if self.report and (todo or not (sweep_dir / "report" / "index.md").is_file()):
             self._report(sweep_dir)
         elif self.report:
             print(f"[benchmr] nothing new to report: {sweep_dir / 'report'} is up to date", flush=True)
+        if problems:
+            for line in problems:
+                print(f"[benchmr] {line}", file=sys.stderr)
+            print("[benchmr] the sweep is incomplete or has errors: fix them and run the same command again "
+                  "(finished runs are kept)", file=sys.stderr)
+            raise SystemExit(1)
         return returns
+
+    def _reasons(self, states: dict[tuple[str, ...], str], todo: list[list[str]]) -> str:
+        """Why jobs run again: their marker's config files changed, or records are missing."""
+        counts = {state: sum(1 for job in todo if states[tuple(job)] == state) for state in ("changed", "incomplete")}
+        parts = []
+        if counts["changed"]:
+            parts.append(f"{counts['changed']} whose config files or benchmr version changed since they finished: "
+                         "their runs are re-run where a run's identity changed")
+        if counts["incomplete"]:
+            parts.append(f"{counts['incomplete']} finished before but with records missing")
+        return f" ({'; '.join(parts)})" if parts else ""
+
+    def _validate_first(self, job: list[str]) -> None:
+        """Compose and resolve the first job: a typo, an interpolation error or an unknown key ends here with one
+        line, before anything runs."""
+        assert self.config is not None and self.hydra_context is not None
+        from benchmr.app import _error_line, job_seeds, known_keys_violation
+
+        try:
+            cfg = self.hydra_context.config_loader.load_sweep_config(self.config, list(job))
+            with open_dict(cfg):
+                del cfg["hydra"]
+            OmegaConf.to_container(cfg, resolve=True)
+            violation = known_keys_violation(cfg)
+            if violation is not None:
+                raise ConfigError(violation)
+            job_seeds(cfg)
+        except (ConfigError, OmegaConfBaseException) as exc:
+            print(f"benchmr: {_error_line(exc)}", file=sys.stderr)
+            raise SystemExit(2) from None
+
+    def _job_seeds(self, job: list[str], parser: OverridesParser) -> list[int | None] | None:
+        """The job's seeds (``[None]``: the single run of ``seed``, in the job's folder), from the sweep's config
+        and the job's own overrides of ``seed`` and ``control.*``; ``None`` when they cannot be known without
+        composing the job."""
+        assert self.config is not None
+        from benchmr.app import job_seeds
+
+        values: dict[str, Any] = {"seed": OmegaConf.select(self.config, "seed"),
+                                  "seeds": OmegaConf.select(self.config, "control.seeds"),
+                                  "runs": OmegaConf.select(self.config, "control.runs")}
+        keys = {"seed": "seed", "control.seeds": "seeds", "control.runs": "runs"}
+        try:
+            for override in parser.parse_overrides(job):
+                if override.key_or_group in keys:
+                    values[keys[override.key_or_group]] = override.value()
+            cfg = OmegaConf.create({"seed": values["seed"],
+                                    "control": {"seeds": values["seeds"], "runs": values["runs"]}})
+            seeds = job_seeds(cfg)
+        except Exception:
+            return None
+        return [None] if seeds is None else list(seeds)
+
+    def _tasks(self, todo: list[list[str]], seeds: dict[tuple[str, ...], list[int | None] | None]) -> list[list[str]]:
+        """The launches: each job, or, when there are fewer jobs than four per worker, each job split into parts
+        of its seeds (``control.part=i/n``) so that every worker stays busy until the end."""
+        workers = self._workers()
+        if not self.split or len(todo) >= 4 * workers:
+            return todo
+        tasks = []
+        for job in todo:
+            count = len(seeds[tuple(job)] or [0])
+            parts = min(count, max(1, -(-8 * workers // len(todo))))
+            tasks += [list(job)] if parts == 1 else [[*job, f"control.part={i}/{parts}"] for i in range(parts)]
+        return tasks
+
+    def _workers(self) -> int:
+        assert self.config is not None
+        launcher = self.config.hydra.launcher
+        for key in ("n_jobs", "array_parallelism", "tasks_per_node"):
+            value = OmegaConf.select(launcher, key)
+            if isinstance(value, int) and value > 0:
+                return value
+        return os.cpu_count() or 1
+
+    def _export(self, sweep_dir: Path, started: float, fingerprint: str, jobs: int, runs: int) -> None:
+        """What the jobs read from their environment: the sweep's folder, size, start, fingerprint and process."""
+        os.environ.update({"BENCHMR_SWEEP_DIR": str(sweep_dir.resolve()), "BENCHMR_SWEEP_JOBS": str(jobs),
+                           "BENCHMR_SWEEP_RUNS": str(runs), "BENCHMR_SWEEP_START": str(started),
+                           "BENCHMR_SWEEP_FINGERPRINT": fingerprint, "BENCHMR_SWEEP_PID": str(os.getpid()),
+                           "BENCHMR_SWEEP_WORKERS": str(self._workers())})
+        (sweep_dir / ".progress").write_text("")
+
+    @staticmethod
+    def _job_problems(task: list[str], result: JobReturn) -> list[str]:
+        name = " ".join(task)
+        if result.status != JobStatus.COMPLETED:
+            return [f"job {name} failed: {type(result._return_value).__name__}: {result._return_value}"]
+        value = result._return_value
+        if isinstance(value, dict) and "config_error" in value:
+            return [f"job {name}: {value['config_error']}"]
+        return []
+
+    def _run_problems(self, todo: list[list[str]], expected: dict[tuple[str, ...], list[Path]]) -> list[str]:
+        """One line per distinct error message (with its count) and one for the runs that left no record."""
+        errors: Counter[str] = Counter()
+        missing = 0
+        for job in todo:
+            for path in expected.get(tuple(job), []):
+                status, message = _record_status(path)
+                if status is None:
+                    missing += 1
+                elif status == "error":
+                    errors[message] += 1
+        lines = [f"{count} run{'s' if count > 1 else ''} ended in error: {message}"
+                 for message, count in errors.most_common()]
+        if missing:
+            lines.append(f"{missing} run{'s' if missing > 1 else ''} left no record (a job died, was cancelled or "
+                         "timed out)")
+        return lines
 
     def _job_dir(self, sweep_dir: Path, job: list[str], parser: OverridesParser) -> Path:
         assert self.config is not None
@@ -125,26 +353,18 @@ class BenchmrSweeper(BasicSweeper):
                                         item_sep=naming.item_sep, kv_sep=naming.kv_sep)
         return sweep_dir / dirname
 
-    def _finished(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str) -> bool:
+    def _state(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str) -> str:
+        """``done`` (its marker matches), ``changed`` (config files changed since), ``incomplete`` (records are
+        missing) or ``new``."""
         marker = self._job_dir(sweep_dir, job, parser) / MARKER
         try:
             data = json.loads(marker.read_text())
         except (OSError, json.JSONDecodeError):
-            return False
+            return "new"
         if data.get("fingerprint") != fingerprint or data.get("overrides") != sorted(job):
-            return False
+            return "changed"
         records = data.get("records") or []
-        return bool(records) and all((marker.parent / record).is_file() for record in records)
-
-    def _mark_finished(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str) -> None:
-        folder = self._job_dir(sweep_dir, job, parser)
-        if folder.is_dir():
-            records = sorted(str(path.relative_to(folder)) for path in folder.rglob("record.json"))
-            if any(_status(folder / record) == "error" for record in records):
-                return  # no marker: the next invocation retries the runs that ended in an error
-            temporary = folder / (MARKER + ".tmp")
-            temporary.write_text(json.dumps({"fingerprint": fingerprint, "overrides": sorted(job), "records": records}))
-            os.replace(temporary, folder / MARKER)
+        return "done" if records and all((marker.parent / record).is_file() for record in records) else "incomplete"
 
     def _report(self, sweep_dir: Path) -> None:
         assert self.config is not None

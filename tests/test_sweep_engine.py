@@ -1,0 +1,200 @@
+"""The sweep engine broken on purpose: every failure ends as records and an exit status, never as a traceback,
+a stale result or a process left behind."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+TESTS = Path(__file__).resolve().parent
+BENCHMR = [sys.executable, "-c", "from benchmr.app import main; main()"]
+FAST = ["env=random_outdoor", "env.width=20", "env.height=20", "env.obstacle_ratio=0.05", "robot=point",
+        "steer=linear", "time_limit=0.1", "report.figures=[summary]"]
+
+
+def environment() -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
+    env["PYTHONPATH"] = os.pathsep.join([str(TESTS), env.get("PYTHONPATH", "")])
+    return env
+
+
+def benchmr(*arguments: str, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*BENCHMR, *arguments], capture_output=True, text=True, cwd=cwd, timeout=timeout,
+                          check=False, env=environment())
+
+
+def start(*arguments: str, cwd: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=cwd, env=environment())
+
+
+def records_below(folder: Path) -> dict[str, dict]:
+    return {str(p.relative_to(folder)): json.loads(p.read_text()) for p in folder.rglob("record.json")}
+
+
+def user_planner(folder: Path, name: str, text: str) -> None:
+    (folder / "conf" / "planner").mkdir(parents=True, exist_ok=True)
+    (folder / "conf" / "planner" / f"{name}.yaml").write_text(text)
+
+
+def test_planner_that_segfaults_when_built_is_a_record_and_the_sweep_goes_on(tmp_path: Path) -> None:
+    user_planner(tmp_path, "segv", "_target_: fakes.SegfaultingConstructorPlanner\n")
+    result = benchmr("-m", *FAST, "planner=segv,rrt", "control.seeds=[0,1]", "hydra.launcher.n_jobs=2",
+                     "hydra.sweep.dir=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    records = records_below(tmp_path / "sweep")
+    statuses = {(r["components"]["planner"]["name"], r["seed"]): r["status"] for r in records.values()}
+    assert {k: v for k, v in statuses.items() if k[0] == "segv"} == {("segv", 0): "crashed", ("segv", 1): "crashed"}
+    assert {v for k, v in statuses.items() if k[0] == "rrt"} <= {"solved", "approximate", "failed"}
+    assert len(list((tmp_path / "sweep").rglob(".benchmr-job.json"))) == 2
+    assert (tmp_path / "sweep" / "report" / "summary.md").is_file()
+
+
+def test_changed_user_yaml_reruns_its_runs(tmp_path: Path) -> None:
+    mine = tmp_path / "mine"
+    (mine / "planner").mkdir(parents=True)
+    text = (Path(__file__).resolve().parents[1] / "conf" / "planner" / "rrt.yaml").read_text()
+    (mine / "planner" / "my_rrt.yaml").write_text(text)
+    arguments = ["-m", *FAST, "planner=my_rrt", "control.seeds=[0,1]", f"hydra.searchpath=[file://{mine}]",
+                 "hydra.sweep.dir=sweep"]
+    first = benchmr(*arguments, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr[-3000:]
+    before = {name: r["run_id"] for name, r in records_below(tmp_path / "sweep").items()}
+    assert len(before) == 2
+    (mine / "planner" / "my_rrt.yaml").write_text(text.replace("range: 0", "range: 3"))
+    second = benchmr(*arguments, cwd=tmp_path)
+    assert second.returncode == 0, second.stderr[-3000:]
+    assert "1 jobs, 0 already done, 1 to run (1 whose config files or benchmr version changed" in second.stdout
+    after = records_below(tmp_path / "sweep")
+    assert all(after[name]["run_id"] != before[name] for name in before)
+    assert all(r["config"]["planner"]["params"]["range"] == 3 for r in after.values())
+
+
+def test_sweep_whose_runs_all_fail_exits_non_zero_with_one_line_per_error(tmp_path: Path) -> None:
+    result = benchmr("-m", *FAST, "planner=rrt", "time_limit=-1,-2", "seed=0,1", "hydra.sweep.dir=sweep",
+                     cwd=tmp_path)
+    assert result.returncode == 1
+    assert "2 runs ended in error: time_limit: expected a positive number of seconds, got -1" in result.stderr
+    assert "2 runs ended in error: time_limit: expected a positive number of seconds, got -2" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not list((tmp_path / "sweep").rglob(".benchmr-job.json"))  # errors are retried by the next run
+
+
+@pytest.mark.parametrize(("arguments", "words"), [
+    (["-m", "+sweep=cusps_vs_corridor_width", "experiment.scale=papr"], "papr"),
+    (["-m", "+sweep=quickstart", "control.runs=25"], "control.runs=25 has no effect: control.seeds is set"),
+    (["-m", "planner=rrt,kpiece", "+time_limt=2"], "time_limt: no such key"),
+    (["+time_limt=2"], "time_limt: no such key"),
+    (["+isolation.gracee=1"], "isolation.gracee: no such key in isolation"),
+    (["seed=abc"], "seed: expected an integer >= 0, got 'abc'"),
+])
+def test_bad_command_is_one_clear_line(tmp_path: Path, arguments: list[str], words: str) -> None:
+    result = benchmr(*arguments, "hydra.sweep.dir=sweep", "hydra.run.dir=run", cwd=tmp_path)
+    assert result.returncode == 2, result.stdout[-2000:] + result.stderr[-2000:]
+    assert words in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not list(tmp_path.rglob("record.json"))
+
+
+def test_one_job_is_split_over_the_workers(tmp_path: Path) -> None:
+    result = benchmr("-m", *FAST, "planner=rrt", "control.runs=6", "hydra.launcher.n_jobs=2", "hydra.sweep.dir=sweep",
+                     cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    sweep = tmp_path / "sweep"
+    (job,) = [p.parent for p in sweep.rglob(".benchmr-job.json")]
+    assert sorted(p.parent.name for p in job.rglob("record.json")) == [f"seed={s}" for s in range(6)]
+    hosts = {r["provenance"]["start_time"] for r in records_below(sweep).values()}
+    assert len(hosts) == 6
+    assert "6/6 runs" in result.stdout
+    again = benchmr("-m", *FAST, "planner=rrt", "control.runs=6", "hydra.launcher.n_jobs=2", "hydra.sweep.dir=sweep",
+                    cwd=tmp_path)
+    assert "1 jobs, 1 already done, 0 to run" in again.stdout
+
+
+def _wait_for(condition, timeout: float = 120) -> None:  # type: ignore[no-untyped-def]
+    deadline = time.time() + timeout
+    while not condition():
+        if time.time() > deadline:
+            raise AssertionError("timed out waiting")
+        time.sleep(0.1)
+
+
+def _children(pid: int) -> set[int]:
+    """Every process whose environment names ``pid`` as its sweep's main process."""
+    found = set()
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            if f"BENCHMR_SWEEP_PID={pid}".encode() in (entry / "environ").read_bytes():
+                status = (entry / "status").read_text()
+                if "State:\tZ" not in status:
+                    found.add(int(entry.name))
+        except OSError:
+            continue
+    return found
+
+
+LONG = ["-m", *FAST, "planner=rrt", "time_limit=0.3", "control.runs=24", "hydra.launcher.n_jobs=2",
+        "hydra.sweep.dir=sweep"]
+
+
+def test_sigterm_mid_sweep_ends_cleanly_and_the_rerun_completes_exactly_the_missing_runs(tmp_path: Path) -> None:
+    process = start(*LONG, cwd=tmp_path)
+    sweep = tmp_path / "sweep"
+    _wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 3)
+    process.send_signal(signal.SIGTERM)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr[-3000:]
+    assert "run the same command again to resume" in stderr
+    _wait_for(lambda: not _children(process.pid), timeout=15)
+    kept = {name: (sweep / name).stat().st_mtime_ns for name in records_below(sweep)}
+    assert 3 <= len(kept) < 24
+    leftover = next(iter(sweep.rglob("record.json"))).parent.parent / "seed=23" / ".record-x.tmp"
+    leftover.parent.mkdir(exist_ok=True)
+    leftover.write_text("")
+    again = benchmr(*LONG, cwd=tmp_path)
+    assert again.returncode == 0, again.stderr[-3000:]
+    after = records_below(sweep)
+    assert len(after) == 24
+    assert {name: (sweep / name).stat().st_mtime_ns for name in kept} == kept
+    assert again.stdout.count("record.json") == 24 - len(kept)
+    assert not list(sweep.rglob(".record-*.tmp"))
+
+
+def test_workers_end_when_the_main_process_is_killed(tmp_path: Path) -> None:
+    process = start(*LONG, cwd=tmp_path)
+    _wait_for(lambda: len(list((tmp_path / "sweep").rglob("record.json"))) >= 2)
+    assert _children(process.pid)
+    process.kill()
+    process.communicate(timeout=30)
+    _wait_for(lambda: not _children(process.pid), timeout=15)
+
+
+def test_a_second_sweep_into_the_same_folder_says_so_and_exits(tmp_path: Path) -> None:
+    process = start(*LONG, cwd=tmp_path)
+    try:
+        _wait_for(lambda: (tmp_path / "sweep" / ".lock").is_file() and (tmp_path / "sweep" / ".progress").is_file())
+        second = benchmr(*LONG, cwd=tmp_path, timeout=60)
+        assert second.returncode == 3
+        assert "another sweep" in second.stderr and "hydra.sweep.dir" in second.stderr
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.communicate(timeout=60)
+
+
+def test_progress_bar_reads_the_progress_file(tmp_path: Path) -> None:
+    from hydra_plugins.benchmr_plugins.sweeper import ProgressBar
+
+    progress = tmp_path / ".progress"
+    progress.write_bytes(b"s....")
+    line = ProgressBar(progress, 10, time.time() - 8).line()
+    assert "#" * 15 + "." * 15 in line
+    assert "[5/10 runs, 0:00:08 elapsed, ETA 0:00:10]" in line
