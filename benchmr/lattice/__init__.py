@@ -1,0 +1,1 @@
+"""Lattice planning: SBPL motion primitives, the (x, y, heading) lattice and its heuristics."""

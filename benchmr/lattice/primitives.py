@@ -1,0 +1,230 @@
+"""Motion primitives of an (x, y, heading) lattice: SBPL's ``.mprim`` text format, and generated sets.
+
+An ``.mprim`` file gives a resolution (m per cell), a number of heading indices (optionally their angles, for
+non-uniform sets) and, per primitive, the start heading index, the end pose in cells and a heading index
+(``endpose_c: dx dy theta``), an integer cost multiplier and the intermediate poses ``(x m, y m, yaw rad)``
+relative to the start cell's centre (the first pose is the start, the last the end). SBPL's optional
+``min_turning_radius_m`` and per-primitive ``turning_radius`` lines are read and kept.
+
+Costs are SBPL's (``EnvironmentNAVXYTHETALAT::PrecomputeActionswithCompleteMotionPrimitive``): the largest of
+the driving time (length of the intermediate poses' polyline over the nominal speed) and the turning time (the
+heading change at ``(π/4) / time_to_turn_45_degs`` rad/s), in milliseconds rounded up, times the multiplier.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from benchmr.data_files import DATA_DIR
+
+#: the folder of shipped ``.mprim`` files
+MPRIM_DIR = DATA_DIR / "sbpl_mprim"
+
+#: SBPL's cost unit: costs are integer milliseconds (``NAVXYTHETALAT_COSTMULT_MTOMM``)
+COST_PER_SECOND = 1000
+
+
+class MprimError(ValueError):
+    """A malformed ``.mprim`` file (the message names the file, the line and what was expected)."""
+
+
+@dataclass(frozen=True, eq=False)
+class MotionPrimitive:
+    """One primitive, from a lattice state with heading index ``start_heading``.
+
+    Attributes:
+        start_heading: heading index at the start.
+        dx, dy: displacement of the end cell (cells).
+        end_heading: heading index at the end (in ``[0, headings)``).
+        cost_multiplier: SBPL's ``additionalactioncostmult``.
+        poses: ``(K, 3)`` intermediate poses (m, m, rad) relative to the start cell's centre, start and end
+            included.
+    """
+
+    start_heading: int
+    dx: int
+    dy: int
+    end_heading: int
+    cost_multiplier: int
+    poses: np.ndarray
+
+    @property
+    def length(self) -> float:
+        """Length (m) of the intermediate poses' polyline."""
+        return float(np.sum(np.hypot(np.diff(self.poses[:, 0]), np.diff(self.poses[:, 1]))))
+
+    @property
+    def directions(self) -> np.ndarray:
+        """+1 where the primitive drives forward (or turns in place), −1 where it reverses; one per pose."""
+        steps = np.diff(self.poses[:, :2], axis=0)
+        along = steps[:, 0] * np.cos(self.poses[:-1, 2]) + steps[:, 1] * np.sin(self.poses[:-1, 2])
+        forward = np.where(along < -1e-12, -1.0, 1.0)
+        return np.concatenate([forward[:1] if len(forward) else [1.0], forward])
+
+
+@dataclass(frozen=True, eq=False)
+class PrimitiveSet:
+    """The primitives of one lattice: resolution (m), heading angles (rad) and primitives."""
+
+    resolution: float
+    headings: np.ndarray
+    primitives: tuple[MotionPrimitive, ...]
+    source: str = "generated"
+    min_turning_radius: float | None = None
+
+    @property
+    def heading_count(self) -> int:
+        return len(self.headings)
+
+    def heading_index(self, yaw: float) -> int:
+        """The index of the heading nearest to ``yaw`` (rad)."""
+        differences = np.abs(_wrap(np.asarray(self.headings) - yaw))
+        return int(np.argmin(differences))
+
+    def costs(self, nominal_speed: float, time_to_turn_45_degs: float) -> np.ndarray:
+        """SBPL's integer cost (ms) of every primitive at ``nominal_speed`` (m/s) and the in-place turn rate."""
+        turn_rate = (math.pi / 4.0) / time_to_turn_45_degs
+        costs = np.empty(len(self.primitives), dtype=np.int64)
+        for k, primitive in enumerate(self.primitives):
+            linear_time = primitive.length / nominal_speed
+            turn = abs(float(_wrap(self.headings[primitive.end_heading] - self.headings[primitive.start_heading])))
+            seconds = max(linear_time, turn / turn_rate)
+            costs[k] = math.ceil(round(COST_PER_SECOND * seconds, 6)) * primitive.cost_multiplier
+        return costs
+
+
+def _wrap(angle: np.ndarray | float) -> np.ndarray:
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def shipped_mprim(name: str) -> Path:
+    """The path of a shipped ``.mprim`` file by its file name (``unicycle_0.25.mprim``) or stem."""
+    filename = name if name.endswith(".mprim") else f"{name}.mprim"
+    path = MPRIM_DIR / filename
+    if not path.is_file():
+        names = ", ".join(sorted(p.name for p in MPRIM_DIR.glob("*.mprim")))
+        raise MprimError(f"motion primitives {name!r}: no such shipped file; shipped: {names}")
+    return path
+
+
+def load_primitives(name_or_path: str | Path) -> PrimitiveSet:
+    """Read a shipped ``.mprim`` file by name, or any file by path."""
+    path = Path(name_or_path)
+    if not path.is_file():
+        path = shipped_mprim(str(name_or_path))
+    return read_mprim(path)
+
+
+class _Lines:
+    """The file's non-empty lines with their numbers, read one ``key: value`` at a time."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.lines = [(n + 1, line.strip()) for n, line in enumerate(path.read_text().splitlines()) if line.strip()]
+        self.position = 0
+
+    def fail(self, what: str) -> MprimError:
+        if self.position < len(self.lines):
+            number, line = self.lines[self.position]
+            return MprimError(f"{self.path}: line {number}: expected {what}, got {line!r}")
+        return MprimError(f"{self.path}: truncated: expected {what} after the last line")
+
+    def peek(self) -> str:
+        return self.lines[self.position][1] if self.position < len(self.lines) else ""
+
+    def value(self, key: str, what: str) -> list[str]:
+        """The fields after ``key:`` on the next line."""
+        line = self.peek()
+        if not line.startswith(key + ":") and not line.startswith(key + " "):
+            raise self.fail(f"'{key}: {what}'")
+        fields = line[len(key) + 1:].replace(":", " ").split()
+        self.position += 1
+        return fields
+
+    def numbers(self, key: str, what: str, count: int, kind: type) -> list:
+        fields = self.value(key, what)
+        try:
+            values = [kind(v) for v in fields]
+        except ValueError:
+            self.position -= 1
+            raise self.fail(f"'{key}: {what}'") from None
+        if len(values) != count:
+            self.position -= 1
+            raise self.fail(f"'{key}: {what}' ({count} value{'s' if count > 1 else ''})")
+        return values
+
+    def pose(self) -> list[float]:
+        fields = self.peek().split()
+        try:
+            values = [float(v) for v in fields]
+        except ValueError:
+            values = []
+        if len(values) != 3:
+            raise self.fail("an intermediate pose 'x y theta'")
+        self.position += 1
+        return values
+
+
+def read_mprim(path: str | Path) -> PrimitiveSet:
+    """Parse an SBPL ``.mprim`` file; raises :class:`MprimError` with the file, line and what was expected."""
+    path = Path(path)
+    try:
+        lines = _Lines(path)
+    except (OSError, UnicodeDecodeError) as error:
+        raise MprimError(f"{path}: cannot read motion primitives: {error}") from None
+    (resolution,) = lines.numbers("resolution_m", "<metres per cell>", 1, float)
+    if not (math.isfinite(resolution) and resolution > 0):
+        lines.position -= 1
+        raise lines.fail("a resolution > 0")
+    min_radius = None
+    if lines.peek().startswith("min_turning_radius_m"):
+        (min_radius,) = lines.numbers("min_turning_radius_m", "<metres>", 1, float)
+    (count,) = lines.numbers("numberofangles", "<number of headings>", 1, int)
+    if count < 1:
+        lines.position -= 1
+        raise lines.fail("a number of headings >= 1")
+    headings = 2.0 * math.pi * np.arange(count) / count
+    if lines.peek().startswith("angle"):
+        for k in range(count):
+            index, angle = lines.numbers("angle", "<index> <radians>", 2, float)
+            if int(index) != k:
+                lines.position -= 1
+                raise lines.fail(f"'angle:{k} <radians>'")
+            headings[k] = angle
+    (total,) = lines.numbers("totalnumberofprimitives", "<number of primitives>", 1, int)
+    primitives = []
+    for k in range(total):
+        lines.numbers("primID", f"<id> (primitive {k + 1} of {total})", 1, int)
+        (start,) = lines.numbers("startangle_c", "<heading index>", 1, int)
+        dx, dy, end = lines.numbers("endpose_c", "<dx> <dy> <heading index>", 3, int)
+        (multiplier,) = lines.numbers("additionalactioncostmult", "<integer>", 1, int)
+        if lines.peek().startswith("turning_radius"):
+            lines.numbers("turning_radius", "<metres>", 1, float)
+        (pose_count,) = lines.numbers("intermediateposes", "<number of poses>", 1, int)
+        if pose_count < 1:
+            lines.position -= 1
+            raise lines.fail("at least one intermediate pose")
+        poses = np.array([lines.pose() for _ in range(pose_count)], dtype=float)
+        if not 0 <= start < count:
+            raise MprimError(f"{path}: primitive {k}: start heading {start} is outside [0, {count})")
+        primitives.append(MotionPrimitive(start, dx, dy, end % count, multiplier, poses))
+    if lines.position != len(lines.lines):
+        raise lines.fail("the end of the file")
+    return PrimitiveSet(resolution, headings, tuple(primitives), str(path), min_radius)
+
+
+def write_mprim(primitives: PrimitiveSet, path: str | Path) -> None:
+    """Write a primitive set in SBPL's ``.mprim`` format (uniform headings; angles are not written)."""
+    out = [f"resolution_m: {primitives.resolution:.6f}", f"numberofangles: {primitives.heading_count}",
+           f"totalnumberofprimitives: {len(primitives.primitives)}"]
+    for k, primitive in enumerate(primitives.primitives):
+        out += [f"primID: {k}", f"startangle_c: {primitive.start_heading}",
+                f"endpose_c: {primitive.dx} {primitive.dy} {primitive.end_heading}",
+                f"additionalactioncostmult: {primitive.cost_multiplier}",
+                f"intermediateposes: {len(primitive.poses)}"]
+        out += [f"{x:.4f} {y:.4f} {yaw:.4f}" for x, y, yaw in primitive.poses]
+    Path(path).write_text("\n".join(out) + "\n")

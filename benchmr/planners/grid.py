@@ -1,0 +1,115 @@
+"""Grid-search planners: ``astar`` (8-connected, no corner cutting, octile heuristic) and ``thetastar``
+(any-angle Theta*, line of sight with the robot's collision model), benchmr's own compiled code
+(:mod:`benchmr.search.anyangle`).
+
+They search the environment's conservative raster (:mod:`benchmr.search.raster`; a grid environment's own
+cells, or a polygon world rasterised at ``cell_size``) and ignore the run's steer function: the path is a
+:class:`~benchmr.core.path.Trajectory` of straight segments through cell centres, from the exact start to the
+exact goal, with headings along the direction of travel (a turn in place at each vertex, at the start and at the
+goal), so that every metric applies. A footprint robot is checked as its circumscribed disc, so that every
+heading and every turn in place is free (conservative). With a point robot on a Moving AI map, A*'s length is
+the scenario file's optimal length.
+
+Counts: ``nodes`` are expansions, ``collision_checks`` segment and vertex tests on the raster; the collision
+time is not measured apart (``None``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from benchmr.core.path import Trajectory
+from benchmr.environments.grid import GridEnvironment
+from benchmr.planners.base import Planner, PlanResult, Problem
+from benchmr.planners.lattice import NATIVE_SEARCH
+from benchmr.search.anyangle import grid_search, segment_free
+from benchmr.search.raster import anchored_raster
+
+
+class GridSearchPlanner(Planner):
+    """A* or Theta* on the environment's raster (see the module docstring).
+
+    Args:
+        name: the public name.
+        any_angle: Theta* (True) or A* (False).
+        cell_size: raster cell (m); ``null``: a grid environment's own cells, a polygon world's resolution.
+    """
+
+    backend = NATIVE_SEARCH
+
+    def __init__(self, name: str = "astar", any_angle: bool = False, cell_size: float | None = None) -> None:
+        self.name = name
+        if cell_size is not None and not (isinstance(cell_size, int | float) and cell_size > 0
+                                          and math.isfinite(cell_size)):
+            raise ValueError(f"planner {name}: cell_size must be a number > 0 (m) or null, got {cell_size!r}")
+        self.any_angle = bool(any_angle)
+        self.cell_size = None if cell_size is None else float(cell_size)
+
+    def parameters(self) -> dict[str, Any]:
+        return {"any_angle": self.any_angle, "cell_size": self.cell_size}
+
+    def solve(self, problem: Problem) -> PlanResult:
+        started = time.perf_counter()
+        scenario = problem.scenario
+        environment = scenario.environment
+        cell = self.cell_size or environment.resolution
+        bounds = environment.bounds
+        if isinstance(environment, GridEnvironment) and self.cell_size is None:
+            cell = environment.cell_size
+        raster = anchored_raster(environment, bounds.x_min + cell / 2, bounds.y_min + cell / 2, cell)
+        free = np.ascontiguousarray(~raster.blocked, dtype=np.uint8)
+        radius = scenario.robot.circumscribed_radius / cell
+        ny, nx = raster.shape
+        start = np.array([(scenario.start.x - raster.origin_x) / cell, (scenario.start.y - raster.origin_y) / cell])
+        goal = np.array([(scenario.goal.x - raster.origin_x) / cell, (scenario.goal.y - raster.origin_y) / cell])
+        counters = np.zeros(2, dtype=np.int64)
+        ends = []
+        for label, point in (("start", start), ("goal", goal)):
+            column, row = (int(v) for v in np.clip(np.round(point), 0, [nx - 1, ny - 1]))
+            counters[1] += 2
+            if not (segment_free(free, point[0], point[1], point[0], point[1], radius)
+                    and segment_free(free, point[0], point[1], float(column), float(row), radius)):
+                return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=0,
+                                  collision_checks=int(counters[1]), parameters=self.parameters(),
+                                  message=f"the {label} or its way to its cell's centre is blocked in the raster "
+                                          f"(cell {cell:g} m, robot radius {radius:.2f} cells)")
+            ends.append(row * nx + column)
+        g, parent = grid_search(free, ends[0], ends[1], radius, self.any_angle, counters)
+        nodes, checks = int(counters[0]), int(counters[1])
+        if not math.isfinite(g[ends[1]]):
+            return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=nodes,
+                              collision_checks=checks, message="no path on the raster", parameters=self.parameters())
+        chain = [ends[1]]
+        while chain[-1] != ends[0]:
+            chain.append(int(parent[chain[-1]]))
+        chain.reverse()
+        flat = np.array(chain)
+        centres = np.stack([raster.origin_x + (flat % nx) * cell, raster.origin_y + (flat // nx) * cell], axis=1)
+        points = np.vstack([[scenario.start.x, scenario.start.y], centres, [scenario.goal.x, scenario.goal.y]])
+        poses = travel_poses(points, scenario.start.yaw, scenario.goal.yaw)
+        elapsed = time.perf_counter() - started
+        return PlanResult(status="exact" if scenario.reaches_goal(poses[-1]) else "approximate",
+                          path=Trajectory(poses), planning_time_s=elapsed, nodes=nodes, collision_checks=checks,
+                          cost=float(problem.objective.path_cost(poses)), progress=[],
+                          message=f"raster length {g[ends[1]] * cell:.3f} m between the cell centres",
+                          parameters=self.parameters())
+
+
+def travel_poses(points: np.ndarray, start_yaw: float, goal_yaw: float) -> np.ndarray:
+    """Poses along the polyline ``points`` (m) with the heading of travel on each segment: at every vertex the
+    arriving and the leaving heading (a turn in place), starting at ``start_yaw`` and ending at ``goal_yaw``."""
+    keep = np.concatenate([[True], np.hypot(*np.diff(points, axis=0).T) > 1e-12])
+    points = points[keep]
+    headings = np.arctan2(np.diff(points[:, 1]), np.diff(points[:, 0]))
+    rows = [[*points[0], start_yaw]]
+    for k, heading in enumerate(headings):
+        rows.append([*points[k], heading])
+        rows.append([*points[k + 1], heading])
+    rows.append([*points[-1], goal_yaw])
+    poses = np.array(rows, dtype=float)
+    same = np.concatenate([[False], np.all(np.abs(np.diff(poses, axis=0)) < 1e-12, axis=1)])
+    return poses[~same]

@@ -1,0 +1,14 @@
+# ARA* (Likhachev, Gordon and Thrun 2003) on an (x, y, heading) lattice of SBPL motion primitives: anytime,
+# ε decreasing from initial_epsilon after each solution; benchmr's own compiled code. Ignores the run's steer
+# function: the path is the primitives' poses (a trajectory), re-checked densely by the run.
+_target_: benchmr.planners.lattice.ARAStar
+primitives: unicycle_0.25.mprim   # a shipped .mprim file (benchmr/data/sbpl_mprim) or a path; Bench-MR's default
+nominal_speed: 0.2                # m/s, SBPL's cost: time = length / speed (Bench-MR's sbpl.forward_velocity)
+time_to_turn_45_degs: 0.6         # s, turns in place (Bench-MR's sbpl.time_to_turn_45_degs_in_place)
+heuristic: dijkstra               # dijkstra (heading-free lattice relaxation, obstacles included) or euclidean
+initial_epsilon: 3.0              # Bench-MR's sbpl.initial_solution_eps
+epsilon_decrement: 0.2            # SBPL's step between iterations
+search_until_first_solution: false  # Bench-MR: false (search for the whole time limit)
+goal_tolerance_x: null            # m, a goal box with goal_tolerance_y; null: the scenario's goal radius
+goal_tolerance_y: null
+goal_tolerance_theta: null        # rad; null: the scenario's heading tolerance

@@ -1,0 +1,15 @@
+# Shared MHA* (Aine et al. 2016) on an (x, y, heading) lattice of SBPL motion primitives: an anchor search with
+# the admissible heuristic and one with the inadmissible 8-connected grid distance; cost within w1·w2 of the
+# optimum; one search. benchmr's own compiled code. Ignores the run's steer function: the path is the
+# primitives' poses (a trajectory), re-checked densely by the run.
+_target_: benchmr.planners.lattice.MHAStar
+primitives: unicycle_0.25.mprim   # a shipped .mprim file (benchmr/data/sbpl_mprim) or a path; Bench-MR's default
+nominal_speed: 0.2                # m/s, SBPL's cost: time = length / speed (Bench-MR's sbpl.forward_velocity)
+time_to_turn_45_degs: 0.6         # s, turns in place (Bench-MR's sbpl.time_to_turn_45_degs_in_place)
+heuristic: dijkstra               # the anchor's: dijkstra (heading-free lattice relaxation) or euclidean
+w1: 2.0                           # inflation of both heuristics
+w2: 1.5                           # how far the inadmissible search may lead the anchor
+search_until_first_solution: false  # MHA* is one search: no effect
+goal_tolerance_x: null            # m, a goal box with goal_tolerance_y; null: the scenario's goal radius
+goal_tolerance_y: null
+goal_tolerance_theta: null        # rad; null: the scenario's heading tolerance
