@@ -13,7 +13,7 @@ time_limit: 0.5
 control:
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 report:
-  figures: [success, distributions, anytime, time_split, paths, summary]
+  figures: [success, distributions, critical_difference, anytime, time_split, paths, summary]
 hydra:
   sweeper:
     params:

@@ -54,6 +54,8 @@ class Metric:
         nullable: whether a value may be null (where the metric does not apply or cannot be measured).
         shown_in: the report views that show it (see :data:`ReportView`).
         decimals: the decimals a value gets in the report's tables.
+        note: one line the report's figures print beside the metric where its definition surprises a reader
+            (``""`` for none).
     """
 
     name: str
@@ -67,6 +69,7 @@ class Metric:
     nullable: bool = True
     shown_in: tuple[ReportView, ...] = ()
     decimals: int = 2
+    note: str = ""
 
     @property
     def schema_type(self) -> str:
@@ -99,10 +102,12 @@ METRICS: tuple[Metric, ...] = (
            "quality", True, shown_in=("distributions", "metric_vs_parameter", "summary"), decimals=2),
     Metric("max_curvature", "number", "1/m", "max curvature (1/m)",
            "largest curvature of a circle through state triples >= 0.3 m apart (Bench-MR's rule)",
-           "quality", True, shown_in=("distributions", "summary"), decimals=3),
+           "quality", True, shown_in=("distributions", "summary"), decimals=3,
+           note="a cusp (a change of driving direction) counts as a large curvature: Bench-MR's definition"),
     Metric("normalized_curvature", "number", "1", "normalized curvature",
            "sum over the same triples of curvature times the triple's two side lengths (Bench-MR)",
-           "quality", True, shown_in=("distributions", "metric_vs_parameter")),
+           "quality", True, shown_in=("distributions", "metric_vs_parameter"),
+           note="a cusp (a change of driving direction) adds a large curvature: Bench-MR's definition"),
     Metric("aol", "number", "rad/m", "AOL (rad/m)",
            "angle over length: sum of absolute heading changes over the path length",
            "quality", True, shown_in=("distributions",), decimals=3),
@@ -236,6 +241,8 @@ def check_definitions(definitions: tuple[Metric, ...] | None = None) -> None:
             problems.append("the meaning must be one line without '|'")
         if m.decimals < 0:
             problems.append("decimals must be >= 0")
+        if "\n" in m.note:
+            problems.append("the note must be one line")
         if problems:
             raise ValueError(f"metric {m.name!r}: " + "; ".join(problems))
         seen.add(m.name)

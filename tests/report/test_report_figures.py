@@ -24,6 +24,7 @@ from benchmr.report.figures import (
     ReportData,
     anytime_curves,
     choose_facet,
+    cliques,
     distribution_groups,
     map_panels,
     map_title,
@@ -34,6 +35,7 @@ from benchmr.report.figures import (
     time_split_table,
     unsolved_quantiles,
 )
+from benchmr.report.figures.common import parameter_label, parameter_unit
 from benchmr.report.table import collect, variant_view
 from report.report_records import make_record
 
@@ -59,6 +61,7 @@ def test_the_registry_names_every_figure() -> None:
     assert list(FIGURES) == [
         "success",
         "distributions",
+        "critical_difference",
         "anytime",
         "time_split",
         "paths",
@@ -373,24 +376,41 @@ def test_map_panels_show_each_environment_first() -> None:
     assert map_panels(raw, limit=1) == [("a", "dubins")]
 
 
-def test_map_titles_list_only_the_environments_own_parameters() -> None:
+def test_map_titles_name_the_scenario_not_every_parameter() -> None:
     rows = pd.DataFrame(
         {
             "env": ["random_indoor"],
             "env.branches": [50.0],
             "env.corridor_radius": [5.0],
             "env.obstacle_ratio": [np.nan],  # another environment's parameter
-            "env.goal_yaw": [np.nan],
             "env.seed": [2],
             "env.border": [True],
         }
     )
-    title = map_title(rows, "point", "dubins")
-    assert title == "random_indoor · robot point · dubins\nbranches=50, corridor_radius=5, seed=2, border=True"
-    wide = rows.assign(**{f"env.parameter_{i}": [0.125 * i] for i in range(12)})
-    lines = map_title(wide, "point", None, width=40).splitlines()
-    assert lines[0] == "random_indoor · robot point" and len(lines) > 3
-    assert all(len(line) <= 40 for line in lines[1:]) and "nan" not in " ".join(lines)
+    assert map_title(rows, "point", "dubins") == "random_indoor · robot point · dubins\nmap seed 2"
+    swept = map_title(rows, "point", None, swept=["env.corridor_radius", "env.obstacle_ratio"])
+    assert swept == "random_indoor · robot point\ncorridor_radius 5, map seed 2"
+    assert map_title(rows.drop(columns="env.seed"), "car", None) == "random_indoor · robot car"
+
+
+def test_paths_keep_start_and_goal_arrows_inside_the_axes(data: ReportData) -> None:
+    figure = FIGURES["paths"](data)
+    for ax in figure.axes:
+        if not ax.get_visible():
+            continue
+        (x_low, x_high), (y_low, y_high) = ax.get_xlim(), ax.get_ylim()
+        for arrow in ax.texts:  # annotate() arrows: their tips (xy) lie within the limits
+            x, y = arrow.xy
+            assert x_low <= x <= x_high and y_low <= y <= y_high
+
+
+def test_parameter_axes_carry_the_units_of_the_config_files() -> None:
+    runs = pd.DataFrame({"env": ["random_indoor", "random_polygons", "random_outdoor"]})
+    assert parameter_label("env.corridor_radius", runs) == "env.corridor_radius (cells)"
+    assert parameter_label("env.spacing", runs) == "env.spacing (m)"
+    assert parameter_label("env.obstacle_ratio", runs) == "env.obstacle_ratio"  # a fraction: no unit
+    assert parameter_unit("env.obstacle_ratio", ["random_outdoor"]) == "1"
+    assert parameter_unit("env.branches", ["random_indoor"]) is None  # a count the file gives no unit
 
 
 def test_paths_legend_is_outside_the_maps(data: ReportData) -> None:
@@ -422,3 +442,33 @@ def test_importing_the_report_package_stays_light() -> None:
     code = "import sys, benchmr.report; print(sorted({'pandas', 'matplotlib', 'seaborn'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_distributions_compare_exact_paths_and_say_what_surprises(data: ReportData) -> None:
+    from benchmr.report.figures.distributions import _distribution_rows
+
+    rows = _distribution_rows(data.runs, ["raw"])
+    assert len(rows) == 10 and rows["exact"].all()  # 12 runs: one without a path, one approximate (rrt_star)
+    figure = FIGURES["distributions"](data)
+    assert any("1 approximate path(s) left out (rrt_star 1)" in note for note in data.notes)
+    curvature = next(ax for ax in figure.axes if ax.get_ylabel() == "max curvature (1/m)")
+    assert "cusp" in curvature.get_title() and "Bench-MR" in curvature.get_title()
+    bounds = [line.get_ydata()[0] for line in curvature.lines if line.get_linestyle() == "--"]
+    assert bounds == [pytest.approx(0.25)]  # 1 / the steer function's 4 m turning radius
+    assert any(note.startswith("distributions, max curvature (1/m): a cusp") for note in data.notes)
+
+
+def test_critical_difference_cliques_by_hand() -> None:
+    assert cliques({"a": 1.0, "b": 1.5, "c": 2.9}, 0.74) == [("a", "b")]
+    assert cliques({"a": 1.0, "b": 1.6, "c": 2.2}, 0.74) == [("a", "b"), ("b", "c")]
+    assert cliques({"a": 1.0, "b": 2.0, "c": 3.0}, 0.5) == []
+    assert cliques({"a": 1.0, "b": 1.2, "c": 1.3}, 2.0) == [("a", "b", "c")]
+
+
+def test_critical_difference_needs_three_planners(data: ReportData) -> None:
+    assert "3 planners or more" in _skip_reason("critical_difference", data)
+    copy = data.runs[data.runs["planner"] == "rrt"]
+    three = pd.concat([data.runs, copy.assign(planner="prm", run_id=copy["run_id"] + "-prm")])
+    figure = FIGURES["critical_difference"](_subset(data, three))
+    titles = [ax.get_title() for ax in figure.axes if ax.get_visible()]
+    assert any(title.startswith("path length (m)") and "Friedman" in title for title in titles)

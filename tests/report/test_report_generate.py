@@ -24,13 +24,14 @@ def full_report(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 def test_every_figure_applies_to_the_synthetic_sweep(full_report: tuple[Path, Path]) -> None:
     sweep, folder = full_report
     assert folder == sweep / "report"
-    for name in FIGURES:
+    drawn = [name for name in FIGURES if name != "critical_difference"]  # two planners: no Friedman ranks
+    for name in drawn:
         png, pdf = folder / f"{name}.png", folder / f"{name}.pdf"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000, name
         assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 1000, name
     index = (folder / "index.md").read_text()
-    assert "## Left out" not in index
-    for name in FIGURES:
+    assert "## Left out\n\n- **critical_difference**: Friedman's test needs 3 planners or more" in index
+    for name in drawn:
         assert f"[{name}.png]({name}.png)" in index
     assert "13 records read (13 runs, 11 with a smoothed path)" in index
     assert "Hardware: testhost (test cpu)" in index

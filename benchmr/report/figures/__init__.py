@@ -1,6 +1,7 @@
 """The report's figures: each a function from the report's tables to a matplotlib figure, registered by name in
 :data:`FIGURES`, one module per figure (:mod:`.success`, :mod:`.distributions`, :mod:`.anytime`,
-:mod:`.time_split`, :mod:`.paths`, :mod:`.metric_vs_parameter`, :mod:`.reference_ratio`) and what they share in
+:mod:`.time_split`, :mod:`.paths`, :mod:`.metric_vs_parameter`, :mod:`.reference_ratio`,
+:mod:`.critical_difference`) and what they share in
 :mod:`.common`.
 
 A figure the data cannot support raises :class:`FigureSkipped` with the reason, and the report notes it in its
@@ -39,6 +40,7 @@ from benchmr.report.figures.common import (
     save_figure,
     tidy_value_axis,
 )
+from benchmr.report.figures.critical_difference import cliques, critical_difference_figure
 from benchmr.report.figures.distributions import DISTRIBUTION_METRICS, distribution_groups, distributions_figure
 from benchmr.report.figures.metric_vs_parameter import PARAMETER_METRICS, metric_vs_parameter_figure, parameter_table
 from benchmr.report.figures.paths import MAX_MAP_PANELS, map_panels, map_title, paths_figure
@@ -50,6 +52,7 @@ from benchmr.report.figures.time_split import time_split_figure, time_split_tabl
 FIGURES: dict[str, FigureFunction] = {
     "success": success_figure,
     "distributions": distributions_figure,
+    "critical_difference": critical_difference_figure,
     "anytime": anytime_figure,
     "time_split": time_split_figure,
     "paths": paths_figure,
@@ -75,6 +78,8 @@ __all__ = [
     "anytime_curves",
     "anytime_figure",
     "choose_facet",
+    "cliques",
+    "critical_difference_figure",
     "distribution_groups",
     "distributions_figure",
     "is_count",

@@ -190,3 +190,40 @@ def save_figure(figure: Figure, folder: Path, name: str) -> list[Path]:
     figure.set_layout_engine("none")
     figure.savefig(paths[1])
     return paths
+
+
+#: units a config file's comment may start with (``corridor_radius: 5    # cells; ...``)
+PARAMETER_UNITS = ("m", "s", "rad", "cells", "cell", "1/m", "m/s", "deg", "m²")
+#: comment words that mean a dimensionless quantity
+DIMENSIONLESS_WORDS = ("fraction", "probability", "share", "ratio")
+
+
+def parameter_unit(column: str, options: Sequence[str]) -> str | None:
+    """The unit of a component parameter ``<group>.<key>`` (``env.corridor_radius``), read from the comment after
+    the key in the YAML file of each option of the group (``conf/env/random_indoor.yaml``: ``# cells``): the
+    first unit found, ``"1"`` for a fraction or probability, ``None`` where no file says."""
+    from benchmr.components import config_file
+
+    group, _, key = column.partition(".")
+    for option in options:
+        path = config_file(group, str(option))
+        if path is None:
+            continue
+        for line in path.read_text().splitlines():
+            if not line.startswith(f"{key}:") or "#" not in line:
+                continue
+            comment = line.split("#", 1)[1].strip()
+            first = comment.replace(",", " ").replace(";", " ").split()
+            if first and first[0] in PARAMETER_UNITS:
+                return first[0]
+            if first and first[0] in DIMENSIONLESS_WORDS:
+                return "1"
+    return None
+
+
+def parameter_label(column: str, runs: pd.DataFrame) -> str:
+    """An axis label for a swept parameter with its unit: ``env.corridor_radius (cells)``."""
+    group = column.partition(".")[0]
+    options = sorted(runs[group].dropna().astype(str).unique()) if group in runs.columns else []
+    unit = parameter_unit(column, options)
+    return column if unit in (None, "1") else f"{column} ({unit})"

@@ -1,25 +1,30 @@
 """The ``distributions`` figure: box plots of the metrics of the "distributions" view (path quality and planning
-time) of the paths found, a box per planner, grouped by what the sweep varies."""
+time) of the exact paths, a box per planner, grouped by what the sweep varies; approximate paths are left out
+with a note (they stop short of the goal, so their quality does not compare)."""
 
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 import seaborn as sns
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from benchmr.metrics import definitions
 from benchmr.metrics.definitions import MetricMapping
 from benchmr.report.figures.common import (
     MAX_FACETS,
     FigureSkipped,
     ReportData,
+    both_true,
     choose_facet,
     found_rows,
     is_count,
+    parameter_label,
     planner_colours,
     planner_handles,
     quiet_seaborn,
@@ -29,6 +34,9 @@ from benchmr.report.figures.common import (
 )
 from benchmr.report.table import counted, variant_view
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 #: the metrics of the ``distributions`` figure (the "distributions" view of the metric definitions), with their
 #: axis labels
 DISTRIBUTION_METRICS: Mapping[str, str] = MetricMapping(
@@ -37,12 +45,12 @@ DISTRIBUTION_METRICS: Mapping[str, str] = MetricMapping(
 
 
 def _distribution_rows(runs: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
-    """The counted runs of each path variant, one row per run and variant; the smoothed planning time includes
-    the smoothing time; metrics as floats (seaborn does not take nullable dtypes)."""
+    """The counted runs with an exact path, of each path variant, one row per run and variant; the smoothed
+    planning time includes the smoothing time; metrics as floats (seaborn does not take nullable dtypes)."""
     frames = []
     for variant in variants:
         view = variant_view(runs, variant)
-        view = view[view["found"].fillna(False).astype(bool)].copy()
+        view = view[both_true(view, "found", "exact")].copy()
         for metric in DISTRIBUTION_METRICS:
             view[metric] = view[metric].astype(float)
         if variant == "smoothed":
@@ -65,7 +73,7 @@ def distribution_groups(rows: pd.DataFrame) -> tuple[list[str], list[str]]:
 
 
 def distributions_figure(data: ReportData) -> Figure:
-    """Box plots (median line, mean triangle) of the path metrics and the planning time of the paths found, one
+    """Box plots (median line, mean triangle) of the path metrics and the planning time of the exact paths, one
     panel per metric, a box per planner, grouped along x by what the sweep varies (steer function, smoother,
     environment, ...) and by path variant (raw, smoothed) when smoothers ran; the smoothed planning time includes
     the smoothing time."""
@@ -73,6 +81,15 @@ def distributions_figure(data: ReportData) -> Figure:
     rows = counted(data.runs)
     if found_rows(raw).empty:
         raise FigureSkipped("no run found a path")
+    if not both_true(raw, "found", "exact").any():
+        raise FigureSkipped("no run found an exact path (approximate paths stop short of the goal: not compared)")
+    approximate = found_rows(raw)[~both_true(found_rows(raw), "found", "exact")]
+    if len(approximate):
+        counts = ", ".join(f"{planner} {n}" for planner, n in approximate.groupby("planner").size().items())
+        data.notes.append(
+            f"distributions: exact paths only; {len(approximate)} approximate path(s) left out ({counts}): they stop "
+            "short of the goal, so their quality does not compare"
+        )
     levels, pooled = distribution_groups(rows)
     planners = sorted(rows["planner"].unique())
     variants = ["raw"] + (["smoothed"] if (rows["variant"] == "smoothed").any() else [])
@@ -96,7 +113,8 @@ def distributions_figure(data: ReportData) -> Figure:
         table = table.merge(combos, on=columns)
         table["group"] = table[columns].apply(lambda row: "\n".join(map(value_text, row)), axis=1)
         order = list(combos.apply(lambda row: "\n".join(map(value_text, row)), axis=1))
-        grouped, xlabel = True, " / ".join(levels + (["path"] if len(variants) > 1 else []))
+        named = [parameter_label(level, rows) if "." in level else level for level in levels]
+        grouped, xlabel = True, " / ".join(named + (["path"] if len(variants) > 1 else []))
     # the groups at positions 0, 1, ... on a numeric axis: group labels such as "0.1" would otherwise go through
     # matplotlib's categorical units, which log an INFO message for every panel when labels look like numbers
     table["position"] = table["group"].map({label: float(i) for i, label in enumerate(order)})
@@ -129,6 +147,7 @@ def distributions_figure(data: ReportData) -> Figure:
                 ax=ax,
             )
         tidy_value_axis(ax, table[metric].to_numpy(dtype=float), integer=is_count(metric))
+        _definition_notes(ax, metric, table, data)
         ax.set_ylabel(label, fontsize=8)
         ax.set_xlabel(xlabel, fontsize=8)
         ax.tick_params(labelsize=7)
@@ -150,3 +169,35 @@ def distributions_figure(data: ReportData) -> Figure:
     if pooled:
         figure.suptitle(f"pooled over {', '.join(pooled)}", fontsize=9)
     return figure
+
+
+def turning_radii(rows: pd.DataFrame) -> list[float]:
+    """The distinct turning radii (m) of the runs' steer functions (the robot's where the steer has none)."""
+    for column in ("steer.turning_radius", "robot.turning_radius"):
+        if column in rows.columns:
+            radii = rows[column].dropna().astype(float)
+            radii = radii[radii > 0]
+            if len(radii):
+                return sorted(set(radii.tolist()))
+    return []
+
+
+def _definition_notes(ax: Axes, metric: str, table: pd.DataFrame, data: ReportData) -> None:
+    """A metric's note (where its definition surprises, from the metric definitions) under the panel's title, and
+    for curvatures (1/m) the bound 1 / turning radius as a dashed line."""
+    definition = definitions.metric(metric)
+    if definition.note:
+        ax.set_title(textwrap.fill(definition.note, width=48), fontsize=6.5, color="0.25")
+        data.notes.append(f"distributions, {definition.label}: {definition.note}")
+    if definition.unit == "1/m":
+        for radius in turning_radii(table):
+            ax.axhline(1.0 / radius, color="0.3", linestyle="--", linewidth=0.8, zorder=0)
+            ax.annotate(
+                f"1/r, r = {value_text(radius)} m",
+                xy=(1.0, 1.0 / radius),
+                xycoords=("axes fraction", "data"),
+                ha="right",
+                va="bottom",
+                fontsize=6.5,
+                color="0.3",
+            )

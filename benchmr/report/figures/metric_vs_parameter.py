@@ -12,6 +12,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from benchmr.metrics import definitions
 from benchmr.metrics.definitions import MetricMapping
 from benchmr.report.figures.common import (
     MAX_FACETS,
@@ -21,6 +22,7 @@ from benchmr.report.figures.common import (
     found_rows,
     grouped,
     is_count,
+    parameter_label,
     planner_colours,
     planner_handles,
     require_runs,
@@ -157,7 +159,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
                     shown += [low[bars], high[bars]]
             ax.set_xticks(values, [value_text(v) for v in values])
             ax.set_xlim(values[0] - 0.08 * spread, values[-1] + 0.08 * spread)
-            ax.set_xlabel(parameter, fontsize=8)
+            ax.set_xlabel(parameter_label(parameter, raw), fontsize=8)
             ax.set_ylabel(label, fontsize=8)
             ax.tick_params(labelsize=7)
             ax.grid(alpha=0.3)
@@ -184,4 +186,9 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
         "non-negative)",
         title_fontsize=8,
     )
+    notes = [f"{definitions.metric(m).label}: {definitions.metric(m).note}" for m in PARAMETER_METRICS]
+    notes = [note for m, note in zip(PARAMETER_METRICS, notes, strict=True) if definitions.metric(m).note]
+    if notes:
+        figure.supxlabel("\n".join(notes), fontsize=7, color="0.25")
+        data.notes += [f"metric_vs_parameter, {note}" for note in notes]
     return figure

@@ -4,7 +4,6 @@ poses."""
 from __future__ import annotations
 
 import math
-import textwrap
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -23,7 +22,7 @@ from benchmr.report.figures.common import (
     require_runs,
     value_text,
 )
-from benchmr.report.table import varying
+from benchmr.report.table import swept_axes, varying
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -34,8 +33,6 @@ MAX_MAP_PANELS = 4
 RUNS_PER_PLANNER_DRAWN = 3
 #: footprints drawn along each planner's first path
 FOOTPRINTS_PER_PATH = 10
-#: characters per line of a map panel's parameter list
-TITLE_WIDTH = 52
 
 
 def _draw_pose(ax: Axes, pose: Sequence[float], length: float, colour: str) -> None:
@@ -77,17 +74,25 @@ def map_panels(raw: pd.DataFrame, limit: int = MAX_MAP_PANELS) -> list[tuple[str
     return panels
 
 
-def map_title(rows: pd.DataFrame, robot: str, steer: str | None, width: int = TITLE_WIDTH) -> str:
-    """A map panel's title: the environment's name, robot and steer function, then its own (non-null)
-    parameters, wrapped to ``width`` characters a line."""
+def map_title(rows: pd.DataFrame, robot: str, steer: str | None, swept: Sequence[str] = ()) -> str:
+    """A map panel's title: the environment's name, robot and steer function, then what tells this scenario apart
+    in the sweep: the swept parameters (``swept``, e.g. ``corridor_radius 3``) and the seed of a map drawn per
+    seed (``env.seed``), not the environment's every parameter."""
     first = rows.iloc[0]
-    params = [
-        f"{c.removeprefix('env.')}={value_text(first[c])}"
-        for c in rows.columns
-        if c.startswith("env.") and not pd.isna(first[c])
-    ]
     head = f"{first['env']} · robot {robot}" + (f" · {steer}" if steer is not None else "")
-    return "\n".join([head, *textwrap.wrap(", ".join(params), width=width)])
+    details = [
+        f"{c.removeprefix('env.')} {value_text(first[c])}" for c in swept if c in rows.columns and not pd.isna(first[c])
+    ]
+    seeds = rows["env.seed"].dropna().unique() if "env.seed" in rows.columns else []
+    if len(seeds) == 1:
+        details.append(f"map seed {value_text(seeds[0])}")
+    return "\n".join([head, ", ".join(details)]) if details else head
+
+
+def _pose_tips(pose: Sequence[float], length: float) -> tuple[list[float], list[float]]:
+    """The x and y of a pose arrow's base and tip (m)."""
+    x, y, yaw = (float(v) for v in pose)
+    return [x, x + length * math.cos(yaw)], [y, y + length * math.sin(yaw)]
 
 
 def paths_figure(data: ReportData) -> Figure:
@@ -104,6 +109,7 @@ def paths_figure(data: ReportData) -> Figure:
     if shown < scenarios:
         data.notes.append(f"paths: {shown} of {scenarios} scenarios drawn (one of each environment first)")
     colours = planner_colours(raw["planner"].unique())
+    swept = swept_axes(raw)
     steer_columns = len({steer for _, steer in panels})
     ncols = steer_columns if steer_columns > 1 else min(2, len(panels))
     nrows = math.ceil(len(panels) / ncols)
@@ -161,10 +167,16 @@ def paths_figure(data: ReportData) -> Figure:
         arrow = 0.06 * _extent(first)
         _draw_pose(ax, first["scenario"]["start"], arrow, "green")
         _draw_pose(ax, first["scenario"]["goal"], arrow, "red")
+        if environment is not None:  # widen the map's limits so that an arrow at its edge is not clipped
+            (start_x, start_y), (goal_x, goal_y) = (_pose_tips(first["scenario"][k], arrow) for k in ("start", "goal"))
+            xs, ys = start_x + goal_x, start_y + goal_y
+            margin = 0.25 * arrow
+            ax.set_xlim(min(bounds.x_min, min(xs) - margin), max(bounds.x_max, max(xs) + margin))
+            ax.set_ylim(min(bounds.y_min, min(ys) - margin), max(bounds.y_max, max(ys) + margin))
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
         robot = str(first["scenario"]["robot"].get("name") or rows["robot"].iloc[0])
-        ax.set_title(map_title(rows, robot, steer), fontsize=8)
+        ax.set_title(map_title(rows, robot, steer, swept), fontsize=8)
     handles: list[Any] = [Line2D([], [], color=c, linewidth=1.5, label=p) for p, c in colours.items()]
     handles += [
         Line2D([], [], color="green", marker=">", linewidth=2.0, label="start"),
