@@ -1,36 +1,27 @@
 """Fixed-step integration of a model's ODE with the classical fourth-order Runge-Kutta method (RK4), compiled.
 
-A model is two numba functions over float64 arrays (SI units: m, rad, s):
-
-* ``derivative(state f8[:], control f8[:], params f8[:]) -> f8[:]``, the state's time derivative;
-* ``bound(state f8[:], params f8[:]) -> None``, applied after every step: wraps the heading into [-π, π) and
-  keeps bounded state components inside their bounds (in place).
-
-Both are passed to the kernels here as first-class functions, so one compiled specialisation serves each model.
+A model is its ``kind`` (:mod:`benchmr.dynamics.equations`): ``derivative(kind, state, control, params)``, the
+state's time derivative, and ``bound(kind, state, params)``, applied after every step (wraps the heading into
+[-π, π) and keeps bounded state components inside their bounds). SI units: m, rad, s.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numba import njit
 
-
-@njit(cache=True)
-def wrap(angle: float) -> float:
-    """``angle`` (rad) wrapped into [-π, π)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+from benchmr.dynamics.equations import bound, derivative, wrap
 
 
 @njit(cache=True)
-def rk4_step(derivative: Any, state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarray) -> np.ndarray:
+def rk4_step(kind: int, state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarray) -> np.ndarray:
     """One RK4 step of ``dt`` seconds from ``state`` under the constant ``control``; a new array."""
-    k1 = derivative(state, control, params)
-    k2 = derivative(state + 0.5 * dt * k1, control, params)
-    k3 = derivative(state + 0.5 * dt * k2, control, params)
-    k4 = derivative(state + dt * k3, control, params)
+    k1 = derivative(kind, state, control, params)
+    k2 = derivative(kind, state + 0.5 * dt * k1, control, params)
+    k3 = derivative(kind, state + 0.5 * dt * k2, control, params)
+    k4 = derivative(kind, state + dt * k3, control, params)
     return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
@@ -41,7 +32,7 @@ def step_count(duration: float, step: float) -> int:
 
 
 @njit(cache=True)
-def integrate(derivative: Any, bound: Any, state: np.ndarray, control: np.ndarray, duration: float, step: float,
+def integrate(kind: int, state: np.ndarray, control: np.ndarray, duration: float, step: float,
               params: np.ndarray) -> np.ndarray:
     """The states ``(n + 1, dim)`` of ``duration`` s under constant ``control``, in ``n`` equal RK4 steps of at
     most ``step`` s (see :func:`step_count`); row 0 is ``state``, each row after the step is bounded."""
@@ -51,8 +42,8 @@ def integrate(derivative: Any, bound: Any, state: np.ndarray, control: np.ndarra
     out[0] = state
     current = state.copy()
     for i in range(count):
-        current = rk4_step(derivative, current, control, dt, params)
-        bound(current, params)
+        current = rk4_step(kind, current, control, dt, params)
+        bound(kind, current, params)
         out[i + 1] = current
     return out
 

@@ -17,9 +17,9 @@ from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
-from numba import njit
 
-from benchmr.dynamics.integrate import integrate, wrap
+from benchmr.dynamics.equations import CAR, SINGLE_TRACK
+from benchmr.dynamics.integrate import integrate
 
 #: Bench-MR's bound of every control and of the single-track's v and δ
 BENCHMR_BOUND = 1.5
@@ -27,63 +27,18 @@ BENCHMR_BOUND = 1.5
 INTEGRATION_STEP = 0.01
 
 
-@njit(cache=True)
-def car_derivative(state: np.ndarray, control: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Kinematic car; params[0] = wheelbase L (m)."""
-    out = np.empty(3)
-    v = control[0]
-    out[0] = v * math.cos(state[2])
-    out[1] = v * math.sin(state[2])
-    out[2] = v * math.tan(control[1]) / params[0]
-    return out
-
-
-@njit(cache=True)
-def car_bound(state: np.ndarray, params: np.ndarray) -> None:
-    state[2] = wrap(state[2])
-
-
-@njit(cache=True)
-def _saturated(rate: float, value: float, low: float, high: float) -> float:
-    if (value >= high and rate > 0.0) or (value <= low and rate < 0.0):
-        return 0.0
-    return rate
-
-
-@njit(cache=True)
-def single_track_derivative(state: np.ndarray, control: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Kinematic single track; params = [L, v_min, v_max, δ_min, δ_max]."""
-    out = np.empty(5)
-    v = state[3]
-    out[0] = v * math.cos(state[2])
-    out[1] = v * math.sin(state[2])
-    out[2] = v * math.tan(state[4]) / params[0]
-    out[3] = _saturated(control[0], v, params[1], params[2])
-    out[4] = _saturated(control[1], state[4], params[3], params[4])
-    return out
-
-
-@njit(cache=True)
-def single_track_bound(state: np.ndarray, params: np.ndarray) -> None:
-    state[2] = wrap(state[2])
-    state[3] = min(max(state[3], params[1]), params[2])
-    state[4] = min(max(state[4], params[3]), params[4])
-
-
 class ModelKernel(NamedTuple):
     """A model's compiled form, for native planners (see :mod:`benchmr.dynamics.integrate`).
 
     Attributes:
-        derivative: ``(state, control, params) -> f8[:]``.
-        bound: ``(state, params) -> None`` (in place).
+        kind: the model's equations (:data:`~benchmr.dynamics.equations.CAR` or ``SINGLE_TRACK``).
         params: the model's parameters (wheelbase first).
         control_low, control_high: the control bounds (one value per control).
         integration_step: the fixed RK4 step (s).
         state_dim: the number of state components (3 or 5).
     """
 
-    derivative: Any
-    bound: Any
+    kind: int
     params: np.ndarray
     control_low: np.ndarray
     control_high: np.ndarray
@@ -116,7 +71,7 @@ class Model:
     control_names: tuple[str, ...] = ()
 
     def __init__(self, wheelbase: float, integration_step: float, control_low: np.ndarray,
-                 control_high: np.ndarray, params: np.ndarray, derivative: Any, bound: Any) -> None:
+                 control_high: np.ndarray, params: np.ndarray, kind: int) -> None:
         if not (math.isfinite(wheelbase) and wheelbase > 0):
             raise ValueError(f"model {self.name}: wheelbase must be a finite number > 0 (m), got {wheelbase!r}")
         if not (math.isfinite(integration_step) and integration_step > 0):
@@ -124,7 +79,7 @@ class Model:
                              f"got {integration_step!r}")
         self.wheelbase = float(wheelbase)
         self.integration_step = float(integration_step)
-        self._kernel = ModelKernel(derivative, bound, params, control_low, control_high, self.integration_step,
+        self._kernel = ModelKernel(kind, params, control_low, control_high, self.integration_step,
                                    len(self.state_names))
 
     @property
@@ -182,7 +137,7 @@ class Model:
         if not (math.isfinite(duration) and duration > 0):
             raise ValueError(f"model {self.name}: duration must be > 0 s, got {duration!r}")
         k = self._kernel
-        return np.asarray(integrate(k.derivative, k.bound, x, u, float(duration), k.integration_step, k.params))
+        return np.asarray(integrate(k.kind, x, u, float(duration), k.integration_step, k.params))
 
     def describe(self) -> dict[str, Any]:
         """The model's configuration, for records."""
@@ -207,7 +162,7 @@ class KinematicCarModel(Model):
             raise ValueError(f"model {self.name}: steering_angle must lie inside (-pi/2, pi/2) rad, got "
                              f"{list(steering_angle)!r}")
         super().__init__(float(wheelbase), float(integration_step), np.array([v[0], delta[0]]),
-                         np.array([v[1], delta[1]]), np.array([float(wheelbase)]), car_derivative, car_bound)
+                         np.array([v[1], delta[1]]), np.array([float(wheelbase)]), CAR)
 
     @property
     def max_steering_angle(self) -> float:
@@ -244,7 +199,7 @@ class KinematicSingleTrackModel(Model):
         self.steering_bounds = delta
         params = np.array([float(wheelbase), v[0], v[1], delta[0], delta[1]])
         super().__init__(float(wheelbase), float(integration_step), np.array([a[0], rate[0]]),
-                         np.array([a[1], rate[1]]), params, single_track_derivative, single_track_bound)
+                         np.array([a[1], rate[1]]), params, SINGLE_TRACK)
 
     @property
     def max_steering_angle(self) -> float:

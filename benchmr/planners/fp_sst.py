@@ -27,105 +27,30 @@ import time
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from benchmr.dynamics.steer import propagation_model
 from benchmr.objectives.path_length import PathLength
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.planners.propagation import (
     BATCH_ITERATIONS,
+    BEST_NODE,
+    CLOSEST_NODE,
+    ITERATIONS,
+    NODES,
+    PROPAGATIONS,
+    TESTED,
+    WITNESSES,
     PropagationSettings,
     check_durations,
-    goal_gap,
     grid_cell,
-    grid_cheapest_within,
     grid_insert,
-    grid_nearest,
     make_grid,
-    propagate_while_valid,
-    reaches_goal,
-    sample_control,
-    sample_state,
-    sample_steps,
     seed_random,
+    specialized,
     state_bounds,
     trajectory_of,
 )
 from benchmr.steering.base import SteerFunction
-
-#: counts[...] slots shared between Python and the compiled batch
-NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS = range(7)
-
-
-@njit(cache=True)
-def _sst_batch(iterations: int, derivative: Any, bound: Any, params: np.ndarray, integration_step: float,
-               control_low: np.ndarray, control_high: np.ndarray, state_low: np.ndarray, state_high: np.ndarray,
-               goal_state: np.ndarray, position_tolerance: float, heading_tolerance: float, goal_bias: float,
-               selection_radius: float, pruning_radius: float, propagation_step: float, min_steps: int,
-               max_steps: int, pose_free: Any, collision_args: tuple, check_step: float, rotation_radius: float,
-               states: np.ndarray, parent: np.ndarray, controls: np.ndarray, steps: np.ndarray, cost: np.ndarray,
-               active: np.ndarray, in_tree: np.ndarray, children: np.ndarray, witness_states: np.ndarray,
-               witness_node: np.ndarray, witness_used: np.ndarray, grid: np.ndarray, node_head: np.ndarray,
-               node_next: np.ndarray, witness_head: np.ndarray, witness_next: np.ndarray, counts: np.ndarray,
-               best: np.ndarray) -> None:
-    """``iterations`` SST iterations on the arrays (capacity for ``iterations`` more nodes and witnesses)."""
-    for _ in range(iterations):
-        counts[ITERATIONS] += 1
-        sample = goal_state.copy() if np.random.random() < goal_bias else sample_state(state_low, state_high)
-        chosen = grid_cheapest_within(sample, selection_radius, grid, node_head, node_next, states, active, cost)
-        if chosen < 0:
-            chosen, _ = grid_nearest(sample, grid, node_head, node_next, states, active)
-        control = sample_control(control_low, control_high)
-        duration = sample_steps(min_steps, max_steps)
-        end, valid, tested, length = propagate_while_valid(
-            derivative, bound, params, integration_step, states[chosen], control, duration, propagation_step,
-            pose_free, collision_args, check_step, rotation_radius)
-        counts[TESTED] += tested
-        counts[PROPAGATIONS] += 1
-        if valid < min_steps:
-            continue
-        new_cost = cost[chosen] + length
-        witness, witness_distance = grid_nearest(end, grid, witness_head, witness_next, witness_states,
-                                                 witness_used)
-        if witness < 0 or witness_distance > pruning_radius:
-            witness = counts[WITNESSES]
-            witness_states[witness] = end
-            witness_node[witness] = -1
-            witness_used[witness] = True
-            grid_insert(witness_head, witness_next, witness, grid_cell(end, grid))
-            counts[WITNESSES] += 1
-        previous = witness_node[witness]
-        if previous >= 0 and not new_cost < cost[previous]:
-            continue
-        node = counts[NODES]
-        states[node] = end
-        parent[node] = chosen
-        controls[node] = control
-        steps[node] = valid
-        cost[node] = new_cost
-        active[node] = True
-        in_tree[node] = True
-        children[node] = 0
-        children[chosen] += 1
-        counts[NODES] += 1
-        grid_insert(node_head, node_next, node, grid_cell(end, grid))
-        witness_node[witness] = node
-        if reaches_goal(end, goal_state, position_tolerance, heading_tolerance) and new_cost < best[0]:
-            best[0] = new_cost
-            counts[BEST_NODE] = node
-        gap = goal_gap(end, goal_state)
-        if gap < best[1]:
-            best[1] = gap
-            counts[CLOSEST_NODE] = node
-        if previous >= 0:  # the dominated representative turns inactive; inactive leaves leave the tree
-            active[previous] = False
-            leaf = previous
-            while leaf >= 0 and not active[leaf] and children[leaf] == 0 and in_tree[leaf]:
-                in_tree[leaf] = False
-                up = parent[leaf]
-                if up >= 0:
-                    children[up] -= 1
-                leaf = up
 
 
 class SstTree:
@@ -254,12 +179,14 @@ class FpSst(Planner):
         stop_first = problem.objective.stop_at_first_solution
         threshold = problem.objective.cost_threshold
 
+        core = specialized(collision.pose_free)
+
         def batch(count: int) -> None:
-            _sst_batch(count, kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+            core.sst_batch(count, kernel.kind, kernel.params, kernel.integration_step,
                        kernel.control_low, kernel.control_high, low, high, goal, tolerance.position,
                        tolerance.heading, self.goal_bias, self.selection_radius, self.pruning_radius,
                        settings.propagation_step_size, settings.min_control_duration,
-                       settings.max_control_duration, collision.pose_free, collision.args, settings.check_step,
+                       settings.max_control_duration, collision.args, settings.check_step,
                        settings.rotation_radius, tree.states, tree.parent, tree.controls, tree.steps, tree.cost,
                        tree.active, tree.in_tree, tree.children, tree.witness_states, tree.witness_node,
                        tree.witness_used, tree.grid, tree.node_head, tree.node_next, tree.witness_head,
@@ -267,11 +194,11 @@ class FpSst(Planner):
 
         warm = SstTree(root, model.control_dim, grid, capacity=4)  # compile (or load) before the clock starts
         seed_random(problem.seed)
-        _sst_batch(1, kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+        core.sst_batch(1, kernel.kind, kernel.params, kernel.integration_step,
                    kernel.control_low, kernel.control_high, low, high, goal, tolerance.position, tolerance.heading,
                    self.goal_bias, self.selection_radius, self.pruning_radius, settings.propagation_step_size,
-                   settings.min_control_duration, settings.max_control_duration, collision.pose_free,
-                   collision.args, settings.check_step, settings.rotation_radius, warm.states, warm.parent,
+                   settings.min_control_duration, settings.max_control_duration, collision.args,
+                   settings.check_step, settings.rotation_radius, warm.states, warm.parent,
                    warm.controls, warm.steps, warm.cost, warm.active, warm.in_tree, warm.children,
                    warm.witness_states, warm.witness_node, warm.witness_used, warm.grid, warm.node_head,
                    warm.node_next, warm.witness_head, warm.witness_next, warm.counts, warm.best)

@@ -12,8 +12,16 @@ A propagation stops at its first propagation step that collides and keeps the va
 
 from __future__ import annotations
 
+import hashlib
+import importlib
+import importlib.util
 import math
+import os
+import re
+import sys
 from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -21,66 +29,18 @@ from numba import njit
 
 from benchmr.core.path import Trajectory
 from benchmr.core.problem import Problem
-from benchmr.dynamics.integrate import rk4_step, state_distance, step_count, wrap
+from benchmr.dynamics.equations import bound, wrap
+from benchmr.dynamics.integrate import rk4_step, state_distance, step_count
 from benchmr.dynamics.models import Model, ModelKernel
 
 #: planner iterations between two looks at the clock (each iteration takes microseconds)
 BATCH_ITERATIONS = 256
+#: ``counts[...]`` slots shared between Python and the compiled loops
+NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS = range(7)
 
 
 @njit(cache=True)
-def _segment_free(pose_free: Any, collision_args: tuple, a: np.ndarray, b: np.ndarray, check_step: float,
-                  rotation_radius: float) -> tuple[bool, int]:
-    """Whether the straight samples after ``a`` up to ``b`` (included) are free; ``(free, poses tested)``."""
-    span = math.hypot(b[0] - a[0], b[1] - a[1]) + rotation_radius * abs(wrap(b[2] - a[2]))
-    count = max(1, math.ceil(span / check_step)) if span > 0.0 else 1
-    turn = wrap(b[2] - a[2])
-    for i in range(1, count + 1):
-        t = i / count
-        x = a[0] + t * (b[0] - a[0])
-        y = a[1] + t * (b[1] - a[1])
-        yaw = wrap(a[2] + t * turn)
-        if not pose_free(x, y, yaw, *collision_args):
-            return False, i
-    return True, count
-
-
-@njit(cache=True)
-def propagate_while_valid(derivative: Any, bound: Any, params: np.ndarray, integration_step: float,
-                          state: np.ndarray, control: np.ndarray, steps: int, propagation_step: float,
-                          pose_free: Any, collision_args: tuple, check_step: float,
-                          rotation_radius: float) -> tuple[np.ndarray, int, int, float]:
-    """Apply ``control`` from ``state`` for up to ``steps`` propagation steps, testing collision densely.
-
-    Returns ``(end state, valid steps, poses tested, arc length m)``: the state after the last propagation step
-    whose every tested pose is free, how many such steps there were (0: the first one collides), and the path
-    length driven up to it (the sum of the integrated states' position changes).
-    """
-    sub = step_count(propagation_step, integration_step)
-    dt = propagation_step / sub
-    current = state.copy()
-    valid_state = state.copy()
-    tested = 0
-    length = 0.0
-    valid_length = 0.0
-    for k in range(steps):
-        for _ in range(sub):
-            following = rk4_step(derivative, current, control, dt, params)
-            bound(following, params)
-            free, count = _segment_free(pose_free, collision_args, current, following, check_step,
-                                        rotation_radius)
-            tested += count
-            if not free:
-                return valid_state, k, tested, valid_length
-            length += math.hypot(following[0] - current[0], following[1] - current[1])
-            current = following
-        valid_state = current.copy()
-        valid_length = length
-    return valid_state, steps, tested, valid_length
-
-
-@njit(cache=True)
-def edge_states(derivative: Any, bound: Any, params: np.ndarray, integration_step: float, state: np.ndarray,
+def edge_states(kind: int, params: np.ndarray, integration_step: float, state: np.ndarray,
                 control: np.ndarray, steps: int, propagation_step: float) -> np.ndarray:
     """Every integrated state of ``steps`` propagation steps from ``state``, row 0 included: the same arithmetic
     as :func:`propagate_while_valid`, so the last row equals its end state exactly."""
@@ -92,8 +52,8 @@ def edge_states(derivative: Any, bound: Any, params: np.ndarray, integration_ste
     row = 1
     for _ in range(steps):
         for _ in range(sub):
-            current = rk4_step(derivative, current, control, dt, params)
-            bound(current, params)
+            current = rk4_step(kind, current, control, dt, params)
+            bound(kind, current, params)
             out[row] = current
             row += 1
     return out
@@ -285,7 +245,7 @@ def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarra
     pieces: list[np.ndarray] = []
     directions: list[np.ndarray] = []
     for start, control, count in zip(starts, controls, steps, strict=True):
-        states = np.asarray(edge_states(kernel.derivative, kernel.bound, kernel.params, kernel.integration_step,
+        states = np.asarray(edge_states(kernel.kind, kernel.params, kernel.integration_step,
                                         np.ascontiguousarray(start), np.ascontiguousarray(control), int(count),
                                         settings.propagation_step_size))
         speeds = model.speeds(states[1:], control)
@@ -299,3 +259,59 @@ def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarra
     durations = np.asarray(steps, dtype=float) * settings.propagation_step_size
     rows = np.column_stack([np.asarray(controls, dtype=float), durations])
     return Trajectory(states[:, :3], np.concatenate(directions)), rows
+
+
+_SPECIALIZED: dict[int, ModuleType] = {}
+#: the sources the copies are compiled from: a change in any of them makes new copies
+_SOURCES = ("planners/fp_core.py", "planners/propagation.py", "dynamics", "collision", "geometry.py")
+_KERNEL_LINE = re.compile(r"^from \S+ import \S+ as POSE_FREE  # kernel$")
+
+
+def _sources_digest() -> str:
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for name in _SOURCES:
+        path = root / name
+        for file in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            digest.update(file.name.encode())
+            digest.update(file.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def specialized(pose_free: Any) -> ModuleType:
+    """:mod:`benchmr.planners.fp_core` compiled for the collision kernel ``pose_free``, cached on disk.
+
+    The copy lives in ``$XDG_CACHE_HOME/benchmr/propagation``, named by the kernel and a digest of the sources it is
+    compiled from. The first use of a kernel compiles it (seconds); later processes load it from numba's cache.
+    ``pose_free`` must be a module-level compiled function (``ValueError`` otherwise).
+    """
+    if id(pose_free) in _SPECIALIZED:
+        return _SPECIALIZED[id(pose_free)]
+    module_name, name = getattr(pose_free, "__module__", None), getattr(pose_free, "__qualname__", "")
+    try:
+        importable = bool(module_name) and "." not in name and "<" not in name and \
+            getattr(importlib.import_module(str(module_name)), name) is pose_free
+    except (ImportError, AttributeError):
+        importable = False
+    if not importable:
+        raise ValueError(f"forward-propagation planners need a module-level compiled collision kernel; got "
+                         f"{pose_free!r}")
+    lines = []
+    for line in Path(__file__).with_name("fp_core.py").read_text().splitlines():
+        lines.append(f"from {module_name} import {name} as POSE_FREE  # kernel" if _KERNEL_LINE.match(line) else line)
+    source = "\n".join(lines) + "\n"
+    tag = hashlib.sha256((source + _sources_digest()).encode()).hexdigest()[:20]
+    folder = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "benchmr" / "propagation"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"fp_core_{tag}.py"
+    if not path.exists():
+        temporary = folder / f".{path.name}.{os.getpid()}"
+        temporary.write_text(source)
+        temporary.replace(path)
+    spec = importlib.util.spec_from_file_location(f"benchmr_fp_core_{tag}", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # numba's cache finds the module of what it loads by this name
+    spec.loader.exec_module(module)
+    _SPECIALIZED[id(pose_free)] = module
+    return module

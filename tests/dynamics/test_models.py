@@ -86,7 +86,7 @@ def test_steps_cover_the_duration_with_at_most_the_integration_step() -> None:
     model = KinematicCarModel(integration_step=0.02)
     assert len(model.propagate([0.0, 0.0, 0.0], [1.0, 0.1], 1.0)) == 51
     kernel = model.kernel()
-    states = integrate(kernel.derivative, kernel.bound, np.zeros(3), np.array([1.0, 0.0]), 0.5, 0.1, kernel.params)
+    states = integrate(kernel.kind, np.zeros(3), np.array([1.0, 0.0]), 0.5, 0.1, kernel.params)
     assert states[-1, 0] == pytest.approx(0.5, abs=1e-12)
 
 

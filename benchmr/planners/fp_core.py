@@ -1,0 +1,161 @@
+"""The compiled loops of benchmr's forward-propagation planners that test collision, written against one collision
+kernel named ``POSE_FREE`` (a global, not an argument).
+
+numba caches a compiled function across processes only when the functions it calls are globals, so each
+collision kernel gets its own copy of this module (:func:`benchmr.planners.propagation.specialized`) whose
+``# kernel`` import line names that kernel; each copy is compiled once and then loaded from numba's cache by every
+later process (a run's child included). This file itself is the copy for the grid's point-robot test.
+Units: metres, radians, seconds.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from benchmr.collision.grid import _point_pose_free as POSE_FREE  # kernel
+from benchmr.dynamics.equations import bound, wrap
+from benchmr.dynamics.integrate import rk4_step, step_count
+from benchmr.planners.propagation import (
+    BEST_NODE,
+    CLOSEST_NODE,
+    ITERATIONS,
+    NODES,
+    PROPAGATIONS,
+    TESTED,
+    WITNESSES,
+    goal_gap,
+    grid_cell,
+    grid_cheapest_within,
+    grid_insert,
+    grid_nearest,
+    reaches_goal,
+    sample_control,
+    sample_state,
+    sample_steps,
+)
+
+
+@njit(cache=True)
+def segment_free(collision_args: tuple, a: np.ndarray, b: np.ndarray, check_step: float,
+                  rotation_radius: float) -> tuple[bool, int]:
+    """Whether the straight samples after ``a`` up to ``b`` (included) are free; ``(free, poses tested)``."""
+    span = math.hypot(b[0] - a[0], b[1] - a[1]) + rotation_radius * abs(wrap(b[2] - a[2]))
+    count = max(1, math.ceil(span / check_step)) if span > 0.0 else 1
+    turn = wrap(b[2] - a[2])
+    for i in range(1, count + 1):
+        t = i / count
+        x = a[0] + t * (b[0] - a[0])
+        y = a[1] + t * (b[1] - a[1])
+        yaw = wrap(a[2] + t * turn)
+        if not POSE_FREE(x, y, yaw, *collision_args):
+            return False, i
+    return True, count
+
+
+@njit(cache=True)
+def propagate_while_valid(kind: int, params: np.ndarray, integration_step: float,
+                          state: np.ndarray, control: np.ndarray, steps: int, propagation_step: float,
+                          collision_args: tuple, check_step: float,
+                          rotation_radius: float) -> tuple[np.ndarray, int, int, float]:
+    """Apply ``control`` from ``state`` for up to ``steps`` propagation steps, testing collision densely.
+
+    Returns ``(end state, valid steps, poses tested, arc length m)``: the state after the last propagation step
+    whose every tested pose is free, how many such steps there were (0: the first one collides), and the path
+    length driven up to it (the sum of the integrated states' position changes).
+    """
+    sub = step_count(propagation_step, integration_step)
+    dt = propagation_step / sub
+    current = state.copy()
+    valid_state = state.copy()
+    tested = 0
+    length = 0.0
+    valid_length = 0.0
+    for k in range(steps):
+        for _ in range(sub):
+            following = rk4_step(kind, current, control, dt, params)
+            bound(kind, following, params)
+            free, count = segment_free(collision_args, current, following, check_step,
+                                        rotation_radius)
+            tested += count
+            if not free:
+                return valid_state, k, tested, valid_length
+            length += math.hypot(following[0] - current[0], following[1] - current[1])
+            current = following
+        valid_state = current.copy()
+        valid_length = length
+    return valid_state, steps, tested, valid_length
+
+
+
+@njit(cache=True)
+def sst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: float,
+               control_low: np.ndarray, control_high: np.ndarray, state_low: np.ndarray, state_high: np.ndarray,
+               goal_state: np.ndarray, position_tolerance: float, heading_tolerance: float, goal_bias: float,
+               selection_radius: float, pruning_radius: float, propagation_step: float, min_steps: int,
+               max_steps: int, collision_args: tuple, check_step: float, rotation_radius: float,
+               states: np.ndarray, parent: np.ndarray, controls: np.ndarray, steps: np.ndarray, cost: np.ndarray,
+               active: np.ndarray, in_tree: np.ndarray, children: np.ndarray, witness_states: np.ndarray,
+               witness_node: np.ndarray, witness_used: np.ndarray, grid: np.ndarray, node_head: np.ndarray,
+               node_next: np.ndarray, witness_head: np.ndarray, witness_next: np.ndarray, counts: np.ndarray,
+               best: np.ndarray) -> None:
+    """``iterations`` SST iterations on the arrays (capacity for ``iterations`` more nodes and witnesses)."""
+    for _ in range(iterations):
+        counts[ITERATIONS] += 1
+        sample = goal_state.copy() if np.random.random() < goal_bias else sample_state(state_low, state_high)
+        chosen = grid_cheapest_within(sample, selection_radius, grid, node_head, node_next, states, active, cost)
+        if chosen < 0:
+            chosen, _ = grid_nearest(sample, grid, node_head, node_next, states, active)
+        control = sample_control(control_low, control_high)
+        duration = sample_steps(min_steps, max_steps)
+        end, valid, tested, length = propagate_while_valid(
+            kind, params, integration_step, states[chosen], control, duration, propagation_step,
+            collision_args, check_step, rotation_radius)
+        counts[TESTED] += tested
+        counts[PROPAGATIONS] += 1
+        if valid < min_steps:
+            continue
+        new_cost = cost[chosen] + length
+        witness, witness_distance = grid_nearest(end, grid, witness_head, witness_next, witness_states,
+                                                 witness_used)
+        if witness < 0 or witness_distance > pruning_radius:
+            witness = counts[WITNESSES]
+            witness_states[witness] = end
+            witness_node[witness] = -1
+            witness_used[witness] = True
+            grid_insert(witness_head, witness_next, witness, grid_cell(end, grid))
+            counts[WITNESSES] += 1
+        previous = witness_node[witness]
+        if previous >= 0 and not new_cost < cost[previous]:
+            continue
+        node = counts[NODES]
+        states[node] = end
+        parent[node] = chosen
+        controls[node] = control
+        steps[node] = valid
+        cost[node] = new_cost
+        active[node] = True
+        in_tree[node] = True
+        children[node] = 0
+        children[chosen] += 1
+        counts[NODES] += 1
+        grid_insert(node_head, node_next, node, grid_cell(end, grid))
+        witness_node[witness] = node
+        if reaches_goal(end, goal_state, position_tolerance, heading_tolerance) and new_cost < best[0]:
+            best[0] = new_cost
+            counts[BEST_NODE] = node
+        gap = goal_gap(end, goal_state)
+        if gap < best[1]:
+            best[1] = gap
+            counts[CLOSEST_NODE] = node
+        if previous >= 0:  # the dominated representative turns inactive; inactive leaves leave the tree
+            active[previous] = False
+            leaf = previous
+            while leaf >= 0 and not active[leaf] and children[leaf] == 0 and in_tree[leaf]:
+                in_tree[leaf] = False
+                up = parent[leaf]
+                if up >= 0:
+                    children[up] -= 1
+                leaf = up
