@@ -213,6 +213,13 @@ def test_success_shares(data: ReportData) -> None:
     heights = sorted(round(p.get_height(), 6) for p in figure.axes[0].patches)
     expected = shares["raw"].round(6).sort_values().tolist()
     assert heights == expected  # the bars drawn are the shares
+    from benchmr.report.statistics import wilson_interval
+
+    table = success_shares(data.runs).set_index(["variant", "planner", "measure"])
+    assert table.loc[("raw", "rrt", "found"), ["low", "high"]].tolist() == pytest.approx(
+        [100 * v for v in wilson_interval(5, 6)]
+    )
+    assert len(figure.axes[0].collections) == len(expected)  # one Wilson error bar per bar
 
 
 def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) -> None:
@@ -299,16 +306,20 @@ def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
 
 def test_reference_ratio_notes_paths_shorter_than_the_grid_optimum(data: ReportData) -> None:
     figure = FIGURES["reference_ratio"](data)  # reference 45 m, every path longer
-    assert not data.notes and figure.get_supxlabel() == ""
+    # the approximate rrt_star path (ratio 0.2, seed 2) and its smoothed one are not compared
+    assert data.notes == [
+        "reference_ratio: exact paths only; 2 approximate path(s) left out (they stop short of the goal)"
+    ]
+    assert figure.get_supxlabel() == ""
     runs = data.runs.assign(reference_ratio=data.runs["path_length"] / 55.0)
     shorter = _subset(data, runs)
     figure = FIGURES["reference_ratio"](shorter)
-    # below 55 m: the six rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 11 + 11 paths
-    (note,) = shorter.notes
-    assert note.startswith("reference_ratio: 12 of 22 paths are shorter than the reference")
+    # below 55 m: the five exact rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 10 + 10 paths
+    _, note = shorter.notes
+    assert note.startswith("reference_ratio: 10 of 20 paths are shorter than the reference")
     assert "8-connected grid optimum of the Moving AI .scen file" in note and "~8 %" in note
     # 46-48 m smoothed paths are 13-16 % shorter than 55 m: more than any-angle paths can be
-    assert note.endswith("; 6 by more than that, which the grid metric does not explain")
+    assert note.endswith("; 5 by more than that, which the grid metric does not explain")
     # a straight segment at angle t to a grid axis against the 8-connected (octile) distance: cos t + (sqrt 2 - 1) sin t
     angles = np.linspace(0.0, np.pi / 4, 100_001)
     ratios = 1.0 / (np.cos(angles) + (np.sqrt(2.0) - 1.0) * np.sin(angles))

@@ -8,7 +8,7 @@ import textwrap
 import seaborn as sns
 from matplotlib.figure import Figure
 
-from benchmr.report.figures.common import FigureSkipped, ReportData, planner_colours, quiet_seaborn
+from benchmr.report.figures.common import FigureSkipped, ReportData, both_true, planner_colours, quiet_seaborn
 from benchmr.report.table import counted
 
 #: the shortest an any-angle path can be relative to the 8-connected grid optimum between the same cells:
@@ -24,6 +24,15 @@ def reference_ratio_figure(data: ReportData) -> Figure:
     rows = rows[rows["reference_ratio"].notna()].assign(reference_ratio=lambda f: f["reference_ratio"].astype(float))
     if rows.empty:
         raise FigureSkipped("no found path in a scenario with a reference length (e.g. a Moving AI scenario)")
+    exact = both_true(rows, "found", "exact")
+    if not exact.all():
+        data.notes.append(
+            f"reference_ratio: exact paths only; {int((~exact).sum())} approximate path(s) left out (they stop short "
+            "of the goal)"
+        )
+        rows = rows[exact]
+    if rows.empty:
+        raise FigureSkipped("no exact path in a scenario with a reference length (approximate paths are not compared)")
     planners = sorted(rows["planner"].unique())
     variants = [v for v in ("raw", "smoothed") if (rows["variant"] == v).any()]
     figure = Figure(figsize=(max(4.0, 0.7 * len(planners) * len(variants) + 2.0), 3.6), layout="constrained")

@@ -12,6 +12,7 @@ from matplotlib.patches import Patch
 
 from benchmr.metrics.definitions import MetricMapping
 from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, require_runs
+from benchmr.report.statistics import wilson_interval
 from benchmr.report.table import variant_view, varying
 
 #: the shares of the ``success`` figure (the outcome metrics), with their legend labels
@@ -21,7 +22,8 @@ SUCCESS_MEASURES: Mapping[str, str] = MetricMapping(lambda m: m.label, where=lam
 def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
     """The numbers of the ``success`` figure: per path variant (raw, and smoothed for the runs configured with a
     smoother), steer function and planner, the runs that count and the share (%) of them with a path found, an
-    exact path and a collision-free path. Columns: variant, steer, planner, runs, measure, share."""
+    exact path and a collision-free path, with Wilson's 95 % interval. Columns: variant, steer, planner, runs,
+    measure, share, low, high (%)."""
     views = [variant_view(runs, "raw")]
     if (runs["variant"] == "smoothed").any():
         views.append(variant_view(runs, "smoothed"))
@@ -30,6 +32,7 @@ def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
         for (steer, planner), group in view.groupby(["steer", "planner"], sort=True):
             for column, label in SUCCESS_MEASURES.items():
                 hit = both_true(group, "found", column)
+                low, high = wilson_interval(int(hit.sum()), len(group))
                 rows.append(
                     {
                         "variant": group["variant"].iloc[0],
@@ -38,15 +41,17 @@ def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
                         "runs": len(group),
                         "measure": label,
                         "share": 100.0 * float(hit.mean()),
+                        "low": 100.0 * low,
+                        "high": 100.0 * high,
                     }
                 )
-    return pd.DataFrame(rows, columns=["variant", "steer", "planner", "runs", "measure", "share"])
+    return pd.DataFrame(rows, columns=["variant", "steer", "planner", "runs", "measure", "share", "low", "high"])
 
 
 def success_figure(data: ReportData) -> Figure:
     """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
-    aggregate figure): one panel per steer function (where it varies), a row for the smoothed paths of the runs
-    configured with a smoother."""
+    aggregate figure) with Wilson's 95 % interval as an error bar: one panel per steer function (where it varies),
+    a row for the smoothed paths of the runs configured with a smoother."""
     raw = require_runs(data)
     shares = success_shares(data.runs)
     planners = sorted(raw["planner"].unique())
@@ -98,8 +103,15 @@ def success_figure(data: ReportData) -> Figure:
                 legend=False,
                 ax=ax,
             )
-            for container in ax.containers:
+            for container, measure in zip(ax.containers, SUCCESS_MEASURES.values(), strict=False):
                 ax.bar_label(container, fmt="%.0f", fontsize=7, padding=1)
+                intervals = panel[panel["measure"] == measure].set_index("planner")
+                for bar, planner in zip(container, planners, strict=False):
+                    if planner in intervals.index:
+                        share, low, high = intervals.loc[planner, ["share", "low", "high"]].astype(float)
+                        centre = bar.get_x() + bar.get_width() / 2
+                        ax.errorbar(centre, share, yerr=[[share - low], [high - share]], fmt="none", ecolor="0.25",
+                                    elinewidth=0.8, capsize=2)  # fmt: skip
             ax.set_xticks(
                 range(len(planners)),
                 [f"{p}\n(n={counts[p]})" if p in counts.index else p for p in planners],
@@ -118,6 +130,8 @@ def success_figure(data: ReportData) -> Figure:
         ncols=len(palette),
         fontsize=8,
         frameon=False,
+        title="error bars: Wilson's 95 % interval",
+        title_fontsize=7,
     )
     excluded = len(data.runs[data.runs["variant"] == "raw"]) - len(raw)
     if excluded:
