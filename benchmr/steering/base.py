@@ -187,6 +187,17 @@ class CompiledSteer(SteerFunction):
         return np.ascontiguousarray(samples[:, :3])
 
 
+def positive_length(value: object, key: str, who: str) -> float:
+    """``value`` as a finite length > 0 (m); ``ValueError`` naming ``who`` and ``key`` otherwise."""
+    try:
+        length = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        length = math.nan
+    if not (math.isfinite(length) and length > 0):
+        raise ValueError(f"steer {who}: {key} must be a finite number > 0 (m), got {value!r}")
+    return length
+
+
 def _pose(value: np.ndarray) -> np.ndarray:
     pose = np.ascontiguousarray(value, dtype=np.float64).reshape(-1)
     if pose.shape != (3,):

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel
+from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel, positive_length
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
@@ -401,11 +401,7 @@ class DubinsSteer(CompiledSteer):
     symmetric = False
 
     def __init__(self, turning_radius: float) -> None:
-        radius = float(turning_radius)
-        if not (math.isfinite(radius) and radius > 0):
-            raise ValueError(
-                f"steer {self.name}: turning_radius must be a finite number > 0 (m), got {turning_radius!r}"
-            )
+        radius = positive_length(turning_radius, "turning_radius", self.name)
         self.turning_radius = radius
         self._kernel = SteerKernel(dubins_distance, dubins_interpolate, dubins_sample, np.array([radius]))
 

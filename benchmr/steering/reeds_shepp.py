@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel
+from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel, positive_length
 from benchmr.steering.dubins import _ompl_yaw, _wrap
 
 TWO_PI = 2.0 * math.pi
@@ -373,11 +373,7 @@ class ReedsSheppSteer(CompiledSteer):
     symmetric = True
 
     def __init__(self, turning_radius: float) -> None:
-        radius = float(turning_radius)
-        if not (math.isfinite(radius) and radius > 0):
-            raise ValueError(
-                f"steer {self.name}: turning_radius must be a finite number > 0 (m), got {turning_radius!r}"
-            )
+        radius = positive_length(turning_radius, "turning_radius", self.name)
         self.turning_radius = radius
         self._kernel = SteerKernel(reeds_shepp_distance, reeds_shepp_interpolate, reeds_shepp_sample,
                                    np.array([radius]))
