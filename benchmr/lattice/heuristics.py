@@ -46,9 +46,12 @@ def origin_in_footprint(lattice: Lattice) -> bool:
     return footprint is None or bool(shapely.Polygon(footprint).covers(shapely.Point(0.0, 0.0)))
 
 
-def relaxed_dijkstra(lattice: Lattice, cells: np.ndarray, reverse: bool = False) -> np.ndarray:
+def relaxed_dijkstra(lattice: Lattice, cells: np.ndarray, reverse: bool = False, origin: int = -1,
+                     factor: float = np.inf) -> np.ndarray:
     """The heading-free relaxation's cost-to-go (ms) to ``cells``, at least the Euclidean heuristic;
-    ``(ny, nx)``. ``reverse``: the cost from ``cells`` instead (for a backward search's heuristic)."""
+    ``(ny, nx)``. ``reverse``: the cost from ``cells`` instead (for a backward search's heuristic). With an
+    ``origin`` cell (the search's start), cells beyond ``factor`` × its cost are capped there (still admissible
+    and consistent; the Dijkstra then covers only the part of the map the search can use)."""
     straight = euclidean(lattice, cells)
     if not origin_in_footprint(lattice):
         return straight
@@ -58,7 +61,7 @@ def relaxed_dijkstra(lattice: Lattice, cells: np.ndarray, reverse: bool = False)
         moves = np.repeat(np.stack([a.dx, a.dy], axis=1), np.diff(lattice.centre_swept_start), axis=0)
         dx, dy, swept = -a.dx, -a.dy, np.ascontiguousarray(swept - moves)
     relaxed = cell_dijkstra(a.free, np.asarray(cells, dtype=np.int64), np.ascontiguousarray(dx),
-                            np.ascontiguousarray(dy), a.cost, lattice.centre_swept_start, swept)
+                            np.ascontiguousarray(dy), a.cost, lattice.centre_swept_start, swept, origin, factor)
     return np.ascontiguousarray(np.maximum(relaxed, straight))
 
 
@@ -79,12 +82,18 @@ def octile_dijkstra(lattice: Lattice, cells: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(distance)
 
 
-def heuristic(lattice: Lattice, cells: np.ndarray, name: str, reverse: bool = False) -> np.ndarray:
-    """The admissible heuristic called ``name`` (one of :data:`HEURISTICS`) to ``cells`` (``reverse``: from)."""
+#: how far beyond the start's cost the Dijkstra heuristic is computed exactly (see :func:`relaxed_dijkstra`)
+CAP_FACTOR = 2.0
+
+
+def heuristic(lattice: Lattice, cells: np.ndarray, name: str, reverse: bool = False,
+              origin: int = -1) -> np.ndarray:
+    """The admissible heuristic called ``name`` (one of :data:`HEURISTICS`) to ``cells`` (``reverse``: from);
+    ``origin``: the search's start cell, beyond :data:`CAP_FACTOR` × whose cost the Dijkstra one is capped."""
     if name == "euclidean":
         return euclidean(lattice, cells)
     if name == "dijkstra":
-        return relaxed_dijkstra(lattice, cells, reverse)
+        return relaxed_dijkstra(lattice, cells, reverse, origin, CAP_FACTOR)
     raise ValueError(f"lattice heuristic must be one of {', '.join(HEURISTICS)}, got {name!r}")
 
 

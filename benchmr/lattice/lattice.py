@@ -9,7 +9,7 @@ raster (:mod:`benchmr.search.raster`); expansion then costs table lookups and no
 The swept set of a primitive holds every raster cell whose interior meets the region that the robot covers
 along the primitive's intermediate poses joined by straight segments (the path the run re-checks): exactly the
 polyline for a point robot; for a footprint, the footprints at poses no more than ``δ = resolution / 10`` apart
-(every footprint point moves at most δ between them), buffered by δ/2, which covers the motion between them.
+(every footprint point moves at most δ between them), grown by δ/2, which covers the motion between them.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
+from numba import njit
 
 from benchmr.lattice.primitives import MotionPrimitive, PrimitiveSet
 from benchmr.robots import Robot
@@ -66,29 +66,77 @@ def dense_poses(poses: np.ndarray, step: float, radius: float) -> np.ndarray:
     return np.vstack(out)
 
 
+@njit(cache=True)
+def _mark_polygons(xs: np.ndarray, ys: np.ndarray, grow: float, first_x: int, first_y: int,
+                   mark: np.ndarray) -> None:
+    """Mark the cells (boxes ``[i ± ½]`` in cell units, grown by ``grow`` in the max norm) that meet any of the
+    polygons ``(xs[k], ys[k])`` of a motion: those within ``grow`` of an edge, and those whose centre lies
+    inside the first polygon. A cell inside a later polygon but not inside the first was crossed by the moving
+    boundary, which the edge bands cover when no boundary point moves more than 2·``grow`` between polygons."""
+    rows, columns = mark.shape
+    for k in range(xs.shape[0]):
+        n = xs.shape[1]
+        for e in range(n):
+            x0, y0 = xs[k, e], ys[k, e]
+            x1, y1 = xs[k, (e + 1) % n], ys[k, (e + 1) % n]
+            if x1 < x0:
+                x0, y0, x1, y1 = x1, y1, x0, y0
+            for column in range(int(math.ceil(x0 - grow - 0.5)), int(math.floor(x1 + grow + 0.5)) + 1):
+                lo = max(x0, column - 0.5 - grow)
+                hi = min(x1, column + 0.5 + grow)
+                if lo > hi:
+                    continue
+                if x1 - x0 > 1e-12:
+                    ya = y0 + (y1 - y0) * (lo - x0) / (x1 - x0)
+                    yb = y0 + (y1 - y0) * (hi - x0) / (x1 - x0)
+                else:
+                    ya, yb = y0, y1
+                y_lo, y_hi = min(ya, yb) - grow, max(ya, yb) + grow
+                for row in range(int(math.ceil(y_lo - 0.5)), int(math.floor(y_hi + 0.5)) + 1):
+                    mark[row - first_y, column - first_x] = True
+        if k > 0:
+            continue
+        for row in range(rows):
+            cy = float(row + first_y)
+            for column in range(columns):
+                if mark[row, column]:
+                    continue
+                cx = float(column + first_x)
+                inside = False
+                for e in range(n):
+                    xa, ya = xs[k, e], ys[k, e]
+                    xb, yb = xs[k, (e + 1) % n], ys[k, (e + 1) % n]
+                    if (ya > cy) != (yb > cy) and cx < xa + (cy - ya) * (xb - xa) / (yb - ya):
+                        inside = not inside
+                if inside:
+                    mark[row, column] = True
+
+
 def swept_cells(primitive: MotionPrimitive, robot: Robot, resolution: float) -> np.ndarray:
     """The ``(S, 2)`` cell offsets (relative to the start cell) that the robot sweeps along ``primitive``."""
     poses = primitive.poses
     if robot.footprint is None:
-        points = poses[:, :2]
-        shape = shapely.LineString(points) if len(points) > 1 and np.ptp(points, axis=0).max() > 0 else \
-            shapely.Point(points[0])
-        shape = shape.buffer(1e-7)
+        xs = poses[None, :, 0] / resolution
+        ys = poses[None, :, 1] / resolution
+        if len(poses) > 1:  # the polyline as a degenerate polygon: its edges there and back
+            xs = np.concatenate([xs, xs[:, ::-1]], axis=1)
+            ys = np.concatenate([ys, ys[:, ::-1]], axis=1)
+        grow = 1e-7
     else:
         step = resolution / 10.0
-        radius = robot.circumscribed_radius
-        samples = dense_poses(poses, step, radius)
-        shape = shapely.unary_union([shapely.Polygon(robot.footprint_at(*pose)) for pose in samples])
-        shape = shape.buffer(step / 2.0 + 1e-7)
-    lo_x, lo_y, hi_x, hi_y = shape.bounds
-    columns = np.arange(math.floor(lo_x / resolution) - 1, math.ceil(hi_x / resolution) + 2)
-    rows = np.arange(math.floor(lo_y / resolution) - 1, math.ceil(hi_y / resolution) + 2)
-    grid_x, grid_y = np.meshgrid(columns, rows)
-    half = resolution / 2.0 - 1e-9
-    boxes = shapely.box(grid_x.ravel() * resolution - half, grid_y.ravel() * resolution - half,
-                        grid_x.ravel() * resolution + half, grid_y.ravel() * resolution + half)
-    hit = shapely.intersects(boxes, shape)
-    cells = np.stack([grid_x.ravel()[hit], grid_y.ravel()[hit]], axis=1).astype(np.int64)
+        samples = dense_poses(poses, step, robot.circumscribed_radius)
+        c, s = np.cos(samples[:, 2]), np.sin(samples[:, 2])
+        fx, fy = robot.footprint[:, 0], robot.footprint[:, 1]
+        xs = (samples[:, :1] + c[:, None] * fx[None, :] - s[:, None] * fy[None, :]) / resolution
+        ys = (samples[:, 1:2] + s[:, None] * fx[None, :] + c[:, None] * fy[None, :]) / resolution
+        grow = 0.05 + 1e-7  # δ/2 in cells: boxes grown by it in the max norm cover the motion between samples
+    first_x = int(math.floor(xs.min() - grow)) - 1
+    first_y = int(math.floor(ys.min() - grow)) - 1
+    mark = np.zeros((int(math.ceil(ys.max() + grow)) + 2 - first_y, int(math.ceil(xs.max() + grow)) + 2 - first_x),
+                    dtype=np.bool_)
+    _mark_polygons(np.ascontiguousarray(xs), np.ascontiguousarray(ys), grow, first_x, first_y, mark)
+    rows, columns = np.nonzero(mark)
+    cells = np.stack([columns + first_x, rows + first_y], axis=1).astype(np.int64)
     end = np.array([[primitive.dx, primitive.dy]], dtype=np.int64)
     return np.unique(np.vstack([cells, end, np.zeros((1, 2), dtype=np.int64)]), axis=0)
 
@@ -114,6 +162,9 @@ class Lattice:
         self.raster: Raster = anchored_raster(scenario.environment, start.x, start.y, self.resolution)
         self.ny, self.nx = self.raster.shape
         self.heading_count = primitives.heading_count
+        if self.nx * self.ny * self.heading_count >= 2**31:
+            raise ValueError(f"lattice of {primitives.source}: {self.nx} x {self.ny} cells x {self.heading_count} "
+                             "headings is more than 2^31 states; use primitives of a coarser resolution")
         prims = primitives.primitives
         swept = [swept_cells(p, scenario.robot, self.resolution) for p in prims]
         starts = np.array([p.start_heading for p in prims], dtype=np.int64)

@@ -129,10 +129,14 @@ class LatticePlanner(Planner):
             return self._failed(started, "the goal lies outside the lattice")
         mask = np.zeros(lattice.state_count, dtype=np.bool_)
         mask[targets] = True
-        h = heuristic(lattice, goal_cells(lattice, targets), self.heuristic).ravel()
+        h = heuristic(lattice, goal_cells(lattice, targets), self.heuristic,
+                      origin=start // lattice.heading_count).ravel()
         state = _Search(lattice, start, targets, mask, h, started, started + problem.time_limit)
+        prepared = time.perf_counter() - started
         message = self._search(state)
-        return self._result(problem, state, message)
+        result = self._result(problem, state, message)
+        result.message += f"; lattice and heuristic prepared in {prepared:.3f} s"
+        return result
 
     def _search(self, state: _Search) -> str:
         raise NotImplementedError
@@ -194,6 +198,12 @@ class LatticePlanner(Planner):
                           parameters=self.parameters())
 
 
+def _tree(states: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """g (inf), parent and parent primitive arrays; the last two are read only where g is finite, so they are
+    left uninitialised (no page is touched before the search writes it)."""
+    return np.full(states, np.inf), np.empty(states, dtype=np.int32), np.empty(states, dtype=np.int16)
+
+
 def _heap() -> tuple[np.ndarray, np.ndarray]:
     return np.empty(1024), np.empty(1024, dtype=np.int64)
 
@@ -227,10 +237,8 @@ class ARAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g = np.full(n, np.inf)
-        parent = np.full(n, -1, dtype=np.int64)
-        parent_primitive = np.full(n, -1, dtype=np.int64)
-        closed = np.full(n, -1, dtype=np.int32)
+        g, parent, parent_primitive = _tree(n)
+        closed = np.zeros(n, dtype=np.int32)  # the iteration (from 1) that expanded a state
         incons_flag = np.zeros(n, dtype=np.bool_)
         incons = np.empty(1024, dtype=np.int64)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
@@ -242,7 +250,8 @@ class ARAStar(LatticePlanner):
             roots = state.targets
             target = np.zeros(n, dtype=np.bool_)
             target[state.start] = True
-            h = heuristic(lattice, goal_cells(lattice, np.array([state.start])), self.heuristic, reverse=True).ravel()
+            h = heuristic(lattice, goal_cells(lattice, np.array([state.start])), self.heuristic, reverse=True,
+                          origin=int(state.targets[0]) // lattice.heading_count).ravel()
             by_ptr, by_ids = a.by_end, a.by_end_ids
         size = 0
         eps = self.initial_epsilon
@@ -253,7 +262,7 @@ class ARAStar(LatticePlanner):
                 keys, items = heap_grown(keys, items)
             size = heap_push(keys, items, size, eps * h[root // lattice.heading_count], int(root))
         best = next((int(root) for root in roots if target[root]), -1)
-        iteration, n_incons = 0, 0
+        iteration, n_incons = 1, 0
         while True:
             status, size, keys, items, n_incons, incons, best = search.ara_improve(
                 eps, SLICE, self.forward, g, parent, parent_primitive, closed, iteration, incons_flag, incons,
@@ -299,9 +308,7 @@ class ANAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g = np.full(n, np.inf)
-        parent = np.full(n, -1, dtype=np.int64)
-        parent_primitive = np.full(n, -1, dtype=np.int64)
+        g, parent, parent_primitive = _tree(n)
         queued = np.zeros(n, dtype=np.bool_)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
         keys, items = _heap()
@@ -357,9 +364,7 @@ class MHAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g = np.full(n, np.inf)
-        parent = np.full(n, -1, dtype=np.int64)
-        parent_primitive = np.full(n, -1, dtype=np.int64)
+        g, parent, parent_primitive = _tree(n)
         closed_anchor = np.zeros(n, dtype=np.bool_)
         closed_inadmissible = np.zeros(n, dtype=np.bool_)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)

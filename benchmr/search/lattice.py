@@ -289,10 +289,15 @@ def mha_search(budget: int, w1: float, w2: float, g: np.ndarray, parent: np.ndar
 
 @njit(cache=True)
 def cell_dijkstra(free: np.ndarray, sources: np.ndarray, dx: np.ndarray, dy: np.ndarray, cost: np.ndarray,
-                  swept_start: np.ndarray, swept: np.ndarray) -> np.ndarray:
+                  swept_start: np.ndarray, swept: np.ndarray, stop_cell: int = -1,
+                  stop_factor: float = np.inf) -> np.ndarray:
     """Cost-to-go (``(ny, nx)``, inf where unreachable) to the nearest of the ``sources`` cells (flat indices)
     over moves ``(dx, dy)`` of cost ``cost`` that are usable from a cell when all cells of their swept set are
-    free: a backward multi-source Dijkstra over a graph of cells."""
+    free: a backward multi-source Dijkstra over a graph of cells.
+
+    Once ``stop_cell`` is settled at distance d, the search stops beyond ``stop_factor``·d and every cell not
+    settled by then gets that cap (a lower bound of its distance, so the result stays admissible and
+    consistent as a heuristic)."""
     ny, nx = free.shape
     cells = ny * nx
     distance = np.full(cells, np.inf)
@@ -305,11 +310,19 @@ def cell_dijkstra(free: np.ndarray, sources: np.ndarray, dx: np.ndarray, dy: np.
         if size == keys.size:
             keys, items = heap_grown(keys, items)
         size = heap_push(keys, items, size, 0.0, source)
+    limit = np.inf
     while size > 0:
         d, c, size = heap_pop(keys, items, size)
         if done[c]:
             continue
+        if d > limit:
+            for k in range(cells):
+                if not done[k]:
+                    distance[k] = limit
+            break
         done[c] = True
+        if c == stop_cell:
+            limit = stop_factor * d
         cy = c // nx
         cx = c - cy * nx
         for p in range(cost.size):
