@@ -30,9 +30,9 @@ import numpy as np
 
 from benchmr.metrics.definitions import MetricMapping
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 #: the keys of ``paths.raw`` and ``paths.smoothed``
-PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions")
+PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls")
 #: path kinds (:mod:`benchmr.core.path`); null when there is no path
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
@@ -58,10 +58,13 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "metrics": ("object", "{raw: metric block, smoothed: metric block or null when no smoother ran}"),
     "planner_parameters": ("object", "the planner's effective parameters, as the planner reports them"),
     "progress": ("list", "anytime progress: [{time (s since the solve started), best_cost}] for optimizing planners"),
-    "paths": ("object", "{raw, smoothed}: each {kind, waypoints, trajectory, directions}; kind 'waypoints' (poses "
-              "joined by the steer function: trajectory = the path resampled as Bench-MR evaluates it, 500 states) "
-              "or 'trajectory' (a dense pose sequence evaluated as it is: waypoints empty, directions +1/-1 per "
-              "pose); poses as [[x m, y m, yaw rad], ...]; kind null and empty lists when there is no path"),
+    "paths": ("object", "{raw, smoothed}: each {kind, waypoints, trajectory, directions, controls}; kind "
+              "'waypoints' (poses joined by the steer function: trajectory = the path resampled as Bench-MR "
+              "evaluates it, 500 states) or 'trajectory' (a dense pose sequence evaluated as it is: waypoints "
+              "empty, directions +1/-1 per pose); poses as [[x m, y m, yaw rad], ...]; controls: for a forward-"
+              "propagated trajectory the control sequence that drives it, [[u_1, ..., u_m, duration s], ...] in "
+              "the model's units (steer=kinematic_car: v m/s, δ rad; kinematic_single_track: a m/s², δ̇ rad/s), "
+              "else empty; kind null and empty lists when there is no path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
                    "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
     "config": ("object", "the resolved configuration that ran"),
@@ -137,7 +140,7 @@ def read_record(path: Path) -> dict[str, Any]:
     except (OSError, json.JSONDecodeError) as exc:
         raise RecordError(f"{path}: not a readable JSON record ({exc})") from exc
     version = record.get("schema_version") if isinstance(record, dict) else None
-    if version in UPGRADES:
+    while version in UPGRADES:
         record = UPGRADES[version](record)
         version = record["schema_version"]
     if version != SCHEMA_VERSION:
@@ -150,9 +153,11 @@ def read_record(path: Path) -> dict[str, Any]:
 
 
 def path_record(kind: str | None = None, waypoints: list[list[float]] | None = None,
-                trajectory: list[list[float]] | None = None, directions: list[float] | None = None) -> dict[str, Any]:
+                trajectory: list[list[float]] | None = None, directions: list[float] | None = None,
+                controls: list[list[float]] | None = None) -> dict[str, Any]:
     """One entry of ``paths`` (plain rows, see :func:`path_rows`); no arguments: no path."""
-    return {"kind": kind, "waypoints": waypoints or [], "trajectory": trajectory or [], "directions": directions or []}
+    return {"kind": kind, "waypoints": waypoints or [], "trajectory": trajectory or [], "directions": directions or [],
+            "controls": controls or []}
 
 
 def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:
@@ -166,8 +171,18 @@ def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _upgrade_2(record: dict[str, Any]) -> dict[str, Any]:
+    """Schema 2 -> 3: paths gained ``controls`` (empty: no version-2 path was forward-propagated)."""
+    for variant in ("raw", "smoothed"):
+        path = record.get("paths", {}).get(variant)
+        if isinstance(path, dict):
+            path["controls"] = []
+    record["schema_version"] = 3
+    return record
+
+
 #: schema version -> the function that lifts such a record one version up (old sweeps stay readable)
-UPGRADES = {1: _upgrade_1}
+UPGRADES = {1: _upgrade_1, 2: _upgrade_2}
 
 
 _TYPE_CHECKS = {
