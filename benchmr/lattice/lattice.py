@@ -81,7 +81,7 @@ def _mark_polygons(xs: np.ndarray, ys: np.ndarray, grow: float, first_x: int, fi
             x1, y1 = xs[k, (e + 1) % n], ys[k, (e + 1) % n]
             if x1 < x0:
                 x0, y0, x1, y1 = x1, y1, x0, y0
-            for column in range(int(math.ceil(x0 - grow - 0.5)), int(math.floor(x1 + grow + 0.5)) + 1):
+            for column in range(math.ceil(x0 - grow - 0.5), math.floor(x1 + grow + 0.5) + 1):
                 lo = max(x0, column - 0.5 - grow)
                 hi = min(x1, column + 0.5 + grow)
                 if lo > hi:
@@ -92,7 +92,7 @@ def _mark_polygons(xs: np.ndarray, ys: np.ndarray, grow: float, first_x: int, fi
                 else:
                     ya, yb = y0, y1
                 y_lo, y_hi = min(ya, yb) - grow, max(ya, yb) + grow
-                for row in range(int(math.ceil(y_lo - 0.5)), int(math.floor(y_hi + 0.5)) + 1):
+                for row in range(math.ceil(y_lo - 0.5), math.floor(y_hi + 0.5) + 1):
                     mark[row - first_y, column - first_x] = True
         if k > 0:
             continue
@@ -130,9 +130,9 @@ def swept_cells(primitive: MotionPrimitive, robot: Robot, resolution: float) -> 
         xs = (samples[:, :1] + c[:, None] * fx[None, :] - s[:, None] * fy[None, :]) / resolution
         ys = (samples[:, 1:2] + s[:, None] * fx[None, :] + c[:, None] * fy[None, :]) / resolution
         grow = 0.05 + 1e-7  # δ/2 in cells: boxes grown by it in the max norm cover the motion between samples
-    first_x = int(math.floor(xs.min() - grow)) - 1
-    first_y = int(math.floor(ys.min() - grow)) - 1
-    mark = np.zeros((int(math.ceil(ys.max() + grow)) + 2 - first_y, int(math.ceil(xs.max() + grow)) + 2 - first_x),
+    first_x = math.floor(xs.min() - grow) - 1
+    first_y = math.floor(ys.min() - grow) - 1
+    mark = np.zeros((math.ceil(ys.max() + grow) + 2 - first_y, math.ceil(xs.max() + grow) + 2 - first_x),
                     dtype=np.bool_)
     _mark_polygons(np.ascontiguousarray(xs), np.ascontiguousarray(ys), grow, first_x, first_y, mark)
     rows, columns = np.nonzero(mark)
