@@ -133,42 +133,67 @@ def _index(
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``benchmr-report SWEEP_DIR [--figures a,b] [--output DIR]``: write the report and print a summary."""
+    """``benchmr-report SWEEP_DIR [SWEEP_DIR_B] [--figures a,b] [--output DIR] [--plannerarena FILE.db]
+    [--ompl-log DIR]``: write the report (or, with two sweeps, their comparison) and print a summary."""
     parser = argparse.ArgumentParser(prog="benchmr-report", description="Tables and figures from a sweep's records.")
-    parser.add_argument("sweep_dir", type=Path, help="the sweep folder (job folders with record.json files)")
+    parser.add_argument(
+        "sweep_dirs",
+        type=Path,
+        nargs="+",
+        metavar="SWEEP_DIR",
+        help="the sweep folder (job folders with record.json files); two folders A B: B compared with A, "
+        "every figure side by side",
+    )
     parser.add_argument(
         "--figures",
         default=None,
         help=f"comma-separated names (default: all that apply): {', '.join([*FIGURES, *TABLES])}",
     )
-    parser.add_argument("--output", type=Path, default=None, help="the report folder (default SWEEP_DIR/report)")
+    parser.add_argument(
+        "--output",
+        type=Path,
+        default=None,
+        help="the report folder (default SWEEP_DIR/report; with two sweeps A/report-vs-<B's name>)",
+    )
     parser.add_argument(
         "--plannerarena",
         type=Path,
         default=None,
         metavar="FILE.db",
-        help="also write OMPL's benchmark database (what Planner Arena and ompl_benchmark_statistics read)",
+        help="also write OMPL's benchmark database (what Planner Arena and ompl_benchmark_statistics read); with two "
+        "sweeps, both in one file",
     )
     parser.add_argument(
         "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
     )
     arguments = parser.parse_args(argv)
+    if len(arguments.sweep_dirs) > 2:
+        parser.error("give one sweep folder, or two to compare")
     figures = None if arguments.figures is None else arguments.figures.split(",")
     try:
-        folder, collection = _generate(arguments.sweep_dir, report_items(figures), arguments.output)
+        items = report_items(figures)
+        if len(arguments.sweep_dirs) == 2:
+            from benchmr.report.compare import COMPARE_FILE, compare_sweeps
+
+            a, b = arguments.sweep_dirs
+            folder, collections = compare_sweeps(a, b, figures=items, output=arguments.output)
+            print((folder / COMPARE_FILE).read_text())
+            found = list(collections)
+        else:
+            folder, collection = _generate(arguments.sweep_dirs[0], items, arguments.output)
+            print(console_summary(collection.runs))
+            found = [collection]
     except (RecordError, ValueError, FileNotFoundError) as exc:
         print(f"benchmr-report: {exc}", file=sys.stderr)
         return 1
-    print(console_summary(collection.runs))
     if arguments.plannerarena is not None or arguments.ompl_log is not None:
         from benchmr.report import plannerarena
 
-        found = plannerarena.experiments(collection.runs, collection.progress)
+        experiments = [e for c in found for e in plannerarena.experiments(c.runs, c.progress)]
         if arguments.plannerarena is not None:
-            print(f"Planner Arena database: {plannerarena.write_database(found, arguments.plannerarena)}")
+            print(f"Planner Arena database: {plannerarena.write_database(experiments, arguments.plannerarena)}")
         if arguments.ompl_log is not None:
-            print(
-                f"OMPL benchmark logs: {len(plannerarena.write_log(found, arguments.ompl_log))} in {arguments.ompl_log}"
-            )
-    print(f"report: {folder / HTML_FILE} ({INDEX_FILE} beside it)")
+            count = len(plannerarena.write_log(experiments, arguments.ompl_log))
+            print(f"OMPL benchmark logs: {count} in {arguments.ompl_log}")
+    print(f"report: {folder / HTML_FILE}" + ("" if len(found) == 2 else f" ({INDEX_FILE} beside it)"))
     return 0
