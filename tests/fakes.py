@@ -140,3 +140,15 @@ class HugePathPlanner(Planner):
         steps = np.linspace(0.0, 0.5, self.waypoints)
         poses = np.column_stack([x + steps * np.cos(yaw), y + steps * np.sin(yaw), np.full(len(steps), yaw)])
         return PlanResult("approximate", WaypointPath(poses), planning_time_s=0.01)
+
+
+class WorkerKillingPlanner(Planner):
+    """Kills the process that runs the sweep's job (not only its own child): a dead worker, a lost node."""
+
+    def __init__(self) -> None:
+        import signal
+
+        os.kill(os.getppid(), signal.SIGKILL)
+
+    def solve(self, problem: Problem) -> PlanResult:
+        raise AssertionError("unreachable")

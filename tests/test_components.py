@@ -125,7 +125,8 @@ def test_a_sweep_file_setting_os_system_runs_nothing(tmp_path: Path) -> None:
 
     sweep = benchmr("-m", "+sweep=evil", *TINY, "hydra.sweep.dir=sweep", "hydra.launcher.n_jobs=1",
                     "report.figures=[summary]", cwd=tmp_path)
-    assert sweep.returncode == 0, sweep.stderr
+    assert sweep.returncode == 1, sweep.stderr  # a run ended in error: the sweep says so, once per message
+    assert f"1 run ended in error: sweeps/evil.yaml (smoother): {SMOOTHER_REFUSED}" in sweep.stderr
     assert "Traceback" not in sweep.stderr
     records = [json.loads(p.read_text()) for p in (tmp_path / "sweep").rglob("record.json")]
     assert [r["status"] for r in records] == ["error"]

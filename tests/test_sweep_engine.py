@@ -198,3 +198,14 @@ def test_progress_bar_reads_the_progress_file(tmp_path: Path) -> None:
     line = ProgressBar(progress, 10, time.time() - 8).line()
     assert "#" * 15 + "." * 15 in line
     assert "[5/10 runs, 0:00:08 elapsed, ETA 0:00:10]" in line
+
+
+def test_a_dead_worker_loses_only_its_runs_and_the_sweep_says_so(tmp_path: Path) -> None:
+    user_planner(tmp_path, "killer", "_target_: fakes.WorkerKillingPlanner\n")
+    result = benchmr("-m", *FAST, "planner=killer,rrt", "control.seeds=[0,1]", "hydra.launcher.n_jobs=2",
+                     "hydra.sweep.dir=sweep", "hydra.sweeper.split=false", cwd=tmp_path)
+    assert result.returncode == 1
+    assert "the launcher lost jobs of this sweep" in result.stderr
+    assert "left no record" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert (tmp_path / "sweep" / "report" / "summary.md").is_file()

@@ -218,7 +218,12 @@ class BenchmrSweeper(BasicSweeper):
             with bar or contextlib.nullcontext():
                 for first in range(0, len(tasks), batch_size):
                     batch = tasks[first : first + batch_size]
-                    results = list(self.launcher.launch(batch, initial_job_idx=first))
+                    try:
+                        results = list(self.launcher.launch(batch, initial_job_idx=first))
+                    except Exception as exc:  # a worker or a cluster job died: what it finished is on disk
+                        problems.append(f"the launcher lost jobs of this sweep: {type(exc).__name__}: "
+                                        f"{str(exc).splitlines()[0] if str(exc) else ''}")
+                        continue
                     for task, result in zip(batch, results, strict=True):
                         problems += self._job_problems(task, result)
                     returns.append(results)
