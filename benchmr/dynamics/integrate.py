@@ -18,11 +18,22 @@ from benchmr.dynamics.equations import bound, derivative, wrap
 @njit(cache=True)
 def rk4_step(kind: int, state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarray) -> np.ndarray:
     """One RK4 step of ``dt`` seconds from ``state`` under the constant ``control``; a new array."""
+    n = state.shape[0]
+    probe = np.empty(n)
     k1 = derivative(kind, state, control, params)
-    k2 = derivative(kind, state + 0.5 * dt * k1, control, params)
-    k3 = derivative(kind, state + 0.5 * dt * k2, control, params)
-    k4 = derivative(kind, state + dt * k3, control, params)
-    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    for i in range(n):
+        probe[i] = state[i] + 0.5 * dt * k1[i]
+    k2 = derivative(kind, probe, control, params)
+    for i in range(n):
+        probe[i] = state[i] + 0.5 * dt * k2[i]
+    k3 = derivative(kind, probe, control, params)
+    for i in range(n):
+        probe[i] = state[i] + dt * k3[i]
+    k4 = derivative(kind, probe, control, params)
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = state[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return out
 
 
 @njit(cache=True)

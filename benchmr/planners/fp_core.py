@@ -159,3 +159,16 @@ def sst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: 
                 if up >= 0:
                     children[up] -= 1
                 leaf = up
+
+
+@njit(cache=True)
+def checked_steps(kind: int, params: np.ndarray, integration_step: float, states: np.ndarray, controls: np.ndarray,
+                  propagation_step: float, collision_args: tuple, check_step: float, rotation_radius: float) -> int:
+    """One collision-checked propagation step from each state under its control (for ``benchmr-bench
+    propagation``); returns the poses tested."""
+    tested = 0
+    for i in range(states.shape[0]):
+        _, _, count, _ = propagate_while_valid(kind, params, integration_step, states[i], controls[i], 1,
+                                               propagation_step, collision_args, check_step, rotation_radius)
+        tested += count
+    return tested
