@@ -4,6 +4,7 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: BFMT
+sampler: uniform             # the only choice: this planner draws from OMPL's state sampler, which the wheel cannot replace
 params:
   balanced: false         # no setter in the ompl wheel: must stay at its default
   cache_cc: true

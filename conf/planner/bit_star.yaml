@@ -4,6 +4,7 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: BITstar
+sampler: uniform             # the only choice: this planner draws from OMPL's state sampler, which the wheel cannot replace
 params:
   delay_rewiring_to_first_solution: false          # no effect in OMPL 2.0 (OMPL warns when it is read or set)
   drop_unconnected_samples_on_prune: false

@@ -4,6 +4,7 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: InformedRRTstar
+sampler: uniform             # the only choice: this planner draws from OMPL's state sampler, which the wheel cannot replace
 params:
   delay_collision_checking: true
   goal_bias: 0.05                 # probability of sampling the goal

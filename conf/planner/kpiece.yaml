@@ -4,6 +4,7 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: KPIECE1
+sampler: uniform             # the only choice: this planner draws from OMPL's state sampler, which the wheel cannot replace
 params:
   border_fraction: 0.9
   failed_expansion_score_factor: 0.5

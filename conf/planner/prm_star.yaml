@@ -4,4 +4,5 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: PRMstar
+sampler: uniform             # uniform (OMPL's) or halton (Bench-MR's deterministic sampling, index offset from the seed)
 params: {}

@@ -3,6 +3,7 @@
 # not strings); only values that differ from the default are set. A misspelt key fails at composition.
 _target_: benchmr.backends.ompl.planners.OmplPlanner
 ompl_name: RRT
+sampler: uniform             # the only choice: this planner draws from OMPL's state sampler, which the wheel cannot replace
 params:
   goal_bias: 0.05             # probability of sampling the goal
   intermediate_states: false

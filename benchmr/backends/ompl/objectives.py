@@ -2,8 +2,10 @@
 
 A translator gets the OMPL SpaceInformation, the problem's motion checker and the steer function's nearest
 metric. Path length uses OMPL's own C++ ``PathLengthOptimizationObjective`` where the OMPL space's distance *is*
-the steer function's (exact metric: fast, and safe for PRM/PRM*), and the bridge's steer-length objective
-(Python) otherwise.
+the steer function's (exact metric: fast), and the bridge's steer-length objective (Python) otherwise.
+Clearance, curvature and weighted sums are Python objectives
+(:mod:`benchmr.backends.ompl.python_objectives`) measured along the steer function's own curves; PRM and PRM*
+solve with them with Python's lock released (:mod:`benchmr.backends.ompl.release`).
 """
 
 from __future__ import annotations
@@ -15,11 +17,16 @@ from typing import Any
 from ompl import base as ob
 
 from benchmr.backends.ompl.bridge import SteerLengthObjective
+from benchmr.backends.ompl.python_objectives import AdditiveCurveObjective, ClearanceObjective, weights_of
 from benchmr.core.problem import Problem
 from benchmr.objectives.base import Objective
+from benchmr.objectives.clearance import MaxMinClearance
+from benchmr.objectives.curvature import MinCurvature
 from benchmr.objectives.path_length import PathLength
+from benchmr.objectives.weighted_sum import WeightedSum
 
 #: planners that call the objective from a second C++ thread: with a Python objective they deadlock (measured)
+#: unless they solve with Python's lock released (benchmr.backends.ompl.release), which the planners do
 PYTHON_OBJECTIVE_DEADLOCKS = frozenset({"PRM", "PRMstar"})
 
 Translator = Callable[[Objective, Any, Problem], Any]
@@ -48,8 +55,21 @@ def _path_length(objective: Objective, space_information: Any, problem: Problem)
     return SteerLengthObjective(space_information, problem.motion, threshold)
 
 
+def _clearance(objective: Objective, space_information: Any, problem: Problem) -> Any:
+    assert isinstance(objective, MaxMinClearance)
+    objective.bind(problem.scenario.environment)
+    return ClearanceObjective(space_information, problem.motion, objective)
+
+
+def _additive(objective: Objective, space_information: Any, problem: Problem) -> Any:
+    return AdditiveCurveObjective(space_information, problem.motion, weights_of(objective),
+                                  cost_threshold(objective))
+
+
 #: objective class -> its translator (looked up along the class's MRO, so subclasses inherit it)
-TRANSLATORS: dict[type[Objective], Translator] = {PathLength: _path_length}
+TRANSLATORS: dict[type[Objective], Translator] = {
+    PathLength: _path_length, MaxMinClearance: _clearance, MinCurvature: _additive, WeightedSum: _additive,
+}
 
 
 def is_python_objective(problem: Problem) -> bool:

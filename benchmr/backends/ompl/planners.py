@@ -24,8 +24,12 @@ from ompl import geometric as og
 from benchmr.backends.ompl import OMPL
 from benchmr.backends.ompl.objectives import PYTHON_OBJECTIVE_DEADLOCKS, is_python_objective
 from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
+from benchmr.backends.ompl.release import STATUS_NAMES, solve_without_gil
+from benchmr.backends.ompl.sampling import VALID_STATE_SAMPLER_PLANNERS, install_halton
 from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
+from benchmr.sampling import SAMPLERS
+from benchmr.sampling.halton import HaltonSequence, seed_offset
 from benchmr.steering.base import SteerFunction
 
 #: the OMPL geometric planners the wheel binds and that work on SE(2)-type spaces (AORRTC segfaults: left out)
@@ -97,12 +101,25 @@ class OmplPlanner(Planner):
         params: OMPL parameters by their declared names (numbers and bools, not strings). Only values that
             differ from OMPL's default are set, through the typed setters.
         name: the public name (the YAML file's name); defaults to ``ompl_name``.
+        sampler: ``uniform`` (OMPL's own sampling) or ``halton`` (:mod:`benchmr.sampling.halton`, with an index
+            offset from the run's seed); only PRM and PRM* can take ``halton`` (the wheel cannot replace the
+            state sampler the others draw from).
     """
 
-    def __init__(self, ompl_name: str, params: Mapping[str, Any] | None = None, name: str | None = None) -> None:
+    def __init__(self, ompl_name: str, params: Mapping[str, Any] | None = None, name: str | None = None,
+                 sampler: str = "uniform") -> None:
         declared = declared_parameters(ompl_name)
         self.ompl_name = ompl_name
         self.name = name or ompl_name
+        if sampler not in SAMPLERS:
+            raise ValueError(f"planner {self.name}: sampler must be one of {', '.join(SAMPLERS)}, got {sampler!r}")
+        if sampler != "uniform" and ompl_name not in VALID_STATE_SAMPLER_PLANNERS:
+            raise ValueError(
+                f"planner {self.name} ({ompl_name}): sampler {sampler!r} is not possible: it draws from OMPL's "
+                "state sampler, which the ompl wheel cannot replace; only PRM and PRM* (valid-state sampler) "
+                "take sampler=halton"
+            )
+        self.sampler = sampler
         self.optimizing = ompl_name in OPTIMIZING_PLANNERS
         self.params: dict[str, ParameterValue] = {}
         for key, value in (params or {}).items():
@@ -132,13 +149,8 @@ class OmplPlanner(Planner):
     def solve(self, problem: Problem) -> PlanResult:
         """Plan with OMPL within ``problem.time_limit`` s. OMPL must already be seeded (``seed_ompl``)."""
         self.check_compatible(problem.steer)
-        if self.ompl_name in PYTHON_OBJECTIVE_DEADLOCKS and is_python_objective(problem):
-            raise ValueError(
-                f"planner {self.name} ({self.ompl_name}) deadlocks with an objective computed in Python (here: "
-                f"{problem.objective.name!r} along {problem.steer.name!r} curves, whose length OMPL's spaces do "
-                "not compute): its second thread waits for Python's lock (an ompl wheel limitation). Use another "
-                "planner, or a steer function with an exact OMPL metric (linear, dubins, reeds_shepp)"
-            )
+        # PRM and PRM* deadlock with a Python objective while solve() holds Python's lock: they solve without it
+        release_gil = self.ompl_name in PYTHON_OBJECTIVE_DEADLOCKS and is_python_objective(problem)
         if not (math.isfinite(problem.time_limit) and problem.time_limit > 0):
             raise ValueError(
                 f"planner {self.name}: time_limit must be a finite number > 0 (s), got {problem.time_limit!r}"
@@ -147,6 +159,12 @@ class OmplPlanner(Planner):
         simple_setup = setup.simple_setup
         planner = getattr(og, self.ompl_name)(setup.space_information)
         self._apply_parameters(planner)
+        halton_offset = seed_offset(problem.seed) if self.sampler == "halton" else None
+        halton_samplers: list[Any] = []  # keeps OMPL's Python samplers alive through the solve
+        if halton_offset is not None:
+            bounds = problem.scenario.environment.bounds
+            sequence = HaltonSequence((bounds.x_min, bounds.x_max), (bounds.y_min, bounds.y_max), halton_offset)
+            halton_samplers = install_halton(setup.space_information, sequence, problem.checker.is_free)
         simple_setup.setPlanner(planner)
         simple_setup.setup()
 
@@ -159,20 +177,27 @@ class OmplPlanner(Planner):
         problem.checker.is_free(*start)
         problem.motion.warm_up(start)
         problem.reset_counters()
-        sampler = _ProgressSampler(problem.time_limit, best_cost if self.ompl_name in BEST_COST_PLANNERS else None)
+        # the progress records falling costs: a maximised objective (clearance) gets its final cost only
+        sample_best = self.ompl_name in BEST_COST_PLANNERS and not getattr(problem.objective, "maximize", False)
+        sampler = _ProgressSampler(problem.time_limit, best_cost if sample_best else None)
         if self.ompl_name in CPP_TERMINATION_PLANNERS:
             termination = ob.timedPlannerTerminationCondition(problem.time_limit)  # its clock starts here
         else:
             termination = ob.PlannerTerminationCondition(sampler)
         started = time.perf_counter()
         sampler.started = started
-        ompl_status = simple_setup.solve(termination)
+        if release_gil:
+            status_text = STATUS_NAMES[solve_without_gil(planner, problem.time_limit)]
+        else:
+            status_text = simple_setup.solve(termination).asString()
         planning_time = time.perf_counter() - started
 
         status: PlanStatus = "failed"
         waypoints = np.zeros((0, 3))
         cost: float | None = None
-        message = f"OMPL status: {ompl_status.asString()}"
+        message = f"OMPL status: {status_text}"
+        if release_gil:
+            message += "; solved with Python's lock released (PRM/PRM* with a Python objective)"
         if not problem.steer.symmetric and self.ompl_name in ONE_WAY_REWIRING_PLANNERS:
             message += (f"; note: {self.ompl_name}'s rewiring assumes a symmetric steer function, so with "
                         f"{problem.steer.name!r} it rarely improves its first solution (an OMPL limitation)")
@@ -190,6 +215,10 @@ class OmplPlanner(Planner):
         if self.optimizing and status == "exact" and cost is not None and math.isfinite(cost):
             progress.append((planning_time, cost))  # the final best cost
         counters = problem.counters()
+        del halton_samplers
+        message += objective_note(problem, waypoints, cost, self.optimizing or self.ompl_name == "PRM")
+        if halton_offset is not None:
+            message += f"; sampler halton, index offset {halton_offset} (from seed {problem.seed})"
         return PlanResult(
             status=status,
             path=WaypointPath(waypoints),
@@ -230,6 +259,25 @@ class OmplPlanner(Planner):
             f"planner {self.name} ({self.ompl_name}): OMPL did not accept {refused}; OMPL's log (a warning or an "
             "error) says why, e.g. mutually exclusive options"
         )
+
+
+def final_objective_cost(problem: Problem, waypoints: np.ndarray) -> float | None:
+    """The objective's cost of the path as the record evaluates it (the steer-resampled evaluation states)."""
+    if len(waypoints) < 2:
+        return None
+    value = problem.objective.path_cost(WaypointPath(waypoints).evaluation_states(problem.steer))
+    return value if math.isfinite(value) else None
+
+
+def objective_note(problem: Problem, waypoints: np.ndarray, ompl_cost: float | None, optimizing: bool) -> str:
+    """``; objective NAME optimized: final cost C (OMPL's cost O)`` for the record's message ("" without a path);
+    ``objective NAME (not optimized): ...`` for a planner that stops at its first solution."""
+    final = final_objective_cost(problem, waypoints)
+    if final is None:
+        return ""
+    ompl = f" (OMPL's cost {ompl_cost:.6g})" if ompl_cost is not None and math.isfinite(ompl_cost) else ""
+    how = "optimized" if optimizing else "(not optimized)"
+    return f"; objective {problem.objective.name} {how}: final cost {final:.6g}{ompl}"
 
 
 def _same_value(held: Any, wanted: ParameterValue) -> bool:

@@ -78,3 +78,77 @@ def test_path_length_along_non_exact_metrics_is_measured_by_the_steer_function()
     assert cost == pytest.approx(5.0 + 0.5 * 1.0) and calls == 1
     assert is_python_objective(problem(PathLength(), ApproximateLinear()))
     assert not is_python_objective(problem(PathLength()))
+
+
+# --- clearance, curvature and weighted sums (issue 11) -----------------------------------------------------
+
+
+def block_map() -> GridEnvironment:
+    """40 m × 40 m with a 10 m × 10 m block in the middle: the short way hugs a corner, the safe way does not."""
+    occupied = np.zeros((40, 40), dtype=bool)
+    occupied[15:25, 15:25] = True
+    return GridEnvironment(occupied, start=[5.5, 5.5, 0.0], goal=[34.5, 34.5, 0.0])
+
+
+def solve_seed(planner_name: str, objective: Objective, seed: int, time_limit: float = 0.5,
+               steer: SteerFunction | None = None, sampler: str = "uniform") -> tuple[str, float | None, float | None,
+                                                                                    dict[str, object]]:
+    """Plan on the block map in a fresh child seeded with ``seed``: (status, min clearance metric of the
+    evaluated path, its objective cost as the record holds it, planner parameters)."""
+    from benchmr.backends.ompl.planners import OmplPlanner, final_objective_cost
+    from benchmr.backends.ompl.setup import seed_ompl
+    from benchmr.core.path import WaypointPath
+    from benchmr.metrics import evaluate
+
+    environment = block_map()
+    scenario = Scenario(environment, point_robot(), *environment.start_goal(point_robot()))
+    chosen = steer or LinearSteer()
+
+    def target() -> tuple[str, float | None, float | None, dict[str, object]]:
+        seed_ompl(seed, "none")
+        task = Problem(scenario, chosen, scenario.collision_checker, objective, time_limit, 0.1, seed)
+        result = OmplPlanner(planner_name, sampler=sampler).solve(task)
+        if len(result.waypoints) < 2:
+            return result.status, None, None, dict(result.parameters)
+        states = WaypointPath(result.waypoints).evaluation_states(chosen)
+        clearance = evaluate(states, scenario)["min_clearance"]
+        return result.status, clearance, final_objective_cost(task, result.waypoints), {"message": result.message}
+
+    outcome = run_isolated(target, hard_limit_s=time_limit + 20.0)
+    assert outcome.status == "ok", outcome.message
+    return outcome.value  # type: ignore[return-value]
+
+
+@pytest.mark.parametrize("planner_name", ["PRMstar", "PRM"])
+def test_prm_solves_with_a_python_objective_instead_of_deadlocking(planner_name: str) -> None:
+    from benchmr.objectives.clearance import MaxMinClearance
+
+    status, clearance, cost, parameters = solve_seed(planner_name, MaxMinClearance(), seed=1)
+    assert status == "exact"
+    assert cost == clearance  # the final cost the record's message gives is the min_clearance metric
+    assert f"objective max_min_clearance optimized: final cost {cost:.6g}" in str(parameters["message"])
+    assert "solved with Python's lock released" in str(parameters["message"])
+    assert cost is not None and cost > 0.5
+
+
+def test_clearance_objective_raises_the_median_min_clearance_over_seeds() -> None:
+    """RRT* on the same eight seeds with each objective: the clearance objective's paths keep farther from the
+    block (median and in most paired seeds); path length hugs its corner."""
+    from benchmr.objectives.clearance import MaxMinClearance
+
+    seeds = range(8)
+    by_length = [solve_seed("RRTstar", PathLength(), seed)[1] for seed in seeds]
+    by_clearance = [solve_seed("RRTstar", MaxMinClearance(), seed)[1] for seed in seeds]
+    assert None not in by_length and None not in by_clearance
+    assert np.median(by_clearance) > np.median(by_length) + 1.0  # type: ignore[arg-type, operator]
+    assert sum(c > s for c, s in zip(by_clearance, by_length, strict=True)) >= 6  # type: ignore[operator]
+
+
+def test_curvature_and_weighted_objectives_are_measured_along_the_steer_curves() -> None:
+    from benchmr.objectives.curvature import MinCurvature
+    from benchmr.objectives.weighted_sum import WeightedSum
+
+    for objective in (MinCurvature(), WeightedSum({"path_length": 1.0, "min_curvature": 5.0})):
+        status, _, cost, parameters = solve_seed("BITstar", objective, seed=2, steer=None)
+        assert status == "exact" and f"objective {objective.name} optimized" in str(parameters["message"])
+        assert cost is not None and cost >= 0.0 and "OMPL's cost" in str(parameters["message"])
