@@ -172,3 +172,105 @@ def checked_steps(kind: int, params: np.ndarray, integration_step: float, states
                                                propagation_step, collision_args, check_step, rotation_radius)
         tested += count
     return tested
+
+
+@njit(cache=True)
+def _leaf_of(x: float, y: float, cells: np.ndarray, children: np.ndarray) -> int:
+    """The leaf of the binary space partition containing (x, y); cells rows are ``[x0, y0, x1, y1]``."""
+    cell = 0
+    while children[cell] >= 0:
+        left = children[cell]
+        box = cells[left]
+        cell = left if (x < box[2] and y < box[3]) and x >= box[0] and y >= box[1] else left + 1
+    return cell
+
+
+@njit(cache=True)
+def pdst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: float, control_low: np.ndarray,
+               control_high: np.ndarray, goal_state: np.ndarray, position_tolerance: float,
+               heading_tolerance: float, goal_bias: float, propagation_step: float, min_steps: int, max_steps: int,
+               collision_args: tuple, check_step: float, rotation_radius: float, starts: np.ndarray,
+               ends: np.ndarray, parent: np.ndarray, branch: np.ndarray, controls: np.ndarray, steps: np.ndarray,
+               selected: np.ndarray, cell_of: np.ndarray, cells: np.ndarray, children: np.ndarray,
+               counts: np.ndarray, best: np.ndarray) -> None:
+    """``iterations`` PDST iterations; stops early once a sample's end reaches the goal (``counts[BEST_NODE]``).
+
+    ``counts[WITNESSES]`` holds the number of BSP cells here (capacity: 2 more per iteration)."""
+    for _ in range(iterations):
+        if counts[BEST_NODE] >= 0:
+            return
+        counts[ITERATIONS] += 1
+        samples = counts[NODES]
+        chosen = -1
+        if np.random.random() < goal_bias:  # benchmr's goal bias: the sample that ends nearest the goal
+            nearest = math.inf
+            for i in range(samples):
+                gap = goal_gap(ends[i], goal_state)
+                if gap < nearest:
+                    nearest = gap
+                    chosen = i
+        else:  # Ladd & Kavraki's priority: rarely selected samples in large cells first
+            score = math.inf
+            for i in range(samples):
+                box = cells[cell_of[i]]
+                value = 2.0 ** selected[i] / ((box[2] - box[0]) * (box[3] - box[1]))
+                if value < score:
+                    score = value
+                    chosen = i
+        selected[chosen] += 1
+        # a random state along the chosen sample's path segment: after 0..steps of its propagation steps
+        at = np.random.randint(0, steps[chosen] + 1) if chosen > 0 else 0
+        origin = starts[chosen].copy()
+        if at > 0:
+            sub = step_count(propagation_step, integration_step)
+            dt = propagation_step / sub
+            for _ in range(at * sub):
+                origin = rk4_step(kind, origin, controls[chosen], dt, params)
+                bound(kind, origin, params)
+        control = sample_control(control_low, control_high)
+        duration = sample_steps(min_steps, max_steps)
+        end, valid, tested, _ = propagate_while_valid(kind, params, integration_step, origin, control, duration,
+                                                      propagation_step, collision_args, check_step,
+                                                      rotation_radius)
+        counts[TESTED] += tested
+        counts[PROPAGATIONS] += 1
+        if valid >= min_steps:
+            node = samples
+            starts[node] = origin
+            ends[node] = end
+            parent[node] = chosen
+            branch[node] = at
+            controls[node] = control
+            steps[node] = valid
+            selected[node] = 0
+            cell_of[node] = _leaf_of(end[0], end[1], cells, children)
+            counts[NODES] += 1
+            if reaches_goal(end, goal_state, position_tolerance, heading_tolerance):
+                counts[BEST_NODE] = node
+            gap = goal_gap(end, goal_state)
+            if gap < best[1]:
+                best[1] = gap
+                counts[CLOSEST_NODE] = node
+        # subdivide the chosen sample's cell along its longer side; its samples move to the halves
+        cell = cell_of[chosen]
+        box = cells[cell]
+        first = counts[WITNESSES]
+        cells[first] = box
+        cells[first + 1] = box
+        if box[2] - box[0] >= box[3] - box[1]:
+            middle = 0.5 * (box[0] + box[2])
+            cells[first, 2] = middle
+            cells[first + 1, 0] = middle
+        else:
+            middle = 0.5 * (box[1] + box[3])
+            cells[first, 3] = middle
+            cells[first + 1, 1] = middle
+        children[cell] = first
+        children[first] = -1
+        children[first + 1] = -1
+        counts[WITNESSES] += 2
+        for i in range(counts[NODES]):
+            if cell_of[i] == cell:
+                x, y = ends[i, 0], ends[i, 1]
+                inside = cells[first, 0] <= x < cells[first, 2] and cells[first, 1] <= y < cells[first, 3]
+                cell_of[i] = first if inside else first + 1
