@@ -3,6 +3,7 @@
     benchmr-bench collision env=random_indoor robot=car        # validity checks per second
     benchmr-bench rrt env=random_indoor robot=car steer=reeds_shepp --runs 30
     benchmr-bench isolation                                      # per-run cost of the forked child
+    benchmr-bench lattice --runs 1                               # ARA* on Berlin, A* on Boston (lattice.py)
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
     benchmr-bench propagation env=random_indoor robot=car        # forward-propagation steps per second per model
     benchmr-bench sweep planner=rrt control.runs=50 ...          # a sweep against its ideal, overhead, resume
@@ -18,6 +19,7 @@ from collections.abc import Callable, Sequence
 
 from benchmr.bench.collision import bench_collision
 from benchmr.bench.isolation import bench_isolation
+from benchmr.bench.lattice import bench_lattice
 from benchmr.bench.load import bench_load
 from benchmr.bench.propagation import bench_propagation
 from benchmr.bench.rrt import bench_rrt
@@ -30,6 +32,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "collision": lambda a: bench_collision(a.overrides, a.count),
     "rrt": lambda a: bench_rrt(a.overrides, a.runs),
     "isolation": lambda a: bench_isolation(a.runs * 10),
+    "lattice": lambda a: bench_lattice(a.overrides, a.runs),
     "load": lambda a: bench_load(a.overrides),
     "propagation": lambda a: bench_propagation(a.overrides, a.count),
     "sweep": lambda a: bench_sweep(a.overrides, a.workers),

@@ -145,18 +145,26 @@ class LatticePlanner(Planner):
         return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=0,
                           collision_checks=0, message=message, parameters=self.parameters())
 
-    def _chain(self, state: _Search, parent: np.ndarray, parent_primitive: np.ndarray, end: int,
+    def _chain(self, state: _Search, parent_primitive: np.ndarray, end: int,
                forward: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """The poses and directions from the start to the goal state along parent pointers from ``end``."""
+        """The poses and directions from the start to the goal state, following the primitives back from
+        ``end`` (forward: the primitive that reached a state leads back to its parent; backward: the primitive
+        applied at a state leads on to its parent)."""
+        lattice, a = state.lattice, state.lattice.arrays
         states = [int(end)]
         primitives = []
         while True:
             s = states[-1]
-            p = int(parent[s])
-            if p == s:
+            p = int(parent_primitive[s])
+            if p < 0:
                 break
-            primitives.append(int(parent_primitive[s]))
-            states.append(p)
+            ix, iy, _ = lattice.decode(s)
+            if forward:
+                parent = lattice.state(ix - int(a.dx[p]), iy - int(a.dy[p]), int(a.start_heading[p]))
+            else:
+                parent = lattice.state(ix + int(a.dx[p]), iy + int(a.dy[p]), int(a.end_heading[p]))
+            primitives.append(p)
+            states.append(parent)
         if forward:
             states.reverse()
             primitives.reverse()
@@ -198,10 +206,10 @@ class LatticePlanner(Planner):
                           parameters=self.parameters())
 
 
-def _tree(states: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """g (inf), parent and parent primitive arrays; the last two are read only where g is finite, so they are
+def _tree(states: int) -> tuple[np.ndarray, np.ndarray]:
+    """g (inf) and the primitive that reached each state; the latter is read only where g is finite, so it is
     left uninitialised (no page is touched before the search writes it)."""
-    return np.full(states, np.inf), np.empty(states, dtype=np.int32), np.empty(states, dtype=np.int16)
+    return np.full(states, np.inf), np.empty(states, dtype=np.int16)
 
 
 def _heap() -> tuple[np.ndarray, np.ndarray]:
@@ -227,6 +235,9 @@ class ARAStar(LatticePlanner):
             raise ValueError(f"planner {name}: initial_epsilon must be a number >= 1, got {initial_epsilon!r}")
         if not (isinstance(epsilon_decrement, int | float) and epsilon_decrement > 0):
             raise ValueError(f"planner {name}: epsilon_decrement must be a number > 0, got {epsilon_decrement!r}")
+        if (initial_epsilon - 1.0) / epsilon_decrement > 30000:
+            raise ValueError(f"planner {name}: epsilon_decrement {epsilon_decrement} takes more than 30000 "
+                             f"iterations from initial_epsilon {initial_epsilon} to 1")
         self.initial_epsilon = float(initial_epsilon)
         self.epsilon_decrement = float(epsilon_decrement)
 
@@ -237,8 +248,8 @@ class ARAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g, parent, parent_primitive = _tree(n)
-        closed = np.zeros(n, dtype=np.int32)  # the iteration (from 1) that expanded a state
+        g, parent_primitive = _tree(n)
+        closed = np.zeros(n, dtype=np.int16)  # the iteration (from 1) that expanded a state
         incons_flag = np.zeros(n, dtype=np.bool_)
         incons = np.empty(1024, dtype=np.int64)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
@@ -257,7 +268,7 @@ class ARAStar(LatticePlanner):
         eps = self.initial_epsilon
         for root in roots:
             g[root] = 0.0
-            parent[root] = root
+            parent_primitive[root] = -1
             if size == keys.size:
                 keys, items = heap_grown(keys, items)
             size = heap_push(keys, items, size, eps * h[root // lattice.heading_count], int(root))
@@ -265,14 +276,14 @@ class ARAStar(LatticePlanner):
         iteration, n_incons = 1, 0
         while True:
             status, size, keys, items, n_incons, incons, best = search.ara_improve(
-                eps, SLICE, self.forward, g, parent, parent_primitive, closed, iteration, incons_flag, incons,
+                eps, SLICE, self.forward, g, parent_primitive, closed, iteration, incons_flag, incons,
                 n_incons, keys, items, size, h, target, best, a.free, a.dx, a.dy, a.start_heading, a.end_heading,
                 a.cost, a.swept_start, a.swept, by_ptr, by_ids, cache, state.counters)
             now = time.perf_counter()
             if status == search.SOLVED:
                 if best < 0:
                     return "the lattice holds no path to the goal" if size == 0 else ""
-                poses, directions = self._chain(state, parent, parent_primitive, best, self.forward)
+                poses, directions = self._chain(state, parent_primitive, best, self.forward)
                 if not state.solutions or g[best] < state.solutions[-1][1]:
                     self._record(state, float(g[best]), eps, poses, directions)
                 if eps <= 1.0 or self.search_until_first_solution:
@@ -308,19 +319,19 @@ class ANAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g, parent, parent_primitive = _tree(n)
+        g, parent_primitive = _tree(n)
         queued = np.zeros(n, dtype=np.bool_)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
         keys, items = _heap()
         bound = np.array([np.inf])
         g[state.start] = 0.0
-        parent[state.start] = state.start
+        parent_primitive[state.start] = -1
         queued[state.start] = True
         size = heap_push(keys, items, 0, float(state.h[state.start // lattice.heading_count]), state.start)
         best, best_cost = -1, math.inf
         while True:
             status, size, keys, items, found = search.ana_improve(
-                SLICE, g, parent, parent_primitive, queued, keys, items, size, state.h, state.target_mask, best,
+                SLICE, g, parent_primitive, queued, keys, items, size, state.h, state.target_mask, best,
                 best_cost, a.free, a.dx, a.dy, a.end_heading, a.cost, a.swept_start, a.swept, a.by_start,
                 a.by_start_ids, cache, state.counters, bound)
             if status == search.SOLVED:
@@ -329,7 +340,7 @@ class ANAStar(LatticePlanner):
                 return "optimal in lattice cost (open list exhausted)"
             if status == search.IMPROVED:
                 best, best_cost = found, float(g[found])
-                poses, directions = self._chain(state, parent, parent_primitive, best)
+                poses, directions = self._chain(state, parent_primitive, best)
                 self._record(state, best_cost, float(bound[0]), poses, directions)
                 if self.search_until_first_solution:
                     return "stopped at the first solution"
@@ -364,7 +375,7 @@ class MHAStar(LatticePlanner):
     def _search(self, state: _Search) -> str:
         lattice, a = state.lattice, state.lattice.arrays
         n = lattice.state_count
-        g, parent, parent_primitive = _tree(n)
+        g, parent_primitive = _tree(n)
         closed_anchor = np.zeros(n, dtype=np.bool_)
         closed_inadmissible = np.zeros(n, dtype=np.bool_)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
@@ -373,19 +384,19 @@ class MHAStar(LatticePlanner):
         keys1, items1 = _heap()
         cell = state.start // lattice.heading_count
         g[state.start] = 0.0
-        parent[state.start] = state.start
+        parent_primitive[state.start] = -1
         size0 = heap_push(keys0, items0, 0, self.w1 * float(state.h[cell]), state.start)
         size1 = heap_push(keys1, items1, 0, self.w1 * float(h1[cell]), state.start)
         best = int(state.start) if state.target_mask[state.start] else -1
         while True:
             status, size0, keys0, items0, size1, keys1, items1, best = search.mha_search(
-                SLICE, self.w1, self.w2, g, parent, parent_primitive, closed_anchor, closed_inadmissible, keys0,
+                SLICE, self.w1, self.w2, g, parent_primitive, closed_anchor, closed_inadmissible, keys0,
                 items0, size0, keys1, items1, size1, state.h, h1, state.target_mask, best, a.free, a.dx, a.dy,
                 a.end_heading, a.cost, a.swept_start, a.swept, a.by_start, a.by_start_ids, cache, state.counters)
             if status == search.SOLVED:
                 if best < 0:
                     return "the lattice holds no path to the goal"
-                poses, directions = self._chain(state, parent, parent_primitive, best)
+                poses, directions = self._chain(state, parent_primitive, best)
                 self._record(state, float(g[best]), self.w1 * self.w2, poses, directions)
                 return f"within {self.w1 * self.w2:g} × the optimal lattice cost"
             if time.perf_counter() >= state.deadline:

@@ -1,9 +1,10 @@
 """Compiled searches over an (x, y, heading) lattice (see :mod:`benchmr.lattice.lattice` for its arrays).
 
-Every search works on the same flat arrays: ``g`` (cost from the search's root, ms), ``parent`` (state index)
-and ``parent_primitive``, a validity cache per (cell, primitive) and counters. A primitive is applicable when
-every cell of its swept set is free; each first evaluation of a (cell, primitive) pair counts as one collision
-check (a swept-footprint lookup), later ones read the cache.
+Every search works on the same flat arrays: ``g`` (cost from the search's root, ms) and ``parent_primitive``
+(the primitive that reached a state, which also gives its parent; −1 at a root), a validity cache per (cell,
+primitive) and counters. A primitive is applicable when every cell of its swept set is free; each first
+evaluation of a (cell, primitive) pair counts as one collision check (a swept-footprint lookup), later ones
+read the cache.
 
 The searches run in bounded slices (``budget`` expansions per call) so that the Python caller can stop them at
 its deadline and record each solution's time; all their state lives in the arrays they are given and return.
@@ -47,7 +48,7 @@ def _applicable(ix: int, iy: int, primitive: int, free: np.ndarray, swept_start:
 
 
 @njit(cache=True)
-def ara_improve(eps: float, budget: int, forward: bool, g: np.ndarray, parent: np.ndarray,
+def ara_improve(eps: float, budget: int, forward: bool, g: np.ndarray,
                 parent_primitive: np.ndarray, closed: np.ndarray, iteration: int, incons_flag: np.ndarray,
                 incons: np.ndarray, n_incons: int, keys: np.ndarray, items: np.ndarray, size: int,
                 h: np.ndarray, target: np.ndarray, best: int, free: np.ndarray, dx: np.ndarray, dy: np.ndarray,
@@ -98,7 +99,6 @@ def ara_improve(eps: float, budget: int, forward: bool, g: np.ndarray, parent: n
             candidate = g[s] + cost[p]
             if candidate < g[t]:
                 g[t] = candidate
-                parent[t] = s
                 parent_primitive[t] = p
                 if target[t] and (best < 0 or candidate < g[best]):
                     best = t
@@ -151,7 +151,7 @@ def _ana_key(g: float, h: float, best_cost: float) -> float:
 
 
 @njit(cache=True)
-def ana_improve(budget: int, g: np.ndarray, parent: np.ndarray, parent_primitive: np.ndarray,
+def ana_improve(budget: int, g: np.ndarray, parent_primitive: np.ndarray,
                 queued: np.ndarray, keys: np.ndarray, items: np.ndarray, size: int, h: np.ndarray,
                 target: np.ndarray, best: int, best_cost: float, free: np.ndarray, dx: np.ndarray,
                 dy: np.ndarray, end_heading: np.ndarray, cost: np.ndarray, swept_start: np.ndarray,
@@ -191,7 +191,6 @@ def ana_improve(budget: int, g: np.ndarray, parent: np.ndarray, parent_primitive
             candidate = g[s] + cost[p]
             if candidate < g[t]:
                 g[t] = candidate
-                parent[t] = s
                 parent_primitive[t] = p
                 if candidate + h[t // headings] < best_cost:
                     queued[t] = True
@@ -223,7 +222,7 @@ def ana_rekey(g: np.ndarray, queued: np.ndarray, keys: np.ndarray, items: np.nda
 
 
 @njit(cache=True)
-def mha_search(budget: int, w1: float, w2: float, g: np.ndarray, parent: np.ndarray,
+def mha_search(budget: int, w1: float, w2: float, g: np.ndarray,
                parent_primitive: np.ndarray, closed_anchor: np.ndarray, closed_inadmissible: np.ndarray,
                keys0: np.ndarray, items0: np.ndarray, size0: int, keys1: np.ndarray, items1: np.ndarray,
                size1: int, h0: np.ndarray, h1: np.ndarray, target: np.ndarray, best: int, free: np.ndarray,
@@ -272,7 +271,6 @@ def mha_search(budget: int, w1: float, w2: float, g: np.ndarray, parent: np.ndar
             candidate = g[s] + cost[p]
             if candidate < g[t]:
                 g[t] = candidate
-                parent[t] = s
                 parent_primitive[t] = p
                 if target[t] and (best < 0 or candidate < g[best]):
                     best = t

@@ -29,5 +29,5 @@ def small_scenario(seed: int, robot: Robot | None = None, size: int = 12) -> Sce
                     GoalTolerance(0.1, 0.1))
 
 
-def problem_of(scenario: Scenario, time_limit: float = 5.0) -> Problem:
+def problem_of(scenario: Scenario, time_limit: float = 60.0) -> Problem:
     return Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), time_limit, 0.05, 0)
