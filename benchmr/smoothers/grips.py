@@ -25,6 +25,7 @@ the message says why. The message reports the inserted nodes and the pruning rou
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 
@@ -54,7 +55,7 @@ class GripsSmoother(Smoother):
     def __init__(self, min_node_distance: float = 3.0, eta: float = 0.9, eta_discount: float = 0.8,
                  gradient_descent_rounds: int = 5, max_pruning_rounds: int = 100) -> None:
         for key, value in (("min_node_distance", min_node_distance), ("eta", eta)):
-            if isinstance(value, bool) or not isinstance(value, int | float) or not (math.isfinite(value) and value >= 0):
+            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value < 0:
                 raise ValueError(f"smoother grips: {key} must be a finite number >= 0, got {value!r}")
         if isinstance(eta_discount, bool) or not isinstance(eta_discount, int | float) or not 0 < eta_discount <= 1:
             raise ValueError(f"smoother grips: eta_discount must be a number in (0, 1], got {eta_discount!r}")
@@ -211,7 +212,7 @@ class _Run:
                 irremovable.append(i)
         irremovable.append(count - 1)
         kept: list[int] = [0]
-        for first, last in zip(irremovable, irremovable[1:], strict=False):
+        for first, last in itertools.pairwise(irremovable):
             kept.extend(self._shortest_chain(path, first, last)[1:])
         return path[kept]
 
