@@ -228,3 +228,125 @@ def write_mprim(primitives: PrimitiveSet, path: str | Path) -> None:
                 f"intermediateposes: {len(primitive.poses)}"]
         out += [f"{x:.4f} {y:.4f} {yaw:.4f}" for x, y, yaw in primitive.poses]
     Path(path).write_text("\n".join(out) + "\n")
+
+
+#: SBPL's genmprim_unicycle.m cost multipliers
+FORWARD_MULTIPLIER, BACKWARD_MULTIPLIER, TURN_MULTIPLIER, IN_PLACE_MULTIPLIER = 1, 5, 2, 5
+
+
+def _straight_step(heading: float, longest: int = 3) -> tuple[int, int]:
+    """The shortest integer cell step closest in direction to ``heading`` (at most ``longest`` cells a side)."""
+    best: tuple[float, float, int, int] | None = None
+    for dx in range(-longest, longest + 1):
+        for dy in range(-longest, longest + 1):
+            if dx == 0 and dy == 0:
+                continue
+            error = abs(float(_wrap(math.atan2(dy, dx) - heading)))
+            candidate = (round(error, 9), math.hypot(dx, dy), dx, dy)
+            if best is None or candidate < best:
+                best = candidate
+    assert best is not None
+    return best[2], best[3]
+
+
+def _arc_to(start: float, end: float, targets: np.ndarray, radius: float) -> tuple[int, np.ndarray] | None:
+    """The shortest arc (radius ≥ ``radius``) plus straight (either order) from heading ``start`` at the origin
+    to heading ``end`` at one of the ``(M, 2)`` ``targets`` (m): (index of that target, (K, 3) poses sampled at
+    most 0.01 m apart), or ``None`` when none is reachable."""
+    turn = float(_wrap(end - start))
+    arc = np.array([math.sin(end) - math.sin(start), math.cos(start) - math.cos(end)])
+    best: tuple[float, int, float, float, bool] | None = None
+    for arc_first in (True, False):
+        line = np.array([math.cos(end), math.sin(end)]) if arc_first else np.array([math.cos(start), math.sin(start)])
+        det = arc[0] * line[1] - arc[1] * line[0]
+        if abs(det) < 1e-12:
+            continue
+        rho = (targets[:, 0] * line[1] - targets[:, 1] * line[0]) / det  # Cramer's rule for ρ·arc + l·line = D
+        straight = (arc[0] * targets[:, 1] - arc[1] * targets[:, 0]) / det
+        ok = (straight >= -1e-9) & (rho * turn > 0) & (np.abs(rho) >= radius - 1e-9)
+        if not ok.any():
+            continue
+        lengths = np.where(ok, np.abs(rho * turn) + np.maximum(straight, 0.0), np.inf)
+        k = int(np.argmin(lengths))
+        if best is None or lengths[k] < best[0]:
+            best = (float(lengths[k]), k, float(rho[k]), max(float(straight[k]), 0.0), arc_first)
+    if best is None:
+        return None
+    length, k, rho, straight, arc_first = best
+    return k, _arc_poses(start, turn, rho, straight, arc_first, length)
+
+
+def _arc_poses(start: float, turn: float, rho: float, straight: float, arc_first: bool, length: float) -> np.ndarray:
+    distance = np.linspace(0.0, length, max(10, math.ceil(length / 0.01) + 1))
+    arc_length = abs(rho * turn)
+    if arc_first:
+        along_arc, along_line = np.minimum(distance, arc_length), np.maximum(distance - arc_length, 0.0)
+        heading = start + turn * along_arc / arc_length
+        x = rho * (np.sin(heading) - math.sin(start)) + along_line * np.cos(heading)
+        y = rho * (math.cos(start) - np.cos(heading)) + along_line * np.sin(heading)
+    else:
+        along_line, along_arc = np.minimum(distance, straight), np.maximum(distance - straight, 0.0)
+        heading = start + turn * along_arc / arc_length
+        x = along_line * math.cos(start) + rho * (np.sin(heading) - math.sin(start))
+        y = along_line * math.sin(start) + rho * (math.cos(start) - np.cos(heading))
+    return np.stack([x, y, heading], axis=1)
+
+
+def _line_poses(dx: float, dy: float, heading: float, count: int = 10) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, count)[:, None]
+    return np.hstack([t * dx, t * dy, np.full((count, 1), heading)])
+
+
+def generate_primitives(turning_radius: float, resolution: float, headings: int = 16, forward: bool = True,
+                        backward: bool = True, turn_in_place: bool = True, long_straight_m: float | None = None
+                        ) -> PrimitiveSet:
+    """A unicycle-like primitive set for a turning radius (m), a resolution (m per cell) and a number of
+    uniform headings, in SBPL's layout: per heading a short and a long straight (forward), one arc to each
+    neighbouring heading (radius ≥ ``turning_radius``: the shortest arc-plus-straight reaching a lattice point
+    exactly at the new heading), a short straight backward and a turn in place to each neighbouring heading.
+    Multipliers as SBPL's ``genmprim_unicycle.m`` (1 forward, 2 turning, 5 backward and in place).
+
+    Args:
+        long_straight_m: length of the long straight (m); default max(turning radius, 8 cells).
+    """
+    if not (turning_radius > 0 and resolution > 0 and headings >= 4):
+        raise ValueError(f"primitives: turning_radius and resolution must be > 0 and headings >= 4, got "
+                         f"{turning_radius}, {resolution}, {headings}")
+    if not (forward or backward or turn_in_place):
+        raise ValueError("primitives: at least one of forward, backward and turn_in_place must be on")
+    angles = 2.0 * math.pi * np.arange(headings) / headings
+    long_length = long_straight_m if long_straight_m is not None else max(turning_radius, 8 * resolution)
+    primitives: list[MotionPrimitive] = []
+    for k, theta in enumerate(angles):
+        step = _straight_step(theta)
+        step_length = math.hypot(*step) * resolution
+        if forward:
+            primitives.append(MotionPrimitive(k, step[0], step[1], k, FORWARD_MULTIPLIER,
+                                              _line_poses(step[0] * resolution, step[1] * resolution, theta)))
+            times = max(2, math.ceil(long_length / step_length))
+            primitives.append(MotionPrimitive(k, times * step[0], times * step[1], k, FORWARD_MULTIPLIER,
+                                              _line_poses(times * step[0] * resolution, times * step[1] * resolution,
+                                                          theta)))
+            reach = math.ceil((turning_radius * 2.0 * math.pi / headings + 4 * resolution) / resolution) + 2
+            span = np.arange(-reach, reach + 1)
+            cells = np.stack(np.meshgrid(span, span), axis=-1).reshape(-1, 2)
+            cells = cells[np.any(cells != 0, axis=1)]
+            for side in (1, -1):
+                end = (k + side) % headings
+                found = _arc_to(theta, theta + side * 2 * math.pi / headings, cells * resolution, turning_radius)
+                if found is None:
+                    raise ValueError(f"primitives: no arc of radius >= {turning_radius} m reaches a lattice point "
+                                     f"from heading {k} to {end} within {reach} cells")
+                dx, dy = (int(v) for v in cells[found[0]])
+                primitives.append(MotionPrimitive(k, dx, dy, end, TURN_MULTIPLIER, found[1]))
+        if backward:
+            primitives.append(MotionPrimitive(k, -step[0], -step[1], k, BACKWARD_MULTIPLIER,
+                                              _line_poses(-step[0] * resolution, -step[1] * resolution, theta)))
+        if turn_in_place:
+            for side in (1, -1):
+                end = (k + side) % headings
+                poses = np.zeros((10, 3))
+                poses[:, 2] = theta + np.linspace(0.0, side * 2 * math.pi / headings, 10)
+                primitives.append(MotionPrimitive(k, 0, 0, end, IN_PLACE_MULTIPLIER, poses))
+    return PrimitiveSet(float(resolution), angles, tuple(primitives), f"generated (turning radius {turning_radius} m)",
+                        float(turning_radius))

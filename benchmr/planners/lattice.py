@@ -18,6 +18,7 @@ in the message).
 
 from __future__ import annotations
 
+import inspect
 import math
 import time
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from benchmr.backends.base import Backend
 from benchmr.core.path import Trajectory
 from benchmr.lattice.heuristics import HEURISTICS, goal_cells, heuristic, octile_dijkstra
 from benchmr.lattice.lattice import Lattice
-from benchmr.lattice.primitives import PrimitiveSet, load_primitives
+from benchmr.lattice.primitives import PrimitiveSet, generate_primitives, load_primitives
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.search import lattice as search
 from benchmr.search.heap import heap_grown, heap_push
@@ -82,6 +83,9 @@ class LatticePlanner(Planner):
         goal_tolerance_x, goal_tolerance_y: a goal box (m); ``null``: the scenario's goal radius.
         goal_tolerance_theta: heading tolerance (rad); ``null``: the scenario's.
         search_until_first_solution: stop at the first solution.
+        generate: generate the primitives instead of reading ``primitives``: the keyword arguments of
+            :func:`benchmr.lattice.primitives.generate_primitives` (``turning_radius`` m, ``resolution`` m,
+            ``headings``, ``forward``, ``backward``, ``turn_in_place``, ``long_straight_m``).
     """
 
     optimizing = True
@@ -90,15 +94,26 @@ class LatticePlanner(Planner):
     def __init__(self, name: str = "lattice", primitives: str = "unicycle_0.25.mprim", nominal_speed: float = 0.2,
                  time_to_turn_45_degs: float = 0.6, heuristic: str = "dijkstra",
                  goal_tolerance_x: float | None = None, goal_tolerance_y: float | None = None,
-                 goal_tolerance_theta: float | None = None, search_until_first_solution: bool = False) -> None:
+                 goal_tolerance_theta: float | None = None, search_until_first_solution: bool = False,
+                 generate: dict[str, Any] | None = None) -> None:
         self.name = name
         if heuristic not in HEURISTICS:
             raise ValueError(f"planner {name}: heuristic must be one of {', '.join(HEURISTICS)}, got {heuristic!r}")
         for key, value in (("nominal_speed", nominal_speed), ("time_to_turn_45_degs", time_to_turn_45_degs)):
             if not (isinstance(value, int | float) and value > 0 and math.isfinite(value)):
                 raise ValueError(f"planner {name}: {key} must be a number > 0, got {value!r}")
-        self.primitive_set: PrimitiveSet = load_primitives(primitives)
-        self.primitives_name = primitives
+        if generate is not None:
+            options = dict(generate)
+            allowed = set(inspect.signature(generate_primitives).parameters)
+            unknown = sorted(set(options) - allowed)
+            if unknown or "turning_radius" not in options or "resolution" not in options:
+                raise ValueError(f"planner {name}: generate takes {', '.join(sorted(allowed))} (turning_radius and "
+                                 f"resolution required), got {', '.join(sorted(options)) or 'nothing'}")
+            self.primitive_set: PrimitiveSet = generate_primitives(**options)
+        else:
+            self.primitive_set = load_primitives(primitives)
+        self.generate = None if generate is None else dict(generate)
+        self.primitives_name = primitives if generate is None else self.primitive_set.source
         self.nominal_speed = float(nominal_speed)
         self.time_to_turn_45_degs = float(time_to_turn_45_degs)
         self.heuristic = heuristic
@@ -106,7 +121,7 @@ class LatticePlanner(Planner):
         self.search_until_first_solution = bool(search_until_first_solution)
 
     def parameters(self) -> dict[str, Any]:
-        return {"primitives": self.primitives_name, "nominal_speed": self.nominal_speed,
+        return {"primitives": self.primitives_name, "generate": self.generate, "nominal_speed": self.nominal_speed,
                 "time_to_turn_45_degs": self.time_to_turn_45_degs, "heuristic": self.heuristic,
                 "goal_tolerance_x": self.tolerance[0], "goal_tolerance_y": self.tolerance[1],
                 "goal_tolerance_theta": self.tolerance[2],

@@ -4,6 +4,8 @@
 # primitives' poses (a trajectory), re-checked densely by the run.
 _target_: benchmr.planners.lattice.MHAStar
 primitives: unicycle_0.25.mprim   # a shipped .mprim file (benchmr/data/sbpl_mprim) or a path; Bench-MR's default
+generate: null     # or generated primitives instead: {turning_radius: 4.0, resolution: 0.25, headings: 16,
+                   #   forward: true, backward: true, turn_in_place: true} (m, m, count)
 nominal_speed: 0.2                # m/s, SBPL's cost: time = length / speed (Bench-MR's sbpl.forward_velocity)
 time_to_turn_45_degs: 0.6         # s, turns in place (Bench-MR's sbpl.time_to_turn_45_degs_in_place)
 heuristic: dijkstra               # the anchor's: dijkstra (heading-free lattice relaxation) or euclidean
