@@ -11,7 +11,7 @@ from benchmr.records import RecordError
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
 from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, write_tables
-from benchmr.report.tables import console_summary, summary_latex, summary_markdown
+from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
 
 #: report items that are tables, not figures (a sweep file may list them beside the figures)
 TABLES = ("summary",)
@@ -55,8 +55,9 @@ def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[
     folder.mkdir(parents=True, exist_ok=True)
     written = write_tables(collection.runs, collection.progress, folder)
     if "summary" in items:
-        (folder / "summary.md").write_text(summary_markdown(collection.runs))
-        (folder / "summary.tex").write_text(summary_latex(collection.runs))
+        numbers = SummaryNumbers.of(collection.runs)
+        (folder / "summary.md").write_text(summary_markdown(collection.runs, numbers))
+        (folder / "summary.tex").write_text(summary_latex(collection.runs, numbers))
         written += [folder / "summary.md", folder / "summary.tex"]
     data = ReportData(runs=collection.runs, progress=collection.progress, sweep_dir=root)
     drawn: dict[str, list[str]] = {}

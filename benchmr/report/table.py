@@ -12,8 +12,11 @@ scenario share it) and ``record`` (the record's path, relative to the sweep fold
 
 from __future__ import annotations
 
+import concurrent.futures
 import hashlib
 import json
+import multiprocessing
+import os
 import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -79,8 +82,48 @@ def collect(sweep_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     return found.runs, found.progress
 
 
+#: below this many records the report reads them in its own process; above, in :data:`READ_WORKERS` processes
+PARALLEL_READ_MIN = 400
+#: processes reading records (at most the CPU count)
+READ_WORKERS = 4
+#: record files per task of a reading process
+READ_CHUNK = 200
+
+#: what reading one record file gives: (file, rows, progress rows, why it was skipped or None)
+_Read = tuple[Path, list[dict[str, Any]], list[dict[str, Any]], str | None]
+
+
+def _read_one(root: Path, path: Path) -> _Read:
+    """Read, validate and flatten one record file; an unreadable (torn) file is returned with why, any other
+    record error raised."""
+    try:
+        record = read_record(path)
+    except RecordError as exc:
+        if isinstance(exc.__cause__, OSError | json.JSONDecodeError):
+            return path, [], [], str(exc.__cause__)
+        raise
+    return path, flatten_record(record, path.relative_to(root).as_posix()), progress_rows(record), None
+
+
+def _read_chunk(root: Path, paths: list[Path]) -> list[_Read]:
+    return [_read_one(root, path) for path in paths]
+
+
+def _read_all(root: Path, paths: list[Path]) -> list[_Read]:
+    """Every record file read in order, in parallel processes (forked) when there are many."""
+    workers = min(READ_WORKERS, os.cpu_count() or 1)
+    if len(paths) < PARALLEL_READ_MIN or workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return _read_chunk(root, paths)
+    chunks = [paths[i : i + READ_CHUNK] for i in range(0, len(paths), READ_CHUNK)]
+    context = multiprocessing.get_context("fork")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        return [read for chunk in pool.map(_read_chunk, [root] * len(chunks), chunks) for read in chunk]
+
+
 def collect_records(sweep_dir: str | Path) -> Collection:
-    """Like :func:`collect`, also returning how many records were read and which files were skipped, and why."""
+    """Like :func:`collect`, also returning how many records were read and which files were skipped, and why.
+
+    Many records are read in parallel processes (:data:`PARALLEL_READ_MIN`, :data:`READ_WORKERS`)."""
     root = Path(sweep_dir)
     if not root.is_dir():
         raise FileNotFoundError(
@@ -90,19 +133,14 @@ def collect_records(sweep_dir: str | Path) -> Collection:
     progress: list[dict[str, Any]] = []
     skipped: list[tuple[Path, str]] = []
     count = 0
-    for path in record_files(root):
-        try:
-            record = read_record(path)
-        except RecordError as exc:
-            if isinstance(exc.__cause__, OSError | json.JSONDecodeError):
-                warnings.warn(f"{path}: skipped, not a readable record ({exc.__cause__})", ReportWarning, stacklevel=2)
-                skipped.append((path, str(exc.__cause__)))
-                continue
-            raise
+    for path, record_rows, record_progress, why in _read_all(root, list(record_files(root))):
+        if why is not None:
+            warnings.warn(f"{path}: skipped, not a readable record ({why})", ReportWarning, stacklevel=2)
+            skipped.append((path, why))
+            continue
         count += 1
-        relative = path.relative_to(root).as_posix()
-        rows.extend(flatten_record(record, relative))
-        progress.extend(progress_rows(record))
+        rows.extend(record_rows)
+        progress.extend(record_progress)
     if count == 0:
         raise ValueError(
             f"{root}: no readable {RECORD_FILE} below this folder"
@@ -347,9 +385,8 @@ def physical_parameters(runs: pd.DataFrame) -> tuple[list[str], dict[str, str]]:
 
 def swept_axes(runs: pd.DataFrame) -> list[str]:
     """The parameter columns the sweep varies besides the component choices: ``time_limit`` (within an
-    environment) and every scalar
-    ``<group>.<key>`` that takes more than one value among the runs of one option of its group (a planner
-    parameter that only differs between planners is not swept); seeds left out."""
+    environment) and every scalar ``<group>.<key>`` that takes more than one value among the runs of one option of
+    its group (a planner parameter that only differs between planners is not swept); seeds left out."""
     axes = (
         ["time_limit"]
         if "time_limit" in runs.columns and _parameter_varies_within_an_environment(runs, "time_limit")
@@ -361,7 +398,7 @@ def swept_axes(runs: pd.DataFrame) -> list[str]:
             continue
         if column.rsplit(".", 1)[-1] == "seed" or pd.api.types.is_bool_dtype(runs[column]):
             continue
-        values = runs[column].astype(object).where(runs[column].notna(), "<none>").astype(str)
-        if bool((values.groupby(runs[group]).nunique() > 1).any()):
+        pairs = runs[[group, column]].drop_duplicates()  # a missing value counts as a value of its own
+        if pairs[group].duplicated().any():
             axes.append(column)
     return axes

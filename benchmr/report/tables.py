@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import pandas as pd
 
@@ -305,16 +306,30 @@ COMPARISON_CAPTION = (
 )
 
 
-def summary_markdown(runs: pd.DataFrame) -> str:
+@dataclass
+class SummaryNumbers:
+    """Everything the summary shows, computed once for its Markdown and LaTeX forms."""
+
+    keys: list[str]
+    stats: pd.DataFrame
+    comparisons: list[statistics.Comparison]
+    friedman: list[tuple[dict[str, object], statistics.FriedmanResult]]
+
+    @classmethod
+    def of(cls, runs: pd.DataFrame) -> SummaryNumbers:
+        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs), all_friedman(runs))
+
+
+def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:
     """The summary in Markdown: medians with intervals, the paper's mean ± std table, the significant
-    differences in words, every pairwise comparison and Friedman's ranks."""
-    keys = summary_keys(runs)
-    stats = summary_statistics(runs)
+    differences in words, every pairwise comparison and Friedman's ranks (``numbers``: already computed)."""
+    numbers = numbers or SummaryNumbers.of(runs)
+    keys, stats = numbers.keys, numbers.stats
     lines = _markdown_table(_median_headings(keys), _median_rows(stats, keys), len(keys))
     lines += ["", MEDIAN_CAPTION, "", "#### Mean ± std (the paper's tables)", ""]
     lines += _markdown_table(_headings(keys), _mean_rows(stats, keys, " ± "), len(keys))
     lines += ["", SUMMARY_CAPTION]
-    comparisons = all_comparisons(runs)
+    comparisons = numbers.comparisons
     groups = comparison_groups(keys)
     statements = significance_statements(comparisons, groups)
     lines += ["", "#### Significant differences (5 %, Holm-adjusted)", ""]
@@ -324,12 +339,11 @@ def summary_markdown(runs: pd.DataFrame) -> str:
         lines += ["", "#### Pairwise comparisons", ""]
         lines += _markdown_table(headings, _comparison_rows(comparisons), len(groups) + 2)
         lines += ["", COMPARISON_CAPTION]
-    lines += _friedman_markdown(runs, keys)
+    lines += _friedman_markdown(numbers.friedman)
     return "\n".join(lines) + "\n"
 
 
-def _friedman_markdown(runs: pd.DataFrame, keys: Sequence[str]) -> list[str]:
-    results = all_friedman(runs)
+def _friedman_markdown(results: Sequence[tuple[dict[str, object], statistics.FriedmanResult]]) -> list[str]:
     lines = ["", "#### Ranks over scenarios (Friedman)", ""]
     if not results:
         return [*lines, "(left out: Friedman's test needs 3 planners or more with values on 2 scenarios or more)"]
@@ -380,16 +394,16 @@ def _latex_table(headings: list[str], rows: list[list[str]], keys: list[str], ca
     return [*lines, r"\bottomrule", r"\end{tabular}"]
 
 
-def summary_latex(runs: pd.DataFrame) -> str:
+def summary_latex(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:
     """The summary as LaTeX ``tabular`` s (booktabs rules, a rule between environments): the medians with their
-    intervals, the paper's mean ± std, and the pairwise comparisons."""
-    keys = summary_keys(runs)
-    stats = summary_statistics(runs)
+    intervals, the paper's mean ± std, and the pairwise comparisons (``numbers``: already computed)."""
+    numbers = numbers or SummaryNumbers.of(runs)
+    keys, stats = numbers.keys, numbers.stats
     lines = [r"% benchmr summary: needs \usepackage{booktabs}"]
     lines += _latex_table(_median_headings(keys), _median_rows(stats, keys), keys, MEDIAN_CAPTION)
     lines += [""]
     lines += _latex_table(_headings(keys), _mean_rows(stats, keys, " ± "), keys, SUMMARY_CAPTION)
-    comparisons = all_comparisons(runs)
+    comparisons = numbers.comparisons
     if comparisons:
         groups = comparison_groups(keys)
         headings = [*groups, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]

@@ -325,3 +325,16 @@ def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
     assert len(row) == 1 and row["status"].iloc[0] == "error" and pd.isna(row["reference_length"].iloc[0])
     assert record["run_id"] not in set(variant_view(runs, "raw")["run_id"])
     assert "2 run(s) with status invalid_scenario or error not counted" in console_summary(runs)
+
+
+def test_reading_in_parallel_processes_gives_the_same_tables(sweep: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import benchmr.report.table as table
+
+    serial = collect_records(sweep)
+    monkeypatch.setattr(table, "PARALLEL_READ_MIN", 1)
+    monkeypatch.setattr(table, "READ_CHUNK", 2)  # several tasks, in order
+    monkeypatch.setattr(table.os, "cpu_count", lambda: 2)
+    parallel = collect_records(sweep)
+    pd.testing.assert_frame_equal(parallel.runs, serial.runs)
+    pd.testing.assert_frame_equal(parallel.progress, serial.progress)
+    assert parallel.record_count == serial.record_count == 13

@@ -63,15 +63,27 @@ class AnytimeCurve:
     has_cost: bool
 
 
-def solution_times(runs: pd.DataFrame, by_run: dict[str, pd.DataFrame]) -> dict[str, float]:
+def progress_arrays(progress: pd.DataFrame) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per run id, its progress ``(times s, best costs)`` as arrays (one sort and split, not a frame per run)."""
+    if progress.empty:
+        return {}
+    ordered = progress.sort_values(["run_id", "time"], kind="stable")
+    ids = ordered["run_id"].to_numpy()
+    times, costs = ordered["time"].to_numpy(dtype=float), ordered["best_cost"].to_numpy(dtype=float)
+    starts = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]])
+    ends = np.r_[starts[1:], len(ids)]
+    return {str(ids[a]): (times[a:b], costs[a:b]) for a, b in zip(starts, ends, strict=True)}
+
+
+def solution_times(runs: pd.DataFrame, by_run: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, float]:
     """Per run, the time (s) of its first solution: its first anytime progress entry, else its planning time when
     its path is exact, else +inf."""
     exact = runs["found"].fillna(False).astype(bool) & runs["exact"].fillna(False).astype(bool)
     times = {}
     for run_id, is_exact, planning_time in zip(runs["run_id"], exact, runs["planning_time"], strict=True):
         steps = by_run.get(run_id)
-        if steps is not None and len(steps):
-            times[run_id] = float(steps["time"].min())
+        if steps is not None and len(steps[0]):
+            times[run_id] = float(steps[0].min())
         elif is_exact and not pd.isna(planning_time):
             times[run_id] = float(planning_time)
         else:
@@ -107,25 +119,20 @@ def anytime_curves(
     progress sample (s). When the runs are of more than one scenario, each run's cost is divided by the best final
     cost any run reached in its scenario (so that the runs of different maps can be pooled; 1 is the best found).
     """
-    by_run = dict(iter(progress.groupby("run_id")))
+    by_run = progress_arrays(progress)
     first = solution_times(runs, by_run)
-    end = max(
-        [float(runs["time_limit"].max()), *(float(by_run[r]["time"].max()) for r in runs["run_id"] if r in by_run)]
-    )
+    end = max([float(runs["time_limit"].max()), *(float(by_run[r][0].max()) for r in runs["run_id"] if r in by_run)])
     grid = time_grid(list(first.values()), end, points)
+    unsolved = np.full(grid.shape, np.inf)
     values = {}
     for run_id in runs["run_id"]:
         steps = by_run.get(run_id)
-        values[run_id] = (
-            np.full(grid.shape, np.inf)
-            if steps is None
-            else step_values(steps["time"].to_numpy(), steps["best_cost"].to_numpy(), grid)
-        )
+        values[run_id] = unsolved if steps is None else step_values(steps[0], steps[1], grid)
     if runs["scenario_id"].nunique() > 1:
-        for _, scenario in runs.groupby("scenario_id"):
-            best = min(values[r][-1] for r in scenario["run_id"])
+        for ids in runs.groupby("scenario_id")["run_id"]:
+            best = min(values[r][-1] for r in ids[1])
             if np.isfinite(best) and best > 0:
-                for run_id in scenario["run_id"]:
+                for run_id in ids[1]:
                     values[run_id] = values[run_id] / best
     with_progress = set(progress["planner"].unique())
     curves = {}
