@@ -2,6 +2,8 @@
 
     benchmr-bench collision env=random_indoor robot=car        # validity checks per second
     benchmr-bench rrt env=random_indoor robot=car steer=reeds_shepp --runs 30
+    benchmr-bench steer --count 100000                           # steer calls per second, against OMPL's
+    benchmr-bench rrt_star_checks --runs 5                       # RRT*'s collision checks in 2 s, OMPL and native
     benchmr-bench isolation                                      # per-run cost of the forked child
     benchmr-bench lattice --runs 1                               # ARA* on Berlin, A* on Boston (lattice.py)
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
@@ -23,6 +25,8 @@ from benchmr.bench.lattice import bench_lattice
 from benchmr.bench.load import bench_load
 from benchmr.bench.propagation import bench_propagation
 from benchmr.bench.rrt import bench_rrt
+from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
+from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
 from benchmr.records import machine_provenance
 
@@ -31,6 +35,8 @@ from benchmr.records import machine_provenance
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "collision": lambda a: bench_collision(a.overrides, a.count),
     "rrt": lambda a: bench_rrt(a.overrides, a.runs),
+    "steer": lambda a: bench_steer(a.count),
+    "rrt_star_checks": lambda a: bench_rrt_star_checks(a.overrides, a.runs),
     "isolation": lambda a: bench_isolation(a.runs * 10),
     "lattice": lambda a: bench_lattice(a.overrides, a.runs),
     "load": lambda a: bench_load(a.overrides),

@@ -55,6 +55,8 @@ NONE, TURN, STRAIGHT = 0, 1, 2
 MAX_ELEMENTS = 5
 #: ``fixed`` of the two middle turns of a CCCC word: free, but equal to each other
 SHARED = -2.0
+#: what :func:`solve_word` returns when the word has no solution for either root
+NO_ROOT = -1.0
 #: grid (intervals over [0, π]) on which the CCCC words' middle deflection is bracketed
 CCCC_GRID = 12
 
@@ -191,7 +193,8 @@ def _centre(x: float, y: float, heading: float, vec: tuple) -> tuple:
 @njit(cache=True)
 def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarray, root: int,
                values: np.ndarray) -> float:
-    """Solve one word from pose ``a`` to pose ``b``: its length (m), ``inf`` when it has no solution; fills
+    """Solve one word from pose ``a`` to pose ``b``: its length (m), ``inf`` when it has no solution (``NO_ROOT``
+    when neither root has one); fills
     ``values[e]`` (f8[5]) with the deflection (rad) of turn e or the length (m) of straight e.
 
     ``root`` (0 or 1) picks one of the two solutions (the two roots of the straight's quadratic, or the two
@@ -230,7 +233,7 @@ def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarra
         pq = px * qx + py * qy
         disc = pq * pq - (px * px + py * py) + dist * dist
         if disc < 0.0:
-            return math.inf
+            return NO_ROOT
         ell = -pq + (math.sqrt(disc) if root == 0 else -math.sqrt(disc))
         if ell < 0.0:
             if ell > -1e-12:
@@ -247,7 +250,7 @@ def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarra
     elif word[1, E_FIXED] == SHARED:
         ok, psi1, psi_last, u = _solve_equal_middle(word, params, dx, dy, dist, root)
         if not ok:
-            return math.inf
+            return NO_ROOT if root == 0 else math.inf
         values[1], values[2] = u, u
     else:
         if n != 3:
@@ -264,7 +267,7 @@ def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarra
             return math.inf
         cos_a = (lu * lu + dist * dist - lv * lv) / (2.0 * lu * dist)
         if cos_a > 1.0 or cos_a < -1.0:
-            return math.inf
+            return NO_ROOT
         angle = math.atan2(dy, dx) + (math.acos(cos_a) if root == 0 else -math.acos(cos_a))
         mx, my = o1[0] + lu * math.cos(angle), o1[1] + lu * math.sin(angle)
         psi1 = angle - math.atan2(uy, ux)
@@ -365,6 +368,8 @@ def best_word(a: np.ndarray, b: np.ndarray, words: np.ndarray, params: np.ndarra
     for w in range(words.shape[0]):
         for root in range(2):
             length = solve_word(a, b, words[w], params, root, values)
+            if length == NO_ROOT:
+                break
             if length < best_length:
                 best, best_root, best_length = w, root, length
                 best_values[:] = values

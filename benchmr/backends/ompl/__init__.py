@@ -7,6 +7,8 @@ object is created in a child, after :meth:`OmplBackend.prepare_child` seeded OMP
 
 from __future__ import annotations
 
+from types import ModuleType
+
 from benchmr.backends.base import Backend
 
 
@@ -22,6 +24,12 @@ class OmplBackend(Backend):
         from benchmr.backends.ompl.setup import seed_ompl
 
         seed_ompl(seed, log_level="error")
+
+    def measure(self) -> ModuleType:
+        """The backend's measurements of OMPL itself (:mod:`benchmr.backends.ompl.measure`), for benchmr-bench."""
+        from benchmr.backends.ompl import measure
+
+        return measure
 
 
 #: the OMPL backend (components name it as their ``backend``)

@@ -1,0 +1,319 @@
+"""benchmr's own RRT (LaValle 1998) and RRT* (Karaman & Frazzoli 2011), compiled with numba, in which nearest
+neighbours, extension and rewiring all use the steer function's own distance and curve.
+
+Each iteration draws a pose (the goal with probability ``goal_bias``, else uniform in the environment's bounds
+and headings), finds the node nearest to it by the steer distance node→pose, and extends along the steer curve:
+the new pose is the curve's pose at ``range`` metres when the pose is farther (OMPL's rule; ``range = 0`` takes
+0.2 × the bounds' diagonal, as OMPL takes 0.2 of its space's extent). The motion is checked as the planning core
+checks every motion (:mod:`benchmr.core.motion`: the curve sampled rotation-aware at the motion check step, every
+pose after the first tested). RRT stops at its first node within the goal tolerance.
+
+RRT* (k-nearest, as OMPL's default): the k = ⌈k_rrt·log n⌉ nodes nearest to the new pose, k_rrt =
+``rewire_factor`` · e · (1 + 1/3), are its candidate parents, tried in order of cost through them until one's
+motion is free (OMPL's delayed collision checking); then each of them is re-parented to the new node when that
+makes it cheaper and the motion new→node is free, and the saving is passed down its subtree. Costs are the steer
+distances (path lengths) along the tree, so the best cost never increases. It plans until the time limit (or the
+objective's stop rule) and records each improvement.
+
+Nearest neighbours are exact by the steer distance: the nodes are visited in order of a lower bound of it,
+max(‖Δp‖, r·|Δθ|) + w·|Δθ| (r the turning radius of the steer function's Dubins or Reeds-Shepp nearest metric,
+which bounds its curvature, else 0; w its distance's heading weight), until the bound reaches the best (k-th
+best) distance found; valid because every steer distance is the length of a curve (plus w·|Δθ|). For the CC and
+HC steer functions, whose Dubins or Reeds-Shepp metric of radius 1/κ is a lower bound of their length, a node
+whose metric distance already reaches that best is skipped without computing its steer distance.
+``steer_calls`` counts every distance, extension and curve computed; ``steer_time`` and ``collision_time`` are
+measured inside the compiled loop with the time-stamp counter (:mod:`benchmr.planners.cycles`; two readings,
+about 20-40 ns, per timed call), ``planning_time`` around the whole compiled call. Units: metres, radians, seconds.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.util
+import math
+import os
+import re
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmr.backends.base import Backend
+from benchmr.collision.base import CollisionKernel
+from benchmr.environments.grid import GridEnvironment
+from benchmr.geometry import Pose
+from benchmr.objectives.path_length import PathLength
+from benchmr.planners import cycles, rrt_core
+from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
+from benchmr.planners.rrt_core import (
+    BEST,
+    COLLISION_TICKS,
+    FULL,
+    ITERATIONS,
+    NODES,
+    PROGRESS,
+    STEER_CALLS,
+    STEER_TICKS,
+    TESTED,
+)
+from benchmr.robots import point_robot
+from benchmr.scenario import GoalTolerance, Scenario
+from benchmr.steering.base import CompiledSteer, SteerFunction, SteerKernel
+from benchmr.steering.linear import LinearSteer
+
+#: entries of the anytime progress kept (each an improvement of the best cost)
+MAX_PROGRESS = 100_000
+
+
+class NativeBackend(Backend):
+    """benchmr's compiled code; calibrates the compiled clock in the parent, so children inherit the rate."""
+
+    name = "native"
+
+    def prepare_parent(self) -> None:
+        """Calibrate the clock and compile (or load) the loop for straight-line steering and a point on a grid."""
+        cycles.calibrate()
+        grid = GridEnvironment(np.zeros((4, 4), dtype=bool), cell_size=1.0, start=[1.0, 1.0, 0.0],
+                               goal=[3.0, 3.0, 0.0], name="warm-up")
+        scenario = Scenario(grid, point_robot(), Pose(1.0, 1.0, 0.0), Pose(3.0, 3.0, 0.0), GoalTolerance(0.1, 0.1))
+        self.prepare_problem(scenario, LinearSteer())
+
+    def prepare_problem(self, scenario: Scenario, steer: SteerFunction, motion_check_step: float = 0.1) -> None:
+        """Compile (or load from numba's cache) the loop for this steer function and scenario, so that the run's
+        child does not: a hook for the run's parent (the first compile of a pair takes ~10-20 s)."""
+        if isinstance(steer, CompiledSteer):
+            problem = Problem(scenario, steer, scenario.collision_checker, PathLength(), 1.0, motion_check_step, 0)
+            NativeRRT().warm_up(problem)
+
+
+NATIVE_CLOCK = NativeBackend()
+
+
+def _sources_digest(modules: list[str]) -> str:
+    """A digest of the files of ``modules`` (as numba's own cache, dependencies of those files are not tracked)."""
+    digest = hashlib.sha256()
+    for name in modules:
+        spec = importlib.util.find_spec(name)
+        origin = None if spec is None else spec.origin
+        if origin and os.path.exists(origin):
+            digest.update(Path(origin).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _importable(function: Any) -> tuple[str, str] | None:
+    """``(module, name)`` of a module-level compiled function, or None (a closure, say)."""
+    module, name = getattr(function, "__module__", None), getattr(function, "__qualname__", "")
+    if not module or "." in name or "<" in name:
+        return None
+    try:
+        return (module, name) if getattr(importlib.import_module(module), name) is function else None
+    except (ImportError, AttributeError):
+        return None
+
+
+_specialized: dict[tuple[int, ...], Any] = {}
+#: an import line of ``rrt_core.py`` that names one of its kernels
+_KERNEL_IMPORT = re.compile(r"^from \S+ import \S+ as (DISTANCE|INTERPOLATE|SAMPLE|POSE_FREE)\b")
+
+
+def specialized_grow(steer: SteerKernel, collision: CollisionKernel) -> Any:
+    """:func:`benchmr.planners.rrt_core.grow` compiled for one steer and one collision kernel, cached on disk.
+
+    numba caches a function across processes only when the functions it calls are globals (a function passed as
+    an argument is a "dynamic global"), so each (steer, collision) pair gets a copy of ``rrt_core.py`` whose two
+    ``# kernels`` import lines name its kernels, in ``$XDG_CACHE_HOME/benchmr/native`` (named by the kernels and a
+    digest of the sources they are compiled from, so a change of any of them makes a new copy). The first use of a
+    pair compiles it (about 10 s, measured); later processes load it from numba's cache.
+    """
+    return specialized_core(steer, collision).grow
+
+
+def specialized_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
+    """The module of :func:`specialized_grow` (``rrt_core`` itself for its own kernels)."""
+    functions = (steer.distance, steer.interpolate, steer.sample, collision.pose_free)
+    key = tuple(id(f) for f in functions)
+    if key in _specialized:
+        return _specialized[key]
+    if functions == (rrt_core.DISTANCE, rrt_core.INTERPOLATE, rrt_core.SAMPLE, rrt_core.POSE_FREE):
+        _specialized[key] = rrt_core
+        return rrt_core
+    names = [_importable(f) for f in functions]
+    if any(name is None for name in names):
+        raise ValueError("native planners need module-level compiled kernels (steer distance, interpolate, sample "
+                         f"and collision pose_free); got {', '.join(repr(f) for f in functions)}")
+    chosen: dict[str, tuple[str, str]] = {
+        role: name for role, name in zip(("DISTANCE", "INTERPOLATE", "SAMPLE", "POSE_FREE"), names, strict=True)
+        if name is not None}
+    lines = []
+    for line in (Path(__file__).with_name("rrt_core.py")).read_text().splitlines():
+        match = _KERNEL_IMPORT.match(line)
+        if match:
+            origin, name = chosen[match.group(1)]
+            line = f"from {origin} import {name} as {match.group(1)}"
+        lines.append(line)
+    source = "\n".join(lines) + "\n"
+    modules = ["benchmr.planners.rrt_core", "benchmr.planners.cycles", "benchmr.steering.dubins",
+               "benchmr.steering.reeds_shepp", *(m for m, _ in chosen.values())]
+    tag = hashlib.sha256((source + _sources_digest(modules)).encode()).hexdigest()[:20]
+    folder = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "benchmr" / "native"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"rrt_core_{tag}.py"
+    if not path.exists():
+        temporary = folder / f".{path.name}.{os.getpid()}"
+        temporary.write_text(source)
+        temporary.replace(path)
+    spec = importlib.util.spec_from_file_location(f"benchmr_native_rrt_{tag}", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    _specialized[key] = module
+    return module
+
+
+def _number(value: Any, key: str, who: str, low: float, high: float = math.inf, open_low: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ValueError(f"planner {who}: {key} must be a finite number, got {value!r}")
+    if value < low or value > high or (open_low and value == low):
+        relation = ">" if open_low else ">="
+        bound = f"{relation} {low:g}" + ("" if high == math.inf else f" and <= {high:g}")
+        raise ValueError(f"planner {who}: {key} must be {bound}, got {value!r}")
+    return float(value)
+
+
+class NativeRRT(Planner):
+    """benchmr's compiled RRT with any compiled steer function (see the module doc).
+
+    Args:
+        range: extension length (m, steer distance); 0: 0.2 × the diagonal of the environment's bounds.
+        goal_bias: probability of drawing the goal pose.
+        max_nodes: capacity of the tree; the planner stops (and says so) when it is full.
+    """
+
+    name = "native_rrt"
+    optimizing = False
+    backend = NATIVE_CLOCK
+    star = False
+
+    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, max_nodes: int = 500_000) -> None:
+        self.range = _number(range, "range", self.name, 0.0)
+        self.goal_bias = _number(goal_bias, "goal_bias", self.name, 0.0, 1.0)
+        if isinstance(max_nodes, bool) or not isinstance(max_nodes, int) or max_nodes < 2:
+            raise ValueError(f"planner {self.name}: max_nodes must be an integer >= 2, got {max_nodes!r}")
+        self.max_nodes = int(max_nodes)
+        self.rewire_factor = 1.1
+
+    def check_compatible(self, steer: SteerFunction) -> None:
+        if not isinstance(steer, CompiledSteer):
+            raise ValueError(f"planner {self.name} needs a compiled steer function (numba kernels); "
+                             f"{steer.name!r} is not one")
+
+    def parameters(self, extension: float) -> dict[str, Any]:
+        values: dict[str, Any] = {"range": extension, "goal_bias": self.goal_bias, "max_nodes": self.max_nodes}
+        if self.star:
+            values["rewire_factor"] = self.rewire_factor
+        return values
+
+    def _caller(self, problem: Problem) -> Any:
+        """``call(limit_s, capacity) -> (poses, parent, cost, progress, counters)``: one compiled run on ``problem``."""
+        self.check_compatible(problem.steer)
+        assert isinstance(problem.steer, CompiledSteer)
+        scenario = problem.scenario
+        steer = problem.steer.kernel()
+        collision = problem.checker.kernel()
+        box = scenario.environment.bounds
+        bounds = np.array([box.x_min, box.y_min, box.x_max, box.y_max], dtype=float)
+        extension = self.extension(problem)
+        start = np.asarray(scenario.start, dtype=float)
+        goal = np.asarray(scenario.goal, dtype=float)
+        tolerance = np.array([scenario.goal_tolerance.position, scenario.goal_tolerance.heading])
+        objective = problem.objective
+        threshold = -math.inf if objective.cost_threshold is None else float(objective.cost_threshold)
+        rate = cycles.calibrate()
+        grower = specialized_grow(steer, collision)
+        metric = problem.steer.nearest_metric
+        radius = float(metric.turning_radius or 0.0) if metric.kind in ("dubins", "reeds_shepp") else 0.0
+        # an inexact Dubins / Reeds-Shepp metric is a lower bound of the steer distance (CC, HC): a cheap filter
+        bound_kind = 0 if metric.exact or radius == 0.0 else {"dubins": 1, "reeds_shepp": 2}.get(metric.kind, 0)
+
+        def call(limit_s: float, capacity: int) -> tuple[np.ndarray, ...]:
+            poses = np.zeros((capacity, 3))
+            parent = np.full(capacity, -1, dtype=np.int64)
+            cost = np.zeros(capacity)
+            progress = np.zeros((MAX_PROGRESS if capacity > 2 else 1, 2))
+            counters = np.zeros(9, dtype=np.int64)
+            grower(steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
+                   problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias, self.star,
+                   self.rewire_factor, radius, float(problem.steer.heading_weight), bound_kind,
+                   np.array([radius]),
+                   int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, poses, parent,
+                   cost, progress, counters)
+            return poses, parent, cost, progress, counters
+
+        return call
+
+    def extension(self, problem: Problem) -> float:
+        """The extension length (m): ``range``, or 0.2 × the diagonal of the environment's bounds."""
+        box = problem.scenario.environment.bounds
+        return self.range or 0.2 * math.hypot(box.x_max - box.x_min, box.y_max - box.y_min)
+
+    def warm_up(self, problem: Problem) -> None:
+        """Compile (or load from numba's cache) the compiled loop for ``problem``'s kernels; plans nothing."""
+        self._caller(problem)(0.0, 2)
+
+    def solve(self, problem: Problem) -> PlanResult:
+        if not (math.isfinite(problem.time_limit) and problem.time_limit > 0):
+            raise ValueError(f"planner {self.name}: time_limit must be a finite number > 0 (s), got "
+                             f"{problem.time_limit!r}")
+        call = self._caller(problem)
+        rate = cycles.calibrate()
+        extension = self.extension(problem)
+        call(0.0, 2)  # compile (or load from numba's cache) before the clock starts
+        started = time.perf_counter()
+        poses, parent, cost, progress, counters = call(problem.time_limit, self.max_nodes)
+        planning_time = time.perf_counter() - started
+
+        best = int(counters[BEST])
+        status: PlanStatus = "failed"
+        waypoints = np.zeros((0, 3))
+        path_cost: float | None = None
+        if best >= 0:
+            chain = [best]
+            while parent[chain[-1]] >= 0:
+                chain.append(int(parent[chain[-1]]))
+            waypoints = poses[chain[::-1]].copy()
+            status, path_cost = "exact", float(cost[best])
+        message = f"{counters[ITERATIONS]} iterations, {counters[NODES]} nodes"
+        if counters[FULL]:
+            message += f"; stopped: the tree is full (max_nodes = {self.max_nodes})"
+        if status == "failed":
+            message += "; no node within the goal tolerance"
+        history = [(float(t) / rate, float(c)) for t, c in progress[: int(counters[PROGRESS])]]
+        return PlanResult(
+            status=status, path=WaypointPath(waypoints), planning_time_s=planning_time, nodes=int(counters[NODES]),
+            cost=path_cost, collision_checks=int(counters[TESTED]),
+            collision_time_s=float(counters[COLLISION_TICKS]) / rate, steer_calls=int(counters[STEER_CALLS]),
+            steer_time_s=float(counters[STEER_TICKS]) / rate, progress=history if self.optimizing else [],
+            message=message, parameters=self.parameters(extension),
+            nearest_metric=f"{problem.steer.name} distance (exact: the steer function's own)")
+
+
+class NativeRRTStar(NativeRRT):
+    """benchmr's compiled RRT* (k-nearest) with any compiled steer function (see the module doc).
+
+    Args:
+        range, goal_bias, max_nodes: as :class:`NativeRRT`.
+        rewire_factor: scales k_rrt = rewire_factor · e · (1 + 1/3), as OMPL's ``rewire_factor``.
+    """
+
+    name = "native_rrt_star"
+    optimizing = True
+    star = True
+
+    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, rewire_factor: float = 1.1,
+                 max_nodes: int = 500_000) -> None:
+        super().__init__(range, goal_bias, max_nodes)
+        self.rewire_factor = _number(rewire_factor, "rewire_factor", self.name, 1.0)

@@ -1,0 +1,36 @@
+# @package _global_
+# Paper Fig. 6 (which extend function?), indoor grids: every steer function with RRT and RRT*, benchmr's own
+# (native_rrt, native_rrt_star: nearest neighbours, extension and rewiring by the steer function's own distance and
+# curve, a clean comparison) and OMPL's (rrt, rrt_star: neighbours in Dubins/Reeds-Shepp/SE(2), motions along the
+# steer curve). Every curvature-bounded steer function turns at the car's 4 m (CC/HC: kappa = 1/4 m, sigma = 0.2;
+# Bench-MR fixed kappa = 0.2, a 5 m radius, for CC/HC only: run those with steer.kappa=0.2 to reproduce it).
+# On parking1 (fixed size, so not a scale of this file): benchmr -m env=parking1 robot=car env.scenario=0,1,2,3,4
+#   planner=native_rrt,native_rrt_star,rrt,rrt_star steer=linear,dubins,reeds_shepp,cc_dubins,cc_reeds_shepp,
+#   hc_reeds_shepp,posq time_limit=2 control.seeds=[0,1] experiment.name=steer_functions_parking experiment.version=1
+#   benchmr -m +sweep=steer_functions                        # reduced: 4 planners x 7 steer functions x 3 seeds
+#   benchmr -m +sweep=steer_functions experiment.scale=paper # the paper: 150 x 150 grids, 10 s, 10 seeds
+experiment:
+  name: steer_functions
+  version: 1
+  scale: reduced
+  scales:
+    reduced: {size: 50, branches: 40, time_limit: 2.0, seeds: [0, 1, 2]}
+    paper: {size: 150, branches: 100, time_limit: 10.0, seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}
+defaults:
+  - override /env: random_indoor
+  - override /robot: car
+env:
+  width: ${experiment.scales.${experiment.scale}.size}
+  height: ${experiment.scales.${experiment.scale}.size}
+  branches: ${experiment.scales.${experiment.scale}.branches}
+  corridor_radius: 5
+time_limit: ${experiment.scales.${experiment.scale}.time_limit}
+control:
+  seeds: ${experiment.scales.${experiment.scale}.seeds}
+report:
+  figures: [success, distributions, anytime, time_split, paths, summary]
+hydra:
+  sweeper:
+    params:
+      planner: native_rrt,native_rrt_star,rrt,rrt_star
+      steer: linear,dubins,reeds_shepp,cc_dubins,cc_reeds_shepp,hc_reeds_shepp,posq
