@@ -90,6 +90,8 @@ class LatticePlanner(Planner):
 
     optimizing = True
     backend = NATIVE_SEARCH
+    #: whether the search runs from the start to the goal (AD* runs backward)
+    searches_forward = True
 
     def __init__(self, name: str = "lattice", primitives: str = "unicycle_0.25.mprim", nominal_speed: float = 0.2,
                  time_to_turn_45_degs: float = 0.6, heuristic: str = "dijkstra",
@@ -144,8 +146,11 @@ class LatticePlanner(Planner):
             return self._failed(started, "the goal lies outside the lattice")
         mask = np.zeros(lattice.state_count, dtype=np.bool_)
         mask[targets] = True
-        h = heuristic(lattice, goal_cells(lattice, targets), self.heuristic,
-                      origin=start // lattice.heading_count).ravel()
+        if self.searches_forward:
+            h = heuristic(lattice, goal_cells(lattice, targets), self.heuristic,
+                          origin=start // lattice.heading_count).ravel()
+        else:  # a backward search makes its own heuristic (to the start)
+            h = np.zeros(0)
         state = _Search(lattice, start, targets, mask, h, started, started + problem.time_limit)
         prepared = time.perf_counter() - started
         message = self._search(state)
@@ -240,8 +245,6 @@ class ARAStar(LatticePlanner):
         epsilon_decrement: the step between iterations (SBPL: 0.2).
     """
 
-    #: AD* searches backward (from the goal states to the start)
-    forward = True
 
     def __init__(self, name: str = "arastar", initial_epsilon: float = 3.0, epsilon_decrement: float = 0.2,
                  **options: Any) -> None:
@@ -269,7 +272,7 @@ class ARAStar(LatticePlanner):
         incons = np.empty(1024, dtype=np.int64)
         cache = np.zeros(lattice.nx * lattice.ny * len(a.cost), dtype=np.uint8)
         keys, items = _heap()
-        if self.forward:
+        if self.searches_forward:
             roots, target, h = np.array([state.start]), state.target_mask, state.h
             by_ptr, by_ids = a.by_start, a.by_start_ids
         else:  # backward: from every goal state to the start, with the heuristic to the start
@@ -291,14 +294,14 @@ class ARAStar(LatticePlanner):
         iteration, n_incons = 1, 0
         while True:
             status, size, keys, items, n_incons, incons, best = search.ara_improve(
-                eps, SLICE, self.forward, g, parent_primitive, closed, iteration, incons_flag, incons,
+                eps, SLICE, self.searches_forward, g, parent_primitive, closed, iteration, incons_flag, incons,
                 n_incons, keys, items, size, h, target, best, a.free, a.dx, a.dy, a.start_heading, a.end_heading,
                 a.cost, a.swept_start, a.swept, by_ptr, by_ids, cache, state.counters)
             now = time.perf_counter()
             if status == search.SOLVED:
                 if best < 0:
                     return "the lattice holds no path to the goal" if size == 0 else ""
-                poses, directions = self._chain(state, parent_primitive, best, self.forward)
+                poses, directions = self._chain(state, parent_primitive, best, self.searches_forward)
                 if not state.solutions or g[best] < state.solutions[-1][1]:
                     self._record(state, float(g[best]), eps, poses, directions)
                 if eps <= 1.0 or self.search_until_first_solution:
@@ -318,7 +321,7 @@ class ADStar(ARAStar):
     map never changes during a run, so AD*'s repair of edges whose cost rises (under-consistent states) never
     triggers and is not implemented."""
 
-    forward = False
+    searches_forward = False
 
     def __init__(self, name: str = "adstar", **options: Any) -> None:
         super().__init__(name=name, **options)
