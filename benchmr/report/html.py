@@ -22,7 +22,8 @@ _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1200px; padding: 0 1em; color: #222; }
 table { border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0 1em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; }
-td.number { text-align: right; font-variant-numeric: tabular-nums; }
+td.number { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+div.wide { overflow-x: auto; }
 th { background: #f2f2f2; }
 figure { margin: 1.5em 0; }
 figure img { max-width: 100%; border: 1px solid #ddd; }
@@ -95,7 +96,8 @@ def markdown_to_html(text: str) -> str:
                 rows.append([cell.strip() for cell in lines[i].strip().strip("|").split(" | ")])
                 i += 1
             right = [cell.endswith(":") and not cell.startswith(":") for cell in rows[1]] if len(rows) > 1 else []
-            out.append("<table><thead><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in rows[0]) + "</tr></thead>")
+            out.append('<div class="wide"><table><thead><tr>')
+            out.append("".join(f"<th>{_inline(c)}</th>" for c in rows[0]) + "</tr></thead>")
             out.append("<tbody>")
             for row in rows[2:]:
                 cells = [
@@ -103,7 +105,7 @@ def markdown_to_html(text: str) -> str:
                     for k, c in enumerate(row)
                 ]
                 out.append("<tr>" + "".join(cells) + "</tr>")
-            out.append("</tbody></table>")
+            out.append("</tbody></table></div>")
             continue
         if line.startswith("- "):
             out.append("<ul>")
