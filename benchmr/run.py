@@ -21,6 +21,7 @@ import importlib
 import json
 import math
 import os
+import signal
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -167,6 +168,9 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     outcome = run_isolated(
         lambda: _run_in_child(cfg, choices, scenario, steer, limits, motion_step),
         hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s, memory_limit=limits.memory_limit)
+    if outcome.status == "crashed" and outcome.exitcode in _STOP_SIGNALS:
+        # killed from outside (scancel, kill, a closing session), not by its own fault: no record, stop the job
+        raise KeyboardInterrupt(f"the run's process was stopped by {signal.Signals(-outcome.exitcode).name}")
     if outcome.status != "ok" or outcome.value is None:
         status, message = outcome.status, outcome.message
         if outcome.stage == "post" and status == "timeout":
@@ -180,6 +184,10 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     record.update(child.record)
     isolation_time = max(0.0, outcome.wall_time_s - child.elapsed_s)
     return _finish(record, child.status, child.message, output_dir, started_at, clock, isolation_time)
+
+
+#: exit codes of a child stopped from outside (SIGTERM, SIGINT, SIGHUP): the run is interrupted, not crashed
+_STOP_SIGNALS = (-signal.SIGTERM, -signal.SIGINT, -signal.SIGHUP)
 
 
 @dataclass(frozen=True)
@@ -241,19 +249,20 @@ def run_limits(cfg: DictConfig) -> RunLimits:
 
 
 def default_memory_limit_gib(workers: int | None = None) -> float:
-    """A memory limit per run below the machine's memory divided by the workers (GiB): 80 % of that share.
-
-    ``workers`` defaults to the sweep's worker count (``BENCHMR_SWEEP_WORKERS``), else the number of cores.
-    """
+    """A memory limit per run below the memory each worker has (GiB): 80 % of the machine's memory divided by
+    the workers running on it (``BENCHMR_SWEEP_WORKERS``, at most the cores), or of a Slurm job's memory."""
+    slurm = os.environ.get("SLURM_MEM_PER_NODE") or os.environ.get("SLURM_MEM_PER_CPU")
+    if slurm and slurm.isdigit():  # MiB allocated to this cluster job (per CPU: this job runs on one)
+        return round(0.8 * int(slurm) / 1024, 1)
     if workers is None:
         with contextlib.suppress(ValueError):
             workers = int(os.environ.get("BENCHMR_SWEEP_WORKERS", "0")) or None
+    cores = os.cpu_count() or 1
     try:
         total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (ValueError, OSError):
         return 4.0
-    share = total / max(1, workers or os.cpu_count() or 1)
-    return round(0.8 * share / 2**30, 1)
+    return round(0.8 * total / max(1, min(workers or cores, cores)) / 2**30, 1)
 
 
 _scenario_cache: tuple[str, Scenario] | None = None

@@ -54,6 +54,7 @@ class BenchmrSweeperConf:
     resume: bool = True  # skip jobs finished by an earlier invocation of the same sweep
     report: bool = True  # run the report stage at the end
     split: bool = True  # split jobs into parts of their seeds when there are fewer than four jobs per worker
+    cancel_on_interrupt: bool = True  # Ctrl-C or SIGTERM cancels submitted cluster jobs (false: leave them running)
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
@@ -161,8 +162,10 @@ class ProgressBar:
 
 class BenchmrSweeper(BasicSweeper):
     def __init__(self, max_batch_size: int | None = None, params: dict[str, str] | None = None,
-                 resume: bool = True, report: bool = True, split: bool = True) -> None:
+                 resume: bool = True, report: bool = True, split: bool = True,
+                 cancel_on_interrupt: bool = True) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
+        self.cancel_on_interrupt = cancel_on_interrupt
         self.resume = resume
         self.report = report
         self.split = split
@@ -219,7 +222,7 @@ class BenchmrSweeper(BasicSweeper):
                 for first in range(0, len(tasks), batch_size):
                     batch = tasks[first : first + batch_size]
                     try:
-                        results = list(self.launcher.launch(batch, initial_job_idx=first))
+                        results = self._launch(batch, first, sweep_dir, total, started)
                     except Exception as exc:  # a worker or a cluster job died: what it finished is on disk
                         problems.append(f"the launcher lost jobs of this sweep: {type(exc).__name__}: "
                                         f"{str(exc).splitlines()[0] if str(exc) else ''}")
@@ -240,6 +243,24 @@ class BenchmrSweeper(BasicSweeper):
                   "(finished runs are kept)", file=sys.stderr)
             raise SystemExit(1)
         return returns
+
+    def _launch(self, batch: list[list[str]], first: int, sweep_dir: Path, total: int,
+                started: float) -> list[JobReturn]:
+        """Launch a batch; through submitit, wait for every job, print their ids and progress (cluster.py)."""
+        assert self.launcher is not None
+        if not type(self.launcher).__module__.startswith("hydra_plugins.hydra_submitit_launcher"):
+            return list(self.launcher.launch(batch, initial_job_idx=first))
+        from hydra_plugins.benchmr_plugins import cluster
+
+        def progress() -> str:
+            try:
+                marks = (sweep_dir / ".progress").read_bytes()
+            except OSError:
+                marks = b""
+            return progress_text(marks, total, started)
+
+        return cluster.launch(self.launcher, batch, first, progress,  # type: ignore[arg-type]
+                              cancel_on_interrupt=self.cancel_on_interrupt)
 
     def _reasons(self, states: dict[tuple[str, ...], str], todo: list[list[str]]) -> str:
         """Why jobs run again: their marker's config files changed, or records are missing."""
