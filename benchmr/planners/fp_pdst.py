@@ -28,6 +28,7 @@ from benchmr.planners.propagation import (
     CLOSEST_NODE,
     ITERATIONS,
     NODES,
+    PROPAGATION,
     PROPAGATIONS,
     TESTED,
     WITNESSES,
@@ -110,6 +111,7 @@ class FpPdst(Planner):
     """
 
     name = "fp_pdst"
+    backend = PROPAGATION
 
     def __init__(self, goal_bias: float = 0.05, propagation_step_size: float = 0.1, min_control_duration: int = 2,
                  max_control_duration: int = 10, max_iterations: int = 0, name: str | None = None) -> None:

@@ -37,6 +37,7 @@ from benchmr.planners.propagation import (
     CLOSEST_NODE,
     ITERATIONS,
     NODES,
+    PROPAGATION,
     PROPAGATIONS,
     TESTED,
     WITNESSES,
@@ -128,6 +129,7 @@ class FpSst(Planner):
 
     name = "fp_sst"
     optimizing = True
+    backend = PROPAGATION
 
     def __init__(self, goal_bias: float = 0.05, selection_radius: float = 0.2, pruning_radius: float = 0.1,
                  propagation_step_size: float = 0.1, min_control_duration: int = 2, max_control_duration: int = 10,

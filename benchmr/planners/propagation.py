@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from benchmr.backends.base import Backend
 from benchmr.core.path import Trajectory
 from benchmr.core.problem import Problem
 from benchmr.dynamics.equations import bound, wrap
@@ -315,3 +316,65 @@ def specialized(pose_free: Any) -> ModuleType:
     spec.loader.exec_module(module)
     _SPECIALIZED[id(pose_free)] = module
     return module
+
+
+def warm_up_kernels() -> None:
+    """Compile (first time on a machine) or load the propagation loops for every shipped collision kernel — the
+    grid's point and footprint tests and the polygon world's — and both models, in the parent process, so that
+    no run's child compiles them under its hard time limit. Idempotent and cheap after the first call of a
+    process (the specialised modules are kept)."""
+    global _WARM
+    if _WARM:
+        return
+    from benchmr.check import trivial_scenario
+    from benchmr.environments.polygon import PolygonEnvironment
+    from benchmr.geometry import Pose
+    from benchmr.robots import point_robot, polygon_robot
+    from benchmr.scenario import GoalTolerance, Scenario
+
+    square = [[[8.0, 8.0], [9.0, 8.0], [9.0, 9.0], [8.0, 9.0]]]
+    world = PolygonEnvironment(square, bounds=[0.0, 0.0, 20.0, 20.0], start=[3.0, 3.0, 0.0], goal=[15.0, 14.0, 0.0])
+    car = polygon_robot("car", [[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]])
+    scenarios = [trivial_scenario(point_robot()), trivial_scenario(car),
+                 Scenario(world, car, Pose(3.0, 3.0, 0.0), Pose(15.0, 14.0, 0.0), GoalTolerance(0.1, 0.1))]
+    states = {3: np.array([[3.0, 3.0, 0.0]]), 5: np.array([[3.0, 3.0, 0.0, 0.0, 0.0]])}
+    for scenario in scenarios:
+        kernel = scenario.collision_checker.kernel()
+        core = specialized(kernel.pose_free)
+        for dim, kind, params in ((3, 0, np.array([1.1])), (5, 1, np.array([1.1, -1.5, 1.5, -1.5, 1.5]))):
+            state = states[dim]
+            control = np.array([[1.0, 0.1]])
+            core.propagate_while_valid(kind, params, 0.01, state[0], control[0], 1, 0.1, kernel.args, 0.1, 0.0)
+            core.checked_steps(kind, params, 0.01, state, control, 0.1, kernel.args, 0.1, 0.0)
+    _warm_planners(scenarios)
+    _WARM = True
+
+
+_WARM = False
+
+
+def _warm_planners(scenarios: list[Any]) -> None:
+    """One iteration of fp_sst and fp_pdst on each scenario with each model (compiles their loops)."""
+    from benchmr.dynamics.steer import KinematicCarSteer, KinematicSingleTrackSteer
+    from benchmr.objectives.path_length import PathLength
+    from benchmr.planners.fp_pdst import FpPdst
+    from benchmr.planners.fp_sst import FpSst
+
+    for scenario in scenarios:
+        for steer in (KinematicCarSteer(), KinematicSingleTrackSteer()):
+            problem = Problem(scenario, steer, scenario.collision_checker, PathLength(), 1.0, 0.1, 0)
+            FpSst(max_iterations=1).solve(problem)
+            FpPdst(max_iterations=1).solve(problem)
+
+
+class PropagationBackend(Backend):
+    """benchmr's own compiled code, with the propagation loops compiled (or loaded) in the parent."""
+
+    name = "native"
+
+    def prepare_parent(self) -> None:
+        warm_up_kernels()
+
+
+#: the backend of fp_sst and fp_pdst
+PROPAGATION = PropagationBackend()

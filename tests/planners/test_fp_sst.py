@@ -84,3 +84,11 @@ def test_grid_nearest_is_exact() -> None:
         found, distance = grid_nearest(query, grid, head, following, states, usable)
         brute = [state_distance(s, query) if u else np.inf for s, u in zip(states, usable, strict=True)]
         assert found == int(np.argmin(brute)) and distance == pytest.approx(min(brute))
+
+
+@pytest.mark.slow
+def test_the_backend_compiles_every_shipped_collision_kernel_in_the_parent() -> None:
+    from benchmr.planners import propagation
+
+    propagation.PROPAGATION.prepare_parent()
+    assert propagation._WARM and len(propagation._SPECIALIZED) >= 3  # grid point, grid footprint, polygon

@@ -28,12 +28,18 @@ import numpy as np
 from ompl import base as ob
 from ompl import control as oc
 
-from benchmr.backends.ompl import OMPL
+from benchmr.backends.ompl import OmplBackend
 from benchmr.backends.ompl.planners import parse_settings
 from benchmr.dynamics.models import Model
 from benchmr.dynamics.steer import propagation_model
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
-from benchmr.planners.propagation import PropagationSettings, check_durations, specialized, trajectory_of
+from benchmr.planners.propagation import (
+    PropagationSettings,
+    check_durations,
+    specialized,
+    trajectory_of,
+    warm_up_kernels,
+)
 from benchmr.steering.base import SteerFunction
 
 #: the control planners the wheel constructs: each declared parameter with its OMPL default and typed setter (None:
@@ -46,6 +52,18 @@ CONTROL_PARAMETERS: dict[str, dict[str, tuple[bool | float | int, str | None]]] 
 }
 
 
+class OmplPropagationBackend(OmplBackend):
+    """The OMPL backend, which also compiles (or loads) benchmr's propagation loops in the parent process."""
+
+    def prepare_parent(self) -> None:
+        super().prepare_parent()
+        warm_up_kernels()
+
+
+#: the backend of the OMPL control planners
+OMPL_PROPAGATION = OmplPropagationBackend()
+
+
 class OmplControlPlanner(Planner):
     """An OMPL control planner with forward propagation of the steer option's model (see the module doc).
 
@@ -56,7 +74,7 @@ class OmplControlPlanner(Planner):
         min_control_duration, max_control_duration: a control's duration bounds, in propagation steps.
     """
 
-    backend = OMPL
+    backend = OMPL_PROPAGATION
 
     def __init__(self, ompl_name: str, params: Mapping[str, Any] | None = None, propagation_step_size: float = 0.1,
                  min_control_duration: int = 2, max_control_duration: int = 10, name: str | None = None) -> None:
