@@ -24,9 +24,6 @@ env:
 time_limit: ${experiment.scales.${experiment.scale}.time_limit}
 control:
   seeds: ${experiment.scales.${experiment.scale}.seeds}
-isolation:
-  grace: 60.0   # s: the first run of a collision kernel compiles benchmr's propagation loops in its child (once
-                # per machine, seconds to a minute); later runs load them from numba's cache
 report:
   figures: [success, distributions, summary]
 hydra:
