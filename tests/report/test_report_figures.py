@@ -434,8 +434,11 @@ def test_paths_legend_is_outside_the_maps(data: ReportData) -> None:
         "start",
         "goal",
         "smoothed",
+        "approximate (short of goal)",  # rrt_star at ratio 0.2, seed 2: drawn dotted
         "robot footprint",
     ]
+    dotted = [line for ax in figure.axes for line in ax.lines if line.get_linestyle() == ":"]
+    assert len(dotted) == 1
 
 
 def test_save_figure_writes_png_at_its_resolution_and_a_pdf(tmp_path: Path) -> None:

@@ -98,7 +98,8 @@ def _pose_tips(pose: Sequence[float], length: float) -> tuple[list[float], list[
 def paths_figure(data: ReportData) -> Figure:
     """Paths over the environment map, one panel per scenario (a few at most; a column per steer function where
     it varies), one colour per planner, with the robot's footprint at intervals along each planner's first
-    path and the start (green) and goal (red) poses as arrows; smoothed paths dashed."""
+    path and the start (green) and goal (red) poses as arrows; smoothed paths dashed, approximate paths (which stop
+    short of the goal) dotted."""
     raw = found_rows(require_runs(data))
     raw = raw[raw["record"] != ""]
     if raw.empty:
@@ -117,7 +118,7 @@ def paths_figure(data: ReportData) -> Figure:
     axes = figure.subplots(nrows, ncols, squeeze=False).ravel()
     for ax in axes[len(panels) :]:
         ax.set_visible(False)
-    smoothed_drawn = footprints_drawn = several_runs = False
+    smoothed_drawn = footprints_drawn = several_runs = approximate_drawn = False
     for ax, (scenario, steer) in zip(axes, panels, strict=False):
         rows = raw[raw["scenario_id"] == scenario]
         if steer is not None:
@@ -141,11 +142,14 @@ def paths_figure(data: ReportData) -> Figure:
                 trajectory = np.asarray(record["paths"]["raw"]["trajectory"], dtype=float)
                 if len(trajectory) < 2:
                     continue
+                approximate = record["status"] == "approximate"  # stops short of the goal: dotted, as in the legend
+                approximate_drawn |= approximate
                 ax.plot(
                     trajectory[:, 0],
                     trajectory[:, 1],
                     color=colours[planner],
                     linewidth=1.5 if k == 0 else 0.8,
+                    linestyle=":" if approximate else "-",
                     alpha=1.0 if k == 0 else 0.55,
                     zorder=3,
                 )
@@ -184,6 +188,8 @@ def paths_figure(data: ReportData) -> Figure:
     ]
     if smoothed_drawn:
         handles.append(Line2D([], [], color="black", linestyle="--", linewidth=1.0, label="smoothed"))
+    if approximate_drawn:
+        handles.append(Line2D([], [], color="black", linestyle=":", linewidth=1.5, label="approximate (short of goal)"))
     if footprints_drawn:
         handles.append(Patch(fill=False, edgecolor="black", linewidth=0.7, label="robot footprint"))
     figure.legend(
