@@ -192,7 +192,7 @@ def _centre(x: float, y: float, heading: float, vec: tuple) -> tuple:
 
 @njit(cache=True)
 def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarray, root: int,
-               values: np.ndarray) -> float:
+               values: np.ndarray, best: float = math.inf) -> float:
     """Solve one word from pose ``a`` to pose ``b``: its length (m), ``inf`` when it has no solution (``NO_ROOT``
     when neither root has one); fills
     ``values[e]`` (f8[5]) with the deflection (rad) of turn e or the length (m) of straight e.
@@ -275,14 +275,32 @@ def solve_word(a: np.ndarray, b: np.ndarray, word: np.ndarray, params: np.ndarra
         values[1] = _mod2pi(mid[E_SIDE] * mid[E_DIR] * (psi_last - psi1))
     values[0] = _mod2pi(first[E_SIDE] * first[E_DIR] * (psi1 - a[2]))
     values[n - 1] = _mod2pi(last[E_SIDE] * last[E_DIR] * (b[2] - psi_last))
+    # the cheap parts first: a word that cannot beat ``best`` stops before its elementary turns' Fresnel integrals
     total = 0.0
+    deferred = 0
     for e in range(n):
         el = word[e]
         if el[E_KIND] == STRAIGHT:
             total += values[e]
+        elif el[E_KS] == 0.0 and el[E_KE] == 0.0 and 0.0 < values[e] < params[P_DMIN]:
+            total += _chord(values[e], params)  # an elementary turn is at least as long as its chord
+            deferred += 1
         else:
             total += turn_length(values[e], el[E_KS], el[E_KE], params)
+        if total >= best:
+            return math.inf
+    if deferred:
+        for e in range(n):
+            el = word[e]
+            if el[E_KIND] == TURN and el[E_KS] == 0.0 and el[E_KE] == 0.0 and 0.0 < values[e] < params[P_DMIN]:
+                total += turn_length(values[e], 0.0, 0.0, params) - _chord(values[e], params)
     return total
+
+
+@njit(cache=True)
+def _chord(delta: float, params: np.ndarray) -> float:
+    """The straight distance (m) between the ends of a CC turn of deflection ``delta`` (rad)."""
+    return 2.0 * (params[P_XO] * math.cos(0.5 * delta) + params[P_YO] * math.sin(0.5 * delta))
 
 
 @njit(cache=True)
@@ -309,6 +327,14 @@ def _solve_equal_middle(word: np.ndarray, params: np.ndarray, dx: float, dy: flo
     """Reeds and Shepp's CCCC words (C|CC|C, CC|CC): the two middle turns deflect by the same ``u`` in [0, π].
     ``|offset(u)| = dist`` is solved by bracketing on a grid and regula falsi; ``root`` picks the bracket.
     Returns ``(ok, heading after the first turn, heading at the start of the last, u)``."""
+    reach = 0.0  # |offset(u)| never exceeds the sum of the three links' lengths
+    prev = _end_vec(word[0, E_KE], word[0, E_SIDE], word[0, E_DIR], params)
+    for e in range(1, 4):
+        start = _start_vec(word[e, E_KS], word[e, E_SIDE], word[e, E_DIR], params)
+        reach += math.hypot(start[0] - prev[0], start[1] - prev[1])
+        prev = _end_vec(word[e, E_KE], word[e, E_SIDE], word[e, E_DIR], params)
+    if dist > reach:
+        return False, 0.0, 0.0, 0.0
     found = -1
     previous_u, previous_f = 0.0, 0.0
     lo, hi, f_lo, f_hi = 0.0, 0.0, 0.0, 0.0
@@ -367,7 +393,7 @@ def best_word(a: np.ndarray, b: np.ndarray, words: np.ndarray, params: np.ndarra
     values = np.zeros(MAX_ELEMENTS)
     for w in range(words.shape[0]):
         for root in range(2):
-            length = solve_word(a, b, words[w], params, root, values)
+            length = solve_word(a, b, words[w], params, root, values, best_length)
             if length == NO_ROOT:
                 break
             if length < best_length:
