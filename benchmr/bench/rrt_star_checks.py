@@ -14,7 +14,8 @@ from pathlib import Path
 from omegaconf import open_dict
 
 from benchmr.bench.common import compose_run
-from benchmr.run import run
+from benchmr.components import build
+from benchmr.run import compose_scenario, run
 
 #: Bench-MR's RRT* with Reeds-Shepp on that map in 2 s (the issue's reference)
 REFERENCE_CHECKS = 1.0e5
@@ -26,6 +27,10 @@ def bench_rrt_star_checks(overrides: Sequence[str], runs: int) -> None:
           f"Bench-MR's reference: {REFERENCE_CHECKS:.2g} checks in 2 s")
     for planner in ("rrt_star", "native_rrt_star"):
         cfg, choices = compose_run([*SETUP, f"planner={planner}", *overrides])
+        prepare = getattr(build(cfg.planner, "planner", planner).backend, "prepare_problem", None)
+        if prepare is not None:  # compile the native loop here, not in the runs' children (see native_rrt)
+            prepare(compose_scenario(cfg, choices), build(cfg.steer, "steer", choices["steer"]),
+                    float(cfg.motion_check_step))
         checks, shares, statuses = [], [], []
         with tempfile.TemporaryDirectory() as folder:
             for seed in range(runs):
