@@ -143,11 +143,13 @@ class HugePathPlanner(Planner):
 
 
 class WorkerKillingPlanner(Planner):
-    """Kills the process that runs the sweep's job (not only its own child): a dead worker, a lost node."""
+    """Kills, after ``delay_s``, the process that runs the sweep's job (not only its own child): a dead worker, a
+    lost node."""
 
-    def __init__(self) -> None:
+    def __init__(self, delay_s: float = 0.0) -> None:
         import signal
 
+        time.sleep(delay_s)
         os.kill(os.getppid(), signal.SIGKILL)
 
     def solve(self, problem: Problem) -> PlanResult:

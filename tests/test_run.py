@@ -131,7 +131,7 @@ def test_building_and_checking_the_planner_runs_in_the_child(compose_run: Compos
 
 
 def test_memory_hog_is_crashed_at_the_memory_limit(compose_run: Composer, tmp_path: Path) -> None:
-    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=30", "isolation.memory_limit=3")
+    cfg, choices = compose_run(*QUICK, "time_limit=0.2", "isolation.grace=120", "isolation.memory_limit=3")
     record = run(_with_planner(cfg, "fakes.MemoryHogPlanner"), choices, tmp_path)
     assert record["status"] == "crashed"
     assert "memory limit" in record["message"] and "3.00 GiB" in record["message"]

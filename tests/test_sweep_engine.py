@@ -201,11 +201,13 @@ def test_progress_bar_reads_the_progress_file(tmp_path: Path) -> None:
 
 
 def test_a_dead_worker_loses_only_its_runs_and_the_sweep_says_so(tmp_path: Path) -> None:
-    user_planner(tmp_path, "killer", "_target_: fakes.WorkerKillingPlanner\n")
-    result = benchmr("-m", *FAST, "planner=killer,rrt", "control.seeds=[0,1]", "hydra.launcher.n_jobs=2",
+    user_planner(tmp_path, "killer", "_target_: fakes.WorkerKillingPlanner\ndelay_s: 3.0\n")
+    # rrt's job finishes while the killer waits, then the killer's job takes its worker down
+    result = benchmr("-m", *FAST, "planner=rrt,killer", "control.seeds=[0,1]", "hydra.launcher.n_jobs=2",
                      "hydra.sweep.dir=sweep", "hydra.sweeper.split=false", cwd=tmp_path)
     assert result.returncode == 1
     assert "the launcher lost jobs of this sweep" in result.stderr
-    assert "left no record" in result.stderr
+    assert "2 runs left no record" in result.stderr
     assert "Traceback" not in result.stderr
+    assert len(records_below(tmp_path / "sweep")) == 2
     assert (tmp_path / "sweep" / "report" / "summary.md").is_file()

@@ -14,6 +14,7 @@
 import contextlib
 import fcntl
 import hashlib
+import importlib
 import json
 import logging
 import os
@@ -250,7 +251,7 @@ class BenchmrSweeper(BasicSweeper):
         assert self.launcher is not None
         if not type(self.launcher).__module__.startswith("hydra_plugins.hydra_submitit_launcher"):
             return list(self.launcher.launch(batch, initial_job_idx=first))
-        from hydra_plugins.benchmr_plugins import cluster
+        cluster = importlib.import_module("hydra_plugins.benchmr_plugins.cluster")  # submitit: imported when used
 
         def progress() -> str:
             try:
@@ -259,8 +260,9 @@ class BenchmrSweeper(BasicSweeper):
                 marks = b""
             return progress_text(marks, total, started)
 
-        return cluster.launch(self.launcher, batch, first, progress,  # type: ignore[arg-type]
-                              cancel_on_interrupt=self.cancel_on_interrupt)
+        returns: list[JobReturn] = cluster.launch(self.launcher, batch, first, progress,
+                                                  cancel_on_interrupt=self.cancel_on_interrupt)
+        return returns
 
     def _reasons(self, states: dict[tuple[str, ...], str], todo: list[list[str]]) -> str:
         """Why jobs run again: their marker's config files changed, or records are missing."""

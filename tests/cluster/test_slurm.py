@@ -75,8 +75,11 @@ def test_sweep_on_slurm_writes_records_markers_and_resumes(tmp_path: Path) -> No
     assert {p: p.stat().st_mtime_ns for p in mtimes} == mtimes
 
 
+SLOW = ["planner=rrt_star,informed_rrt_star", "time_limit=0.5", "control.runs=12", "hydra.sweeper.split=false"]
+
+
 def test_cancelled_job_is_reported_and_the_rest_finishes(tmp_path: Path) -> None:
-    arguments = [*FAST, "planner=rrt_star,informed_rrt_star", "time_limit=0.5", "control.runs=12", "hydra.sweeper.split=false"]
+    arguments = [*FAST, *SLOW]
     process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                cwd=tmp_path, env=environment())
     sweep = tmp_path / "sweep"
@@ -84,7 +87,7 @@ def test_cancelled_job_is_reported_and_the_rest_finishes(tmp_path: Path) -> None
     array = sorted(p.name for p in (sweep / ".submitit").iterdir() if "_" in p.name)
     assert array, "no array task folders under .submitit/"
     subprocess.run(["scancel", array[-1]], check=True)
-    stdout, stderr = process.communicate(timeout=600)
+    _, stderr = process.communicate(timeout=600)
     assert process.returncode == 1, stderr[-3000:]
     assert "Traceback" not in stderr
     assert "left no record" in stderr
@@ -94,7 +97,7 @@ def test_cancelled_job_is_reported_and_the_rest_finishes(tmp_path: Path) -> None
 
 
 def test_ctrl_c_cancels_the_submitted_jobs(tmp_path: Path) -> None:
-    arguments = [*FAST, "planner=rrt_star,informed_rrt_star", "time_limit=0.5", "control.runs=12", "hydra.sweeper.split=false"]
+    arguments = [*FAST, *SLOW]
     process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                cwd=tmp_path, env=environment())
     sweep = tmp_path / "sweep"
