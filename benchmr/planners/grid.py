@@ -75,8 +75,9 @@ class GridSearchPlanner(Planner):
                     and segment_free(free, point[0], point[1], float(column), float(row), radius)):
                 return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=0,
                                   collision_checks=int(counters[1]), parameters=self.parameters(),
-                                  message=f"the {label} or its way to its cell's centre is blocked in the raster "
-                                          f"(cell {cell:g} m, robot radius {radius:.2f} cells)")
+                                  message=f"the robot's circumscribed disc (radius {radius * cell:.2f} m: grid "
+                                          f"planners check a footprint as that disc) at the {label} or on its way "
+                                          f"to its cell's centre meets a blocked cell of the {cell:g} m raster")
             ends.append(row * nx + column)
         g, parent = grid_search(free, ends[0], ends[1], radius, self.any_angle, counters)
         nodes, checks = int(counters[0]), int(counters[1])
