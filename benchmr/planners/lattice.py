@@ -78,8 +78,10 @@ class LatticePlanner(Planner):
         primitives: a shipped ``.mprim`` file name or a path.
         nominal_speed: forward speed (m/s) of the cost.
         time_to_turn_45_degs: seconds per 45° turned in place.
-        heuristic: ``dijkstra`` (the heading-free relaxation's exact cost-to-go, obstacles included) or
-            ``euclidean`` (SBPL's Euclidean distance over the speed); both admissible.
+        heuristic: ``euclidean`` (SBPL's Euclidean distance over the speed) or ``dijkstra`` (the heading-free
+            relaxation's exact cost-to-go, obstacles included); both admissible. On Berlin_0_256 rows the
+            Euclidean one reached ARA*'s first solution about twice as fast: the inflated search follows the
+            obstacle-aware one into gaps that the primitives cannot turn into.
         goal_tolerance_x, goal_tolerance_y: a goal box (m); ``null``: the scenario's goal radius.
         goal_tolerance_theta: heading tolerance (rad); ``null``: the scenario's.
         search_until_first_solution: stop at the first solution.
@@ -94,7 +96,7 @@ class LatticePlanner(Planner):
     searches_forward = True
 
     def __init__(self, name: str = "lattice", primitives: str = "unicycle_0.25.mprim", nominal_speed: float = 0.2,
-                 time_to_turn_45_degs: float = 0.6, heuristic: str = "dijkstra",
+                 time_to_turn_45_degs: float = 0.6, heuristic: str = "euclidean",
                  goal_tolerance_x: float | None = None, goal_tolerance_y: float | None = None,
                  goal_tolerance_theta: float | None = None, search_until_first_solution: bool = False,
                  generate: dict[str, Any] | None = None) -> None:

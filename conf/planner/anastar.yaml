@@ -7,7 +7,8 @@ generate: null     # or generated primitives instead: {turning_radius: 4.0, reso
                    #   forward: true, backward: true, turn_in_place: true} (m, m, count)
 nominal_speed: 0.2                # m/s, SBPL's cost: time = length / speed (Bench-MR's sbpl.forward_velocity)
 time_to_turn_45_degs: 0.6         # s, turns in place (Bench-MR's sbpl.time_to_turn_45_degs_in_place)
-heuristic: dijkstra               # dijkstra (heading-free lattice relaxation, obstacles included) or euclidean
+heuristic: euclidean              # euclidean (distance over the speed, SBPL's) or dijkstra (heading-free lattice
+                                  #   relaxation with obstacles: more informed, but slower to a first solution)
 search_until_first_solution: false  # Bench-MR: false (search for the whole time limit)
 goal_tolerance_x: null            # m, a goal box with goal_tolerance_y; null: the scenario's goal radius
 goal_tolerance_y: null

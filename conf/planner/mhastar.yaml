@@ -8,7 +8,7 @@ generate: null     # or generated primitives instead: {turning_radius: 4.0, reso
                    #   forward: true, backward: true, turn_in_place: true} (m, m, count)
 nominal_speed: 0.2                # m/s, SBPL's cost: time = length / speed (Bench-MR's sbpl.forward_velocity)
 time_to_turn_45_degs: 0.6         # s, turns in place (Bench-MR's sbpl.time_to_turn_45_degs_in_place)
-heuristic: dijkstra               # the anchor's: dijkstra (heading-free lattice relaxation) or euclidean
+heuristic: euclidean              # the anchor's: euclidean or dijkstra (heading-free lattice relaxation)
 w1: 2.0                           # inflation of both heuristics
 w2: 1.5                           # how far the inadmissible search may lead the anchor
 search_until_first_solution: false  # MHA* is one search: no effect
