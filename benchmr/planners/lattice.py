@@ -308,6 +308,8 @@ class ARAStar(LatticePlanner):
                     self._record(state, float(g[best]), eps, poses, directions)
                 if eps <= 1.0 or self.search_until_first_solution:
                     return "optimal in lattice cost (ε = 1)" if eps <= 1.0 else "stopped at the first solution"
+                if time.perf_counter() >= state.deadline:
+                    return f"time limit reached after ε {eps:g}"
                 eps = max(1.0, eps - self.epsilon_decrement)
                 iteration += 1
                 keys, items, size = search.ara_reopen(eps, g, closed, iteration, incons_flag, incons, n_incons,
@@ -364,6 +366,8 @@ class ANAStar(LatticePlanner):
                 self._record(state, best_cost, float(bound[0]), poses, directions)
                 if self.search_until_first_solution:
                     return "stopped at the first solution"
+                if time.perf_counter() >= state.deadline:
+                    return f"time limit reached (bound E {bound[0]:.3g})"
                 keys, items, size = search.ana_rekey(g, queued, keys, items, size, state.h, best_cost,
                                                      lattice.heading_count)
             if time.perf_counter() >= state.deadline:
