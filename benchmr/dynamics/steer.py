@@ -26,11 +26,10 @@ import numpy as np
 from numba import njit
 
 from benchmr.dynamics.models import BENCHMR_BOUND, INTEGRATION_STEP, KinematicCarModel, KinematicSingleTrackModel, Model
-from benchmr.steering.base import SteerFunction, SteerKernel
+from benchmr.steering.base import CompiledSteer, NearestMetric, SteerFunction, SteerKernel
 from benchmr.steering.reeds_shepp import (
     NO_PATH,
     ZERO,
-    ReedsSheppSteer,
     _pose_on,
     reeds_shepp_distance,
     reeds_shepp_interpolate,
@@ -79,18 +78,35 @@ def piecewise_sample(a: np.ndarray, b: np.ndarray, max_step: float, rotation_rad
     return out
 
 
-class PropagationSteer(ReedsSheppSteer):
-    """A forward-propagation model as a steer option (see the module doc)."""
+class PropagationSteer(CompiledSteer):
+    """A forward-propagation model as a steer option (see the module doc).
+
+    Its curves' radius is the model's (``curve_radius``, from the robot's wheelbase and the steering bound), not
+    the robot's ``turning_radius``: the attribute has another name so that nothing mistakes one for the other.
+    """
 
     name = "propagation"
+    reverses = True
+    symmetric = True
     #: whether the model can drive this steer function's curves (then geometric planners may plan with it)
     drives_curves = False
 
     def __init__(self, model: Model) -> None:
         self.model = model
-        super().__init__(model.min_turning_radius)
+        radius = model.min_turning_radius
+        if not (math.isfinite(radius) and radius > 0):
+            raise ValueError(f"steer {self.name}: the model's minimum turning radius L / tan(max |δ|) must be a "
+                             f"finite number > 0 (m), got {radius!r}: give a steering_angle bound other than 0")
+        self.curve_radius = float(radius)
         self._kernel = SteerKernel(reeds_shepp_distance, reeds_shepp_interpolate, piecewise_sample,
-                                   np.array([self.turning_radius]))
+                                   np.array([self.curve_radius]))
+
+    def kernel(self) -> SteerKernel:
+        return self._kernel
+
+    @property
+    def nearest_metric(self) -> NearestMetric:
+        return NearestMetric("reeds_shepp", self.curve_radius, exact=True)
 
 
 class KinematicCarSteer(PropagationSteer):

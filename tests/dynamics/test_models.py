@@ -106,7 +106,7 @@ def test_state_metric_is_se2_plus_the_further_components() -> None:
 
 def test_model_steer_options_carry_their_model() -> None:
     car = KinematicCarSteer(wheelbase=1.1)
-    assert car.turning_radius == pytest.approx(1.1 / math.tan(1.5))
+    assert car.curve_radius == pytest.approx(1.1 / math.tan(1.5))
     assert propagation_model(car, "fp_rrt") is car.model and car.drives_curves
     assert geometric_refusal(car, "rrt") is None
     track = KinematicSingleTrackSteer()
@@ -119,7 +119,7 @@ def test_model_steer_options_carry_their_model() -> None:
 def test_the_car_drives_its_reeds_shepp_curves() -> None:
     """A turn of the steer option's curve is the car's arc at full steering: same radius, same end pose."""
     car = KinematicCarSteer()
-    radius = car.turning_radius
+    radius = car.curve_radius
     end = car.model.propagate([0.0, 0.0, 0.0], [1.0, 1.5], math.pi / 2 * radius)[-1]
     assert end[:2] == pytest.approx([radius, radius], abs=1e-6) and end[2] == pytest.approx(math.pi / 2, abs=1e-6)
     assert car.distance(np.zeros(3), end) == pytest.approx(math.pi / 2 * radius, rel=1e-6)
