@@ -47,6 +47,8 @@ class ChompSmoother(Smoother):
     """
 
     name = "chomp"
+    #: its poses are a trajectory (dense positions with headings), not waypoints for the steer function to join
+    returns_trajectory = True
 
     def __init__(self, nodes: int = 100, alpha: float = 0.05, epsilon: float = 4.0, gamma: float = 0.8,
                  error_tolerance: float = 1e-6, max_iterations: int = 1500) -> None:
