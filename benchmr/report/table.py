@@ -17,6 +17,7 @@ import hashlib
 import json
 import multiprocessing
 import os
+import tempfile
 import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -28,7 +29,7 @@ import pandas as pd
 
 from benchmr.components import GROUPS
 from benchmr.metrics.definitions import Metric, MetricMapping
-from benchmr.records import METRIC_BLOCK, RECORD_FILE, RecordError, read_record
+from benchmr.records import METRIC_BLOCK, RECORD_FILE, SCHEMA_VERSION, RecordError, read_record
 
 #: statuses whose runs say nothing about the planner (the scenario or the config was at fault): left out of the
 #: success shares and of the summary tables, but kept in the runs table
@@ -120,10 +121,83 @@ def _read_all(root: Path, paths: list[Path]) -> list[_Read]:
         return [read for chunk in pool.map(_read_chunk, [root] * len(chunks), chunks) for read in chunk]
 
 
+#: the folder (hidden, so never read as records) below a sweep folder where the flattened records are cached
+CACHE_FOLDER = ".benchmr-report-cache"
+#: the file that marks a sweep folder Hydra made, the only folders the report caches into
+SWEEP_MARKER = "multirun.yaml"
+#: bump when :func:`flatten_record` or :func:`progress_rows` change what they return
+CACHE_FORMAT = 1
+
+
+def _cache_key() -> list[Any]:
+    """What the cached rows depend on besides the files: the cache format, the record schema and the metrics (as
+    JSON gives it back)."""
+    return [CACHE_FORMAT, SCHEMA_VERSION, list(METRIC_BLOCK), list(GROUPS)]
+
+
+_CacheEntries = dict[str, list[Any]]  # relative path -> [size, mtime_ns, rows, progress rows]
+
+
+def _load_cache(root: Path) -> _CacheEntries:
+    """The cached rows (JSON, never code: a sweep folder from elsewhere cannot run anything), or none."""
+    try:
+        found = json.loads((root / CACHE_FOLDER / "records.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(found, dict) or found.get("key") != _cache_key() or not isinstance(found.get("entries"), dict):
+        return {}
+    return found["entries"]
+
+
+def _save_cache(root: Path, entries: _CacheEntries) -> None:
+    """Write the cache atomically; a sweep folder that cannot be written to only loses the cache."""
+    folder = root / CACHE_FOLDER
+    try:
+        folder.mkdir(exist_ok=True)
+        with tempfile.NamedTemporaryFile("w", dir=folder, delete=False, suffix=".tmp") as handle:
+            json.dump({"key": _cache_key(), "entries": entries}, handle, separators=(",", ":"))
+        os.replace(handle.name, folder / "records.json")
+    except OSError:
+        return
+
+
+def _read_cached(root: Path, paths: list[Path]) -> list[_Read]:
+    """Every record file read in order. In a sweep folder that Hydra made (with :data:`SWEEP_MARKER`), a file whose
+    size and modification time match the cache's entry is taken from the cache (``<sweep>/.benchmr-report-cache``),
+    the others read (:func:`_read_all`) and cached; other folders (copies, fixtures) are read and left as they
+    are."""
+    if not (root / SWEEP_MARKER).is_file():
+        return _read_all(root, paths)
+    cache = _load_cache(root)
+    stamps = {}
+    for path in paths:
+        status = path.stat()
+        stamps[path] = (status.st_size, status.st_mtime_ns)
+    missing = [p for p in paths if tuple(cache.get(p.relative_to(root).as_posix(), [None, None])[:2]) != stamps[p]]
+    fresh = {read[0]: read for read in _read_all(root, missing)}
+    reads: list[_Read] = []
+    entries = {}
+    for path in paths:
+        relative = path.relative_to(root).as_posix()
+        if path in fresh:
+            read = fresh[path]
+        else:
+            _, _, rows, progress = cache[relative]
+            read = (path, rows, progress, None)
+        reads.append(read)
+        if read[3] is None:  # unreadable files are read again next time
+            entries[relative] = [*stamps[path], read[1], read[2]]
+    if missing or len(entries) != len(cache):
+        _save_cache(root, entries)
+    return reads
+
+
 def collect_records(sweep_dir: str | Path) -> Collection:
     """Like :func:`collect`, also returning how many records were read and which files were skipped, and why.
 
-    Many records are read in parallel processes (:data:`PARALLEL_READ_MIN`, :data:`READ_WORKERS`)."""
+    Many records are read in parallel processes (:data:`PARALLEL_READ_MIN`, :data:`READ_WORKERS`); what was read
+    is cached below the sweep folder (:data:`CACHE_FOLDER`), so that only new or changed record files are read the
+    next time."""
     root = Path(sweep_dir)
     if not root.is_dir():
         raise FileNotFoundError(
@@ -133,7 +207,7 @@ def collect_records(sweep_dir: str | Path) -> Collection:
     progress: list[dict[str, Any]] = []
     skipped: list[tuple[Path, str]] = []
     count = 0
-    for path, record_rows, record_progress, why in _read_all(root, list(record_files(root))):
+    for path, record_rows, record_progress, why in _read_cached(root, list(record_files(root))):
         if why is not None:
             warnings.warn(f"{path}: skipped, not a readable record ({why})", ReportWarning, stacklevel=2)
             skipped.append((path, why))

@@ -19,6 +19,7 @@ from benchmr.report.table import (
     collect,
     collect_records,
     physical_parameters,
+    record_files,
     swept_parameters,
     variant_view,
     write_tables,
@@ -338,3 +339,36 @@ def test_reading_in_parallel_processes_gives_the_same_tables(sweep: Path, monkey
     pd.testing.assert_frame_equal(parallel.runs, serial.runs)
     pd.testing.assert_frame_equal(parallel.progress, serial.progress)
     assert parallel.record_count == serial.record_count == 13
+
+
+def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
+    sweep: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import json as json_module
+
+    import benchmr.report.table as table
+
+    collect_records(sweep)
+    assert not (sweep / table.CACHE_FOLDER).exists()  # not a sweep folder Hydra made: nothing written into it
+    (sweep / "multirun.yaml").write_text("hydra: {}\n")
+    first = collect_records(sweep)
+    cache = sweep / table.CACHE_FOLDER / "records.json"
+    assert cache.is_file() and len(json_module.loads(cache.read_text())["entries"]) == 13
+    read: list[Path] = []
+    original = table._read_one
+    monkeypatch.setattr(table, "_read_one", lambda root, path: read.append(path) or original(root, path))
+    again = collect_records(sweep)
+    assert read == []  # every file from the cache
+    pd.testing.assert_frame_equal(again.runs, first.runs)
+    pd.testing.assert_frame_equal(again.progress, first.progress)
+    changed = next(record_files(sweep))
+    record = json_module.loads(changed.read_text())
+    record["message"] = "changed after the first report"
+    changed.write_text(json_module.dumps(record))
+    third = collect_records(sweep)
+    assert read == [changed]
+    assert "changed after the first report" in set(third.runs["message"])
+    cache.write_text(json_module.dumps({"key": ["another format"], "entries": {}}))
+    read.clear()
+    collect_records(sweep)
+    assert len(read) == 13  # a cache of another format is not used
