@@ -123,3 +123,20 @@ def test_the_car_drives_its_reeds_shepp_curves() -> None:
     end = car.model.propagate([0.0, 0.0, 0.0], [1.0, 1.5], math.pi / 2 * radius)[-1]
     assert end[:2] == pytest.approx([radius, radius], abs=1e-6) and end[2] == pytest.approx(math.pi / 2, abs=1e-6)
     assert car.distance(np.zeros(3), end) == pytest.approx(math.pi / 2 * radius, rel=1e-6)
+
+
+@pytest.mark.parametrize(("kind", "state", "control", "params"), [
+    (0, [1.0, 2.0, 3.1], [1.3, -0.7], [1.1]),
+    (1, [1.0, 2.0, -3.1, 1.45, -1.4], [0.9, -1.2], [1.1, -1.5, 1.5, -1.5, 1.5]),
+    (1, [0.0, 0.0, 0.5, 1.5, 1.5], [1.5, 1.5], [1.1, -1.5, 1.5, -1.5, 1.5])])
+def test_the_scalar_rk4_step_equals_the_generic_one(kind: int, state: list, control: list, params: list) -> None:
+    from benchmr.dynamics.equations import derivative
+    from benchmr.dynamics.integrate import rk4_step
+
+    x, u, p, dt = np.array(state), np.array(control), np.array(params), 0.01
+    k1 = derivative(kind, x, u, p)
+    k2 = derivative(kind, x + 0.5 * dt * k1, u, p)
+    k3 = derivative(kind, x + 0.5 * dt * k2, u, p)
+    k4 = derivative(kind, x + dt * k3, u, p)
+    generic = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    assert np.allclose(rk4_step(kind, x, u, dt, p), generic, rtol=0, atol=1e-13)
