@@ -25,7 +25,7 @@ import numpy as np
 from benchmr.core.path import Trajectory
 from benchmr.environments.grid import GridEnvironment
 from benchmr.planners.base import Planner, PlanResult, Problem
-from benchmr.planners.lattice import NATIVE_SEARCH
+from benchmr.planners.lattice import NATIVE_SEARCH, objective_refusal
 from benchmr.search.anyangle import grid_search, segment_free
 from benchmr.search.raster import anchored_raster
 
@@ -53,6 +53,9 @@ class GridSearchPlanner(Planner):
         return {"any_angle": self.any_angle, "cell_size": self.cell_size}
 
     def solve(self, problem: Problem) -> PlanResult:
+        refused = objective_refusal(self, problem, "the path length on its raster")
+        if refused is not None:
+            return refused
         started = time.perf_counter()
         scenario = problem.scenario
         environment = scenario.environment

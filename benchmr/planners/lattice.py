@@ -31,6 +31,7 @@ from benchmr.core.path import Trajectory
 from benchmr.lattice.heuristics import HEURISTICS, goal_cells, heuristic, octile_dijkstra
 from benchmr.lattice.lattice import Lattice
 from benchmr.lattice.primitives import PrimitiveSet, generate_primitives, load_primitives
+from benchmr.objectives.path_length import PathLength
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.search import lattice as search
 from benchmr.search.heap import heap_grown, heap_push
@@ -53,6 +54,16 @@ class _Warm(Backend):
 
 #: the backend of the lattice and grid planners
 NATIVE_SEARCH = _Warm()
+
+
+def objective_refusal(planner: Planner, problem: Problem, minimises: str) -> PlanResult | None:
+    """A failed result naming the objective when it is not path length (benchmr's native search planners
+    minimise their own cost and report progress in path length), else ``None``."""
+    if isinstance(problem.objective, PathLength):
+        return None
+    return PlanResult(status="failed", nodes=0, collision_checks=0,
+                      message=f"planner {planner.name} minimises {minimises} and reports path length; objective "
+                              f"{problem.objective.name} is not supported (use objective=path_length)")
 
 
 @dataclass
@@ -133,6 +144,9 @@ class LatticePlanner(Planner):
 
     # -- the common frame ----------------------------------------------------------------------------------
     def solve(self, problem: Problem) -> PlanResult:
+        refused = objective_refusal(self, problem, "SBPL's driving time over the lattice")
+        if refused is not None:
+            return refused
         started = time.perf_counter()
         #: the last solve's solutions: (elapsed s, lattice cost ms, ε or bound), in the order found
         self.solutions: list[tuple[float, float, float]] = []

@@ -170,3 +170,17 @@ def test_bad_parameters_fail_with_the_key() -> None:
         ARAStar(initial_epsilon=0.5)
     with pytest.raises(ValueError, match="w2"):
         MHAStar(w2=0.5)
+
+
+def test_objectives_other_than_path_length_are_refused_with_their_name() -> None:
+    from benchmr.core.problem import Problem
+    from benchmr.objectives.clearance import MaxMinClearance
+    from benchmr.planners.grid import GridSearchPlanner
+
+    scenario = small_scenario(0)
+    objective = MaxMinClearance()
+    objective.name = "max_min_clearance"
+    problem = Problem(scenario, LinearSteer(), scenario.collision_checker, objective, 5.0, 0.05, 0)
+    for planner in (ARAStar(), GridSearchPlanner()):
+        result = planner.solve(problem)
+        assert result.status == "failed" and "max_min_clearance is not supported" in result.message
