@@ -266,7 +266,10 @@ def check_planner(planner: Planner, steer: SteerFunction, time_limit: float = 0.
 def check_objective(objective: Objective) -> list[Finding]:
     """The objective's cost of a straight path is finite and non-negative; of a single pose, 0 or finite."""
     found = _Findings(f"objective {objective.name}")
-    line = np.column_stack([np.linspace(0, 10, 101), np.zeros(101), np.zeros(101)])
+    occupied = np.zeros((20, 20), dtype=bool)
+    occupied[15:, :] = True  # a wall 5 m beside the line, for objectives measured in the world
+    objective.bind(GridEnvironment(occupied, cell_size=1.0))
+    line = np.column_stack([np.linspace(0, 10, 101), np.full(101, 10.0), np.zeros(101)])
     cost = objective.path_cost(line)
     found.add("cost of a straight path is finite and >= 0", math.isfinite(cost) and cost >= 0, f"{cost:.4g}")
     return found.rows

@@ -40,6 +40,7 @@ class Problem:
 
     def __post_init__(self) -> None:
         self.motion = MotionChecker(self.steer, self.checker, self.motion_check_step, self.rotation_radius)
+        self.objective.bind(self.scenario.environment)
 
     @property
     def rotation_radius(self) -> float:

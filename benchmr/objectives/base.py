@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from benchmr.environments.base import Environment
 
 
 class Objective(ABC):
@@ -28,3 +32,7 @@ class Objective(ABC):
     @abstractmethod
     def path_cost(self, states: np.ndarray) -> float:
         """The cost of a densely sampled ``(N, 3)`` path."""
+
+    def bind(self, environment: Environment) -> None:  # noqa: B027 - optional hook
+        """Called with the problem's environment before anything plans (objectives measured in the world keep
+        it: clearance); the default needs none."""

@@ -15,7 +15,7 @@ class MaxMinClearance(Objective):
     Clearance is the environment's distance field (:meth:`Environment.clearance`): grids, the exact Euclidean
     distance field interpolated bilinearly; polygon worlds, the exact distance to the nearest obstacle. The cost
     of a path is exactly the ``min_clearance`` metric of the same states. The objective measures in the
-    environment it is bound to (:meth:`bind`; the OMPL backend binds the problem's environment).
+    environment it is bound to (:meth:`bind`; every Problem binds its environment).
 
     ``cost_threshold`` (m): stop once the best path's smallest clearance is at or *above* it; ``None``: never.
     """
@@ -36,8 +36,8 @@ class MaxMinClearance(Objective):
         """The clearance (m) at ``(N, 2)`` points of the bound environment."""
         if self.environment is None:
             raise ValueError(
-                f"objective {self.name}: clearance needs an environment; call bind(environment) first (the OMPL "
-                "planners bind the problem's; planners of other backends do not support this objective)"
+                f"objective {self.name}: clearance needs an environment; call bind(environment) first (every "
+                "Problem binds its environment)"
             )
         return np.asarray(self.environment.clearance(np.ascontiguousarray(xy, dtype=float)), dtype=float)
 

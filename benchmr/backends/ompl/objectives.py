@@ -57,7 +57,6 @@ def _path_length(objective: Objective, space_information: Any, problem: Problem)
 
 def _clearance(objective: Objective, space_information: Any, problem: Problem) -> Any:
     assert isinstance(objective, MaxMinClearance)
-    objective.bind(problem.scenario.environment)
     return ClearanceObjective(space_information, problem.motion, objective)
 
 

@@ -97,20 +97,20 @@ class PythonLine(SteerFunction):
         return poses
 
 
-def test_prm_with_a_python_objective_is_refused_before_it_can_deadlock() -> None:
-    def target() -> str:
+def test_prm_with_a_python_objective_plans_without_deadlocking() -> None:
+    def target() -> PlanResult:
         seed_ompl(1)
         task = scenario()
         problem = Problem(task, PythonLine(), task.collision_checker, PathLength(), 0.5, 0.1, 1)
-        try:
-            OmplPlanner("PRMstar").solve(problem)
-        except ValueError as error:
-            return str(error)
-        return "no error"
+        return OmplPlanner("PRMstar").solve(problem)
 
-    outcome = run_isolated(target, hard_limit_s=20.0)
+    outcome = run_isolated(target, hard_limit_s=20.0)  # a deadlock would end as a timeout
     assert outcome.status == "ok", outcome.message
-    assert "deadlocks with an objective computed in Python" in str(outcome.value)
+    result = outcome.value
+    assert result is not None and result.status == "exact", result.message
+    assert "Python's lock released" in result.message
+    dense = PythonLine().densify(result.waypoints, 0.05, 0.0)
+    assert scenario().collision_checker.are_free(dense).all()
 
 
 def test_a_plain_python_steer_function_plans_through_the_bridge() -> None:
