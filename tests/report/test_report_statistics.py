@@ -34,6 +34,10 @@ def test_wilson_interval_by_hand() -> None:
     half = z / (1 + z * z / 4) * math.sqrt(0.25 / 4 + z * z / 64)
     assert wilson_interval(2, 4) == pytest.approx((0.5 - half, 0.5 + half))
     assert all(math.isnan(v) for v in wilson_interval(0, 0))
+    for n in range(1, 300):  # the interval holds the observed share, also where rounding would put it outside
+        assert wilson_interval(n, n)[1] == 1.0 and wilson_interval(0, n)[0] == 0.0
+        low, high = wilson_interval(n // 3, n)
+        assert low <= (n // 3) / n <= high
 
 
 @pytest.mark.parametrize("n", [6, 7, 10, 23, 60])
