@@ -316,10 +316,13 @@ def _target_backends(cfg: DictConfig) -> list[Backend]:
 def _prepare_parent(cfg: DictConfig, scenario: Scenario, steer: SteerFunction, motion_step: float) -> None:
     """Let the backends import what the child should inherit, and compile the motion check's kernels here, once
     per process, instead of in every child. Raises ``NotImplementedError`` for a checker without a kernel."""
-    for backend in _target_backends(cfg):
+    backends = _target_backends(cfg)
+    for backend in backends:
         backend.prepare_parent()
     start = np.asarray(scenario.start, dtype=float)
     MotionChecker(steer, scenario.collision_checker, motion_step, scenario.robot.circumscribed_radius).warm_up(start)
+    for backend in backends:
+        backend.prepare_problem(scenario, steer, motion_step)
 
 
 def _run_in_child(cfg: DictConfig, choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
@@ -356,7 +359,8 @@ def _run_in_child(cfg: DictConfig, choices: dict[str, str], scenario: Scenario, 
     if len(plan.waypoints) >= 2 and components.smoother.name != "none":
         problem.reset_counters()
         result = components.smoother.smooth(plan.waypoints, problem)
-        smoothed = _variant(WaypointPath(result.waypoints), scenario, steer, result.counters)
+        kind = Trajectory if components.smoother.returns_trajectory else WaypointPath
+        smoothed = _variant(kind(result.waypoints), scenario, steer, result.counters)
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
     record, status, message = _evaluated(plan, raw, smoothed, scenario)

@@ -35,6 +35,8 @@ class Smoother(ABC):
     name: str = "abstract"
     #: what prepares the run's child process for this smoother (seeding its library)
     backend: Backend = NATIVE
+    #: whether the smoothed poses are a dense trajectory evaluated as it is (CHOMP), not waypoints to re-steer
+    returns_trajectory: bool = False
 
     @abstractmethod
     def smooth(self, waypoints: np.ndarray, problem: Problem) -> SmoothResult:
