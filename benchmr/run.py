@@ -413,7 +413,8 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     if plan.nearest_metric is not None:
         record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
     record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
-    record["paths"] = {"raw": _path_record(raw), "smoothed": _path_record(smoothed) if smoothed else path_record()}
+    record["paths"] = {"raw": _path_record(raw, plan.controls),
+                       "smoothed": _path_record(smoothed) if smoothed else path_record()}
     status, message = _status(plan, record["metrics"]["raw"])
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
@@ -451,13 +452,15 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 
-def _path_record(variant: PathVariant) -> dict[str, Any]:
+def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> dict[str, Any]:
+    """One entry of the record's ``paths``; ``controls``: a forward-propagated path's [u1, u2, duration s] rows."""
     path = variant.path
     if len(path.poses) == 0:
         return path_record()
     if isinstance(path, Trajectory):
         assert path.directions is not None
-        return path_record("trajectory", None, path_rows(variant.trajectory), path.directions.tolist())
+        rows = path_rows(controls) if controls is not None and len(controls) else None
+        return path_record("trajectory", None, path_rows(variant.trajectory), path.directions.tolist(), rows)
     return path_record("waypoints", path_rows(path.waypoints), path_rows(variant.trajectory))
 
 

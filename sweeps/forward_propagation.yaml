@@ -5,10 +5,10 @@
 #   benchmr -m +sweep=forward_propagation                        # reduced: 3 planners x 3 steer options x 5 seeds
 #   benchmr -m +sweep=forward_propagation experiment.scale=paper  # 100 x 100 grids, 100 branches, 15 s, 10 seeds
 # The sweep is the product of the planners and the steer options: fp_rrt and fp_sst with steer=reeds_shepp are
-# refused in one line (they need a model: error records), and rrt with steer=kinematic_car plans the car model's
-# own Reeds-Shepp curves (turning radius L / tan(max |δ|) = 0.078 m), beside rrt with the car robot's 4 m. rrt with
-# steer=kinematic_single_track is to be refused (benchmr.dynamics.steer.geometric_refusal: the model cannot follow
-# those curves) once OMPL's geometric planners check it; until then its records are rrt on the same 0.078 m curves.
+# refused in one line (they need a model), and so is rrt with steer=kinematic_single_track (the model cannot follow
+# pose-to-pose curves: benchmr.dynamics.steer.geometric_refusal): those 3 of the 9 jobs end as error records, and
+# the sweep's exit status says so. rrt with steer=kinematic_car plans the car model's own Reeds-Shepp curves
+# (turning radius L / tan(max |δ|) = 0.078 m), beside rrt with the car robot's 4 m.
 experiment:
   name: forward_propagation
   version: 1

@@ -43,6 +43,7 @@ import numpy as np
 
 from benchmr.backends.base import Backend
 from benchmr.collision.base import CollisionKernel
+from benchmr.dynamics.steer import geometric_refusal
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
 from benchmr.objectives.path_length import PathLength
@@ -207,6 +208,9 @@ class NativeRRT(Planner):
         self.rewire_factor = 1.1
 
     def check_compatible(self, steer: SteerFunction) -> None:
+        refusal = geometric_refusal(steer, self.name)
+        if refusal is not None:
+            raise ValueError(refusal)
         if not isinstance(steer, CompiledSteer):
             raise ValueError(f"planner {self.name} needs a compiled steer function (numba kernels); "
                              f"{steer.name!r} is not one")

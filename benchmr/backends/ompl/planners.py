@@ -27,6 +27,7 @@ from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
 from benchmr.backends.ompl.release import STATUS_NAMES, solve_without_gil
 from benchmr.backends.ompl.sampling import VALID_STATE_SAMPLER_PLANNERS, install_halton
 from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices
+from benchmr.dynamics.steer import geometric_refusal
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
 from benchmr.sampling import SAMPLERS
 from benchmr.sampling.halton import HaltonSequence, seed_offset
@@ -138,6 +139,9 @@ class OmplPlanner(Planner):
 
     def check_compatible(self, steer: SteerFunction) -> None:
         """Refuse steer functions this planner cannot use or gives invalid paths with (``ValueError``)."""
+        refusal = geometric_refusal(steer, f"{self.name} ({self.ompl_name})")
+        if refusal is not None:
+            raise ValueError(refusal)
         if not steer.symmetric and self.ompl_name in REVERSE_EDGE_PLANNERS:
             raise ValueError(
                 f"planner {self.name} ({self.ompl_name}) returns invalid paths with the forward-only steer "
