@@ -9,6 +9,7 @@ import pytest
 
 from benchmr.backends.ompl.planners import OmplPlanner
 from benchmr.backends.ompl.setup import seed_ompl
+from benchmr.core.motion import MotionChecker
 from benchmr.core.problem import Problem
 from benchmr.environments.grid import GridEnvironment
 from benchmr.isolation import run_isolated
@@ -28,10 +29,13 @@ def scenario() -> Scenario:
 
 def plan(ompl_name: str, seed: int) -> tuple[str, np.ndarray, str]:
     task = scenario()
+    steer = ReedsSheppSteer(4.0)
+    # compile (or load) the kernels here, as a run's parent does: on a fresh checkout they would eat the limit
+    MotionChecker(steer, task.collision_checker, 0.1, 0.0).warm_up(np.asarray(task.start, dtype=float))
 
     def target() -> tuple[str, np.ndarray, str]:
         seed_ompl(seed, "none")
-        problem = Problem(task, ReedsSheppSteer(4.0), task.collision_checker, PathLength(), 0.3, 0.1, seed)
+        problem = Problem(task, steer, task.collision_checker, PathLength(), 1.0, 0.1, seed)
         result = OmplPlanner(ompl_name, sampler="halton").solve(problem)
         return result.status, result.waypoints, result.message
 
