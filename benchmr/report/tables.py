@@ -210,10 +210,11 @@ def comparison_groups(keys: Sequence[str]) -> list[str]:
     return [k for k in keys if k != "planner"]
 
 
-def all_comparisons(runs: pd.DataFrame) -> list[statistics.Comparison]:
-    """Every pairwise comparison of planners on each summary metric within each group, Holm-adjusted per metric."""
+def all_comparisons(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[statistics.Comparison]:
+    """Every pairwise comparison of planners on each summary metric within each group, Holm-adjusted per metric;
+    ``rows``: :func:`statistic_rows` of ``runs``, if already computed."""
     keys = summary_keys(runs)
-    rows = statistic_rows(runs, keys)
+    rows = statistic_rows(runs, keys) if rows is None else rows
     found: list[statistics.Comparison] = []
     for metric in SUMMARY_METRICS:
         found += statistics.compare_pairs(rows, metric, comparison_groups(keys))
@@ -226,10 +227,13 @@ def friedman_groups(keys: Sequence[str]) -> list[str]:
     return [k for k in comparison_groups(keys) if k != "env"]
 
 
-def all_friedman(runs: pd.DataFrame) -> list[tuple[dict[str, object], statistics.FriedmanResult]]:
-    """Friedman's test of each summary metric within each group of :func:`friedman_groups` (3 planners or more)."""
+def all_friedman(
+    runs: pd.DataFrame, rows: pd.DataFrame | None = None
+) -> list[tuple[dict[str, object], statistics.FriedmanResult]]:
+    """Friedman's test of each summary metric within each group of :func:`friedman_groups` (3 planners or more);
+    ``rows``: :func:`statistic_rows` of ``runs``, if already computed."""
     keys = summary_keys(runs)
-    rows = statistic_rows(runs, keys)
+    rows = statistic_rows(runs, keys) if rows is None else rows
     groups = friedman_groups(keys)
     results = []
     for key, group in rows.groupby(groups, sort=True, dropna=False) if groups else [((), rows)]:
@@ -317,7 +321,8 @@ class SummaryNumbers:
 
     @classmethod
     def of(cls, runs: pd.DataFrame) -> SummaryNumbers:
-        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs), all_friedman(runs))
+        rows = statistic_rows(runs, summary_keys(runs))  # computed once for the tests of both
+        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs, rows), all_friedman(runs, rows))
 
 
 def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:

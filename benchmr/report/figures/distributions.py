@@ -140,6 +140,7 @@ def distributions_figure(data: ReportData) -> Figure:
                 width=0.8,
                 linewidth=0.8,
                 fliersize=2,
+                flierprops={"rasterized": True},  # thousands of outliers: pixels in the PDF, not vector marks
                 showmeans=True,
                 meanprops={"marker": "^", "markerfacecolor": "white", "markeredgecolor": "black", "markersize": 4},
                 medianprops={"color": "black"},
