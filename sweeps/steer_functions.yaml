@@ -4,9 +4,7 @@
 # curve, a clean comparison) and OMPL's (rrt, rrt_star: neighbours in Dubins/Reeds-Shepp/SE(2), motions along the
 # steer curve). Every curvature-bounded steer function turns at the car's 4 m (CC/HC: kappa = 1/4 m, sigma = 0.2;
 # Bench-MR fixed kappa = 0.2, a 5 m radius, for CC/HC only: run those with steer.kappa=0.2 to reproduce it).
-# On parking1 (fixed size, so not a scale of this file): benchmr -m env=parking1 robot=car env.scenario=0,1,2,3,4
-#   planner=native_rrt,native_rrt_star,rrt,rrt_star steer=linear,dubins,reeds_shepp,cc_dubins,cc_reeds_shepp,
-#   hc_reeds_shepp,posq time_limit=2 control.seeds=[0,1] experiment.name=steer_functions_parking experiment.version=1
+# On parking1 with the car: sweeps/steer_functions_parking.yaml.
 #   benchmr -m +sweep=steer_functions                        # reduced: 4 planners x 7 steer functions x 3 seeds
 #   benchmr -m +sweep=steer_functions experiment.scale=paper # the paper: 150 x 150 grids, 10 s, 10 seeds
 experiment:

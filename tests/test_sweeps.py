@@ -90,7 +90,10 @@ def test_paper_scale_is_one_override_away(name: str) -> None:
         paper = compose(config_name="config", overrides=[f"+sweep={name}", "experiment.scale=paper"])
     GlobalHydra.instance().clear()
     assert len(paper.control.seeds) > len(reduced.control.seeds)
-    assert paper.env.width >= reduced.env.width
+    if "width" in reduced.env:  # generated grids grow; fixed worlds (parking, Moving AI) get more seeds and time
+        assert paper.env.width >= reduced.env.width
+    else:
+        assert paper.time_limit > reduced.time_limit
 
 
 def test_user_sweep_folder_is_found(tmp_path: Path) -> None:
