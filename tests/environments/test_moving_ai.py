@@ -17,8 +17,8 @@ from benchmr.environments.moving_ai import (
     read_scenarios,
     select_scenario,
 )
-from benchmr.search.grid import grid_astar
 from benchmr.robots import point_robot
+from benchmr.search.grid import grid_astar
 
 FIXTURES = Path(__file__).resolve().parents[1] / "data" / "moving_ai"
 SHIPPED = DATA_DIR / "moving_ai_scenarios"
