@@ -171,9 +171,11 @@ def tidy_value_axis(ax: Axes, values: np.ndarray, integer: bool = False) -> None
 
 
 def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
-    """The column to facet by (the first that varies of steer, smoother, env, a swept env parameter, robot) and
-    the other varying ones (pooled in each facet)."""
-    candidates = ["steer", "smoother", "env", *swept_parameters(rows), "robot"]
+    """The column to facet by (the first that varies of steer, smoother, objective, a planner's categorical
+    parameter such as its sampler, env, a swept env parameter, robot) and the other varying ones (pooled in each
+    facet)."""
+    choices = [c for c in rows.columns if c.startswith("planner.") and rows[c].dtype == object]
+    candidates = ["steer", "smoother", "objective", *choices, "env", *swept_parameters(rows), "robot"]
     varied = [c for c in candidates if varying(rows, c)]
     return (varied[0] if varied else None), varied[1:]
 
