@@ -207,11 +207,18 @@ def collect_records(sweep_dir: str | Path) -> Collection:
     progress: list[dict[str, Any]] = []
     skipped: list[tuple[Path, str]] = []
     count = 0
+    first_of: dict[str, Path] = {}  # run id -> the file that holds it (a folder can hold a job twice)
     for path, record_rows, record_progress, why in _read_cached(root, list(record_files(root))):
+        run = str(record_rows[0]["run_id"]) if why is None and record_rows else None
+        if why is None and run in first_of:
+            why = f"a second record of run {run} (counted once, from {first_of[run]})"
         if why is not None:
-            warnings.warn(f"{path}: skipped, not a readable record ({why})", ReportWarning, stacklevel=2)
+            warnings.warn(f"{path}: skipped, {why if run in first_of else f'not a readable record ({why})'}",
+                          ReportWarning, stacklevel=2)
             skipped.append((path, why))
             continue
+        if run is not None:
+            first_of[run] = path
         count += 1
         rows.extend(record_rows)
         progress.extend(record_progress)

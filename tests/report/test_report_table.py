@@ -372,3 +372,20 @@ def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
     read.clear()
     collect_records(sweep)
     assert len(read) == 13  # a cache of another format is not used
+
+
+def test_a_run_held_twice_is_counted_once_with_a_warning(tmp_path: Path) -> None:
+    import shutil
+
+    from benchmr.report.table import ReportWarning, collect_records
+    from report.report_records import write_sweep
+
+    sweep = write_sweep(tmp_path / "sweep")
+    once = collect_records(sweep)
+    job = next(p for p in sweep.iterdir() if p.is_dir() and not p.name.startswith("."))
+    shutil.copytree(job, sweep / f"copy-of-{job.name}")
+    with pytest.warns(ReportWarning, match="a second record of run"):
+        twice = collect_records(sweep)
+    assert twice.record_count == once.record_count
+    assert len(twice.runs) == len(once.runs) and twice.runs["run_id"].is_unique == once.runs["run_id"].is_unique
+    assert len(twice.skipped) == sum(1 for _ in job.rglob("record.json"))
