@@ -431,6 +431,16 @@ def _parameter_varies_within_an_environment(runs: pd.DataFrame, column: str) -> 
     return bool((runs.groupby("env")[column].nunique() > 1).any())
 
 
+def planner_choices(runs: pd.DataFrame) -> list[str]:
+    """The planners' categorical parameters (``planner.<key>`` holding text, e.g. a sampler) that the sweep varies:
+    more than one value among the runs of one planner (not ``ompl_name``, which only names the planner)."""
+    if "planner" not in runs.columns:
+        return []
+    return [c for c in runs.columns if c.startswith("planner.") and runs[c].dtype == object
+            and bool((runs.groupby("planner")[c].agg(lambda v: v.astype(object).fillna("<none>").nunique()) > 1)
+                     .any())]
+
+
 def swept_parameters(runs: pd.DataFrame) -> list[str]:
     """The numeric environment parameters (``env.<key>``) that the sweep varies: more than one value among the
     runs of one environment; seeds left out."""

@@ -23,7 +23,7 @@ import pandas as pd
 from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.metrics.definitions import metric as metric_definition
 from benchmr.report import statistics
-from benchmr.report.table import counted, swept_axes, variant_view, varying
+from benchmr.report.table import counted, planner_choices, swept_axes, variant_view, varying
 
 #: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
 #: metric's decimals; effort metrics over all the runs that count, the others over the exact paths)
@@ -37,11 +37,11 @@ CENSORED_METRIC = "planning_time"
 def summary_keys(runs: pd.DataFrame) -> list[str]:
     """The grouping of the summary: the environment where it varies (as the paper's tables, one block per
     environment: path lengths of different maps do not pool), the swept parameters
-    (:func:`benchmr.report.table.swept_axes`), the planner, then steer and smoother where they vary, then the
-    path variant where smoothers ran."""
+    (:func:`benchmr.report.table.swept_axes`), the planner, then steer, smoother, objective and the planner's
+    categorical parameters (its sampler) where they vary, then the path variant where smoothers ran."""
     rows = counted(runs)
     keys = (["env"] if varying(rows, "env") else []) + swept_axes(rows) + ["planner"]
-    keys += [c for c in ("steer", "smoother") if varying(rows, c)]
+    keys += [c for c in ("steer", "smoother", "objective") if varying(rows, c)] + planner_choices(rows)
     if (rows["variant"] == "smoothed").any():
         keys.append("variant")
     return keys

@@ -21,7 +21,7 @@ from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
 from benchmr.metrics import definitions
 from benchmr.records import read_record
-from benchmr.report.table import swept_parameters, variant_view, varying
+from benchmr.report.table import planner_choices, swept_parameters, variant_view, varying
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -174,8 +174,7 @@ def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
     """The column to facet by (the first that varies of steer, smoother, objective, a planner's categorical
     parameter such as its sampler, env, a swept env parameter, robot) and the other varying ones (pooled in each
     facet)."""
-    choices = [c for c in rows.columns if c.startswith("planner.") and rows[c].dtype == object]
-    candidates = ["steer", "smoother", "objective", *choices, "env", *swept_parameters(rows), "robot"]
+    candidates = ["steer", "smoother", "objective", *planner_choices(rows), "env", *swept_parameters(rows), "robot"]
     varied = [c for c in candidates if varying(rows, c)]
     return (varied[0] if varied else None), varied[1:]
 
