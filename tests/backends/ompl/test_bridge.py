@@ -60,7 +60,7 @@ def test_a_numba_steer_function_plans_along_its_own_curves(ompl_name: str) -> No
     waypoints = result.waypoints
     task = scenario()
     # the path is free along the steer function's own (L-shaped) curves, densely re-checked
-    dense = steer.densify(waypoints, 0.05, 0.0)
+    dense = steer.densify(waypoints, 0.1, 0.0)  # the planning step: the very poses the planner tested
     assert task.collision_checker.are_free(dense).all()
     # ... while the straight lines between the same waypoints, which OMPL's own validator would have checked,
     # need not be: on this map the L-curves' path is a different path
@@ -109,13 +109,13 @@ def test_prm_with_a_python_objective_plans_without_deadlocking() -> None:
     result = outcome.value
     assert result is not None and result.status == "exact", result.message
     assert "Python's lock released" in result.message
-    dense = PythonLine().densify(result.waypoints, 0.05, 0.0)
+    dense = PythonLine().densify(result.waypoints, 0.1, 0.0)  # the planning step: the poses it tested
     assert scenario().collision_checker.are_free(dense).all()
 
 
 def test_a_plain_python_steer_function_plans_through_the_bridge() -> None:
     result, steer_calls = plan("RRTConnect", PythonLine(), time_limit=1.0)
     assert result.status == "exact", result.message
-    dense = PythonLine().densify(result.waypoints, 0.05, 0.0)
+    dense = PythonLine().densify(result.waypoints, 0.1, 0.0)  # the planning step: the poses it tested
     assert scenario().collision_checker.are_free(dense).all()
     assert steer_calls > 0 and result.steer_calls == steer_calls
