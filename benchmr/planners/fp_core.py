@@ -24,6 +24,7 @@ from benchmr.planners.propagation import (
     ITERATIONS,
     NODES,
     PROPAGATIONS,
+    SAMPLES,
     TESTED,
     WITNESSES,
     goal_gap,
@@ -93,18 +94,27 @@ def propagate_while_valid(kind: int, params: np.ndarray, integration_step: float
 @njit(cache=True)
 def sst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: float,
                control_low: np.ndarray, control_high: np.ndarray, state_low: np.ndarray, state_high: np.ndarray,
-               goal_state: np.ndarray, position_tolerance: float, heading_tolerance: float, goal_bias: float,
+               halton: bool, halton_offset: int, goal_state: np.ndarray, position_tolerance: float,
+               heading_tolerance: float, goal_bias: float,
                selection_radius: float, pruning_radius: float, propagation_step: float, min_steps: int,
                max_steps: int, collision_args: tuple, check_step: float, rotation_radius: float,
                states: np.ndarray, parent: np.ndarray, controls: np.ndarray, steps: np.ndarray, cost: np.ndarray,
                active: np.ndarray, in_tree: np.ndarray, children: np.ndarray, witness_states: np.ndarray,
                witness_node: np.ndarray, witness_used: np.ndarray, grid: np.ndarray, node_head: np.ndarray,
                node_next: np.ndarray, witness_head: np.ndarray, witness_next: np.ndarray, counts: np.ndarray,
-               best: np.ndarray) -> None:
-    """``iterations`` SST iterations on the arrays (capacity for ``iterations`` more nodes and witnesses)."""
+               best: np.ndarray, drawn: np.ndarray) -> None:
+    """``iterations`` SST iterations on the arrays (capacity for ``iterations`` more nodes and witnesses). The k-th
+    state sample of the tree (``counts[SAMPLES]``) is uniform or, with ``halton``, the Halton point of index
+    ``halton_offset + k``; the first ``len(drawn)`` of them are kept in ``drawn``."""
     for _ in range(iterations):
         counts[ITERATIONS] += 1
-        sample = goal_state.copy() if np.random.random() < goal_bias else sample_state(state_low, state_high)
+        if np.random.random() < goal_bias:
+            sample = goal_state.copy()
+        else:
+            counts[SAMPLES] += 1
+            sample = sample_state(state_low, state_high, halton, halton_offset + counts[SAMPLES])
+            if counts[SAMPLES] <= drawn.shape[0]:
+                drawn[counts[SAMPLES] - 1] = sample
         chosen = grid_cheapest_within(sample, selection_radius, grid, node_head, node_next, states, active, cost)
         if chosen < 0:
             chosen, _ = grid_nearest(sample, grid, node_head, node_next, states, active)

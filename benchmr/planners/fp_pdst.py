@@ -10,6 +10,9 @@ only moves the target state); propagates a random control for a random duration 
 selected segment, collision-checked densely (as every forward-propagation planner here); and splits the selected
 sample's cell in half along its longer side, so that repeatedly selected regions lose priority and the tree spreads
 out without any distance metric. It stops at its first sample that reaches the goal tolerance.
+
+PDST draws no state samples (OMPL's PDST draws one only as the target of its directed control sampler, which with
+one control sample ignores it), so ``sampler`` takes only ``uniform``: ``halton`` would have nothing to act on.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ from benchmr.planners.propagation import (
     specialized,
     trajectory_of,
 )
+from benchmr.sampling import check_sampler
 from benchmr.steering.base import SteerFunction
 
 
@@ -108,14 +112,21 @@ class FpPdst(Planner):
         propagation_step_size: s per propagation step (Bench-MR: 0.1).
         min_control_duration, max_control_duration: a control's duration in propagation steps (Bench-MR: 2, 10).
         max_iterations: stop after this many iterations (0: only the time limit or a solution stops it).
+        sampler: ``uniform`` only (PDST draws no states, see the module doc); ``halton`` is refused.
     """
 
     name = "fp_pdst"
     backend = PROPAGATION
 
     def __init__(self, goal_bias: float = 0.05, propagation_step_size: float = 0.1, min_control_duration: int = 2,
-                 max_control_duration: int = 10, max_iterations: int = 0, name: str | None = None) -> None:
+                 max_control_duration: int = 10, max_iterations: int = 0, sampler: str = "uniform",
+                 name: str | None = None) -> None:
         self.name = name or self.name
+        self.sampler = check_sampler(self.name, sampler)
+        if self.sampler != "uniform":
+            raise ValueError(f"planner {self.name}: sampler {sampler!r} is not possible: PDST draws no states (it "
+                             "selects samples by its subdivision's priority and propagates random controls), so "
+                             "only sampler=uniform")
         if not 0.0 <= goal_bias <= 1.0:
             raise ValueError(f"planner {self.name}: goal_bias must be in [0, 1], got {goal_bias!r}")
         check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
@@ -134,7 +145,8 @@ class FpPdst(Planner):
     def parameters(self) -> dict[str, Any]:
         return {"goal_bias": self.goal_bias, "propagation_step_size": self.propagation_step_size,
                 "min_control_duration": self.min_control_duration,
-                "max_control_duration": self.max_control_duration, "max_iterations": self.max_iterations}
+                "max_control_duration": self.max_control_duration, "max_iterations": self.max_iterations,
+                "sampler": self.sampler}
 
     def solve(self, problem: Problem) -> PlanResult:
         model = propagation_model(problem.steer, self.name)

@@ -3,7 +3,8 @@ own compiled planner (the ompl wheel cannot construct OMPL's ``control::SST``).
 
 Each iteration (OMPL's ``control::SST``, which follows the paper):
 
-1. *Best-first selection*: draw a state (the goal with probability ``goal_bias``); among the active nodes within
+1. *Best-first selection*: draw a state (the goal with probability ``goal_bias``, else a state sample: uniform,
+   or with ``sampler="halton"`` the next Halton point, index offset from the run's seed); among the active nodes within
    ``selection_radius`` (δ_BN) of it take the one of least cost, or the nearest active node when none is that
    close.
 2. *Monte-Carlo propagation*: a uniformly random control for a uniformly random number of propagation steps in
@@ -39,6 +40,8 @@ from benchmr.planners.propagation import (
     NODES,
     PROPAGATION,
     PROPAGATIONS,
+    RECORDED_SAMPLES,
+    SAMPLES,
     TESTED,
     WITNESSES,
     PropagationSettings,
@@ -51,12 +54,15 @@ from benchmr.planners.propagation import (
     state_bounds,
     trajectory_of,
 )
+from benchmr.sampling import check_sampler
+from benchmr.sampling.halton import seed_offset
 from benchmr.steering.base import SteerFunction
 
 
 class SstTree:
     """SST's arrays, grown as needed: nodes (state, parent, control, steps, cost, active, in tree, children) and
-    witnesses (state, representative node). Slots are never reused, so a removed node's branch stays readable."""
+    witnesses (state, representative node). Slots are never reused, so a removed node's branch stays readable.
+    ``drawn``: the first :data:`RECORDED_SAMPLES` state samples, in the order drawn (``counts[SAMPLES]`` of them)."""
 
     def __init__(self, root: np.ndarray, control_dim: int, grid: np.ndarray, capacity: int = 4096) -> None:
         dim = len(root)
@@ -77,8 +83,9 @@ class SstTree:
         self.children = np.zeros(capacity, dtype=np.int64)
         self.witness_states = np.zeros((capacity, dim))
         self.witness_node = np.full(capacity, -1, dtype=np.int64)
-        self.counts = np.zeros(7, dtype=np.int64)
+        self.counts = np.zeros(8, dtype=np.int64)
         self.best = np.array([math.inf, math.inf])
+        self.drawn = np.zeros((RECORDED_SAMPLES, dim))
         self.states[0] = root
         self.active[0] = self.in_tree[0] = True
         self.witness_states[0] = root
@@ -125,6 +132,9 @@ class FpSst(Planner):
         propagation_step_size: s per propagation step (Bench-MR: 0.1).
         min_control_duration, max_control_duration: a control's duration in propagation steps (Bench-MR: 2, 10).
         max_iterations: stop after this many iterations (0: only the time limit stops it), for reproducible runs.
+        sampler: ``uniform`` or ``halton`` (the k-th state sample is the Halton point of index offset + k, bases 2,
+            3, 5 for x, y, heading and 7, 11 for the single-track's v, δ; the offset from the run's seed:
+            :func:`benchmr.sampling.halton.seed_offset`); the goal bias, controls and durations stay random.
     """
 
     name = "fp_sst"
@@ -133,8 +143,9 @@ class FpSst(Planner):
 
     def __init__(self, goal_bias: float = 0.05, selection_radius: float = 0.2, pruning_radius: float = 0.1,
                  propagation_step_size: float = 0.1, min_control_duration: int = 2, max_control_duration: int = 10,
-                 max_iterations: int = 0, name: str | None = None) -> None:
+                 max_iterations: int = 0, sampler: str = "uniform", name: str | None = None) -> None:
         self.name = name or self.name
+        self.sampler = check_sampler(self.name, sampler)
         if not 0.0 <= goal_bias <= 1.0:
             raise ValueError(f"planner {self.name}: goal_bias must be in [0, 1], got {goal_bias!r}")
         for key, value in (("selection_radius", selection_radius), ("pruning_radius", pruning_radius)):
@@ -159,7 +170,8 @@ class FpSst(Planner):
         return {"goal_bias": self.goal_bias, "selection_radius": self.selection_radius,
                 "pruning_radius": self.pruning_radius, "propagation_step_size": self.propagation_step_size,
                 "min_control_duration": self.min_control_duration,
-                "max_control_duration": self.max_control_duration, "max_iterations": self.max_iterations}
+                "max_control_duration": self.max_control_duration, "max_iterations": self.max_iterations,
+                "sampler": self.sampler}
 
     def solve(self, problem: Problem) -> PlanResult:
         model = propagation_model(problem.steer, self.name)
@@ -178,6 +190,8 @@ class FpSst(Planner):
         tolerance = scenario.goal_tolerance
         grid = make_grid(problem)
         tree = SstTree(root, model.control_dim, grid)
+        halton = self.sampler == "halton"
+        offset = seed_offset(problem.seed) if halton else 0
         stop_first = problem.objective.stop_at_first_solution
         threshold = problem.objective.cost_threshold
 
@@ -185,25 +199,26 @@ class FpSst(Planner):
 
         def batch(count: int) -> None:
             core.sst_batch(count, kernel.kind, kernel.params, kernel.integration_step,
-                       kernel.control_low, kernel.control_high, low, high, goal, tolerance.position,
+                       kernel.control_low, kernel.control_high, low, high, halton, offset, goal, tolerance.position,
                        tolerance.heading, self.goal_bias, self.selection_radius, self.pruning_radius,
                        settings.propagation_step_size, settings.min_control_duration,
                        settings.max_control_duration, collision.args, settings.check_step,
                        settings.rotation_radius, tree.states, tree.parent, tree.controls, tree.steps, tree.cost,
                        tree.active, tree.in_tree, tree.children, tree.witness_states, tree.witness_node,
                        tree.witness_used, tree.grid, tree.node_head, tree.node_next, tree.witness_head,
-                       tree.witness_next, tree.counts, tree.best)
+                       tree.witness_next, tree.counts, tree.best, tree.drawn)
 
         warm = SstTree(root, model.control_dim, grid, capacity=4)  # compile (or load) before the clock starts
         seed_random(problem.seed)
         core.sst_batch(1, kernel.kind, kernel.params, kernel.integration_step,
-                   kernel.control_low, kernel.control_high, low, high, goal, tolerance.position, tolerance.heading,
+                   kernel.control_low, kernel.control_high, low, high, halton, offset, goal, tolerance.position,
+                   tolerance.heading,
                    self.goal_bias, self.selection_radius, self.pruning_radius, settings.propagation_step_size,
                    settings.min_control_duration, settings.max_control_duration, collision.args,
                    settings.check_step, settings.rotation_radius, warm.states, warm.parent,
                    warm.controls, warm.steps, warm.cost, warm.active, warm.in_tree, warm.children,
                    warm.witness_states, warm.witness_node, warm.witness_used, warm.grid, warm.node_head,
-                   warm.node_next, warm.witness_head, warm.witness_next, warm.counts, warm.best)
+                   warm.node_next, warm.witness_head, warm.witness_next, warm.counts, warm.best, warm.drawn)
         seed_random(problem.seed)
         progress: list[tuple[float, float]] = []
         started = time.perf_counter()
@@ -225,20 +240,27 @@ class FpSst(Planner):
                 break
         planning_time = time.perf_counter() - started
         self.last_tree = tree
-        return self._result(model, settings, tree, planning_time, progress, collision_time=None)
+        return self._result(model, settings, tree, planning_time, progress, collision_time=None,
+                            offset=offset if halton else None, seed=problem.seed)
 
     def _result(self, model: Any, settings: PropagationSettings, tree: SstTree, planning_time: float,
-                progress: list[tuple[float, float]], collision_time: float | None) -> PlanResult:
+                progress: list[tuple[float, float]], collision_time: float | None, offset: int | None,
+                seed: int) -> PlanResult:
         best_node = int(tree.counts[BEST_NODE])
         status: PlanStatus = "exact" if best_node >= 0 else "approximate"
         node = best_node if best_node >= 0 else int(tree.counts[CLOSEST_NODE])
         chain = tree.branch(node)
         message = f"{int(tree.counts[ITERATIONS])} iterations, {int(tree.counts[WITNESSES])} witnesses, " \
-                  f"{int(np.count_nonzero(tree.in_tree[:int(tree.counts[NODES])]))} nodes in the tree"
+                  f"{int(np.count_nonzero(tree.in_tree[:int(tree.counts[NODES])]))} nodes in the tree, " \
+                  f"{int(tree.counts[SAMPLES])} state samples"
+        parameters = self.parameters()
+        if offset is not None:
+            message += f"; sampler halton, index offset {offset} (from seed {seed})"
+            parameters["halton_offset"] = offset
         if len(chain) < 2:
             return PlanResult(status="failed", planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                               collision_checks=int(tree.counts[TESTED]), steer_calls=int(tree.counts[PROPAGATIONS]),
-                              message=message + "; no propagation left the start", parameters=self.parameters())
+                              message=message + "; no propagation left the start", parameters=parameters)
         if status == "approximate":
             message += f"; approximate solution, {float(tree.best[1]):.4g} from the goal (‖Δp‖ + 0.5·|Δθ|)"
         path, controls = trajectory_of(model, settings, tree.states[chain[:-1]], tree.controls[chain[1:]],
@@ -247,5 +269,5 @@ class FpSst(Planner):
                           cost=float(tree.cost[node]), collision_checks=int(tree.counts[TESTED]),
                           collision_time_s=collision_time, steer_calls=int(tree.counts[PROPAGATIONS]),
                           progress=progress if status == "exact" else [], message=message,
-                          parameters=self.parameters(), controls=controls,
+                          parameters=parameters, controls=controls,
                           nearest_metric="state metric: ‖Δp‖ + 0.5·|Δθ| + Σ|Δ others|")

@@ -1,11 +1,13 @@
 """benchmr's own RRT (LaValle 1998) and RRT* (Karaman & Frazzoli 2011), compiled with numba, in which nearest
 neighbours, extension and rewiring all use the steer function's own distance and curve.
 
-Each iteration draws a pose (the goal with probability ``goal_bias``, else uniform in the environment's bounds
-and headings), finds the node nearest to it by the steer distance node→pose, and extends along the steer curve:
-the new pose is the curve's pose at ``range`` metres when the pose is farther (OMPL's rule; ``range = 0`` takes
-0.2 × the bounds' diagonal, as OMPL takes 0.2 of its space's extent). The motion is checked as the planning core
-checks every motion (:mod:`benchmr.core.motion`: the curve sampled rotation-aware at the motion check step, every
+Each iteration draws a pose (the goal with probability ``goal_bias``, else a state sample in the environment's
+bounds and headings: uniform, or with ``sampler="halton"`` the next Halton point, Bench-MR's deterministic
+sampling with an index offset from the run's seed, :mod:`benchmr.sampling.halton`), finds the node nearest to it
+by the steer distance node→pose, and extends along the steer curve: the new pose is the curve's pose at
+``range`` metres when the pose is farther (OMPL's rule; ``range = 0`` takes 0.2 × the bounds' diagonal, as OMPL
+takes 0.2 of its space's extent). The motion is checked as the planning core checks every motion
+(:mod:`benchmr.core.motion`: the curve sampled rotation-aware at the motion check step, every
 pose after the first tested). RRT stops at its first node within the goal tolerance.
 
 RRT* (k-nearest, as OMPL's default): the k = ⌈k_rrt·log n⌉ nodes nearest to the new pose, k_rrt =
@@ -56,17 +58,22 @@ from benchmr.planners.rrt_core import (
     ITERATIONS,
     NODES,
     PROGRESS,
+    SAMPLES,
     STEER_CALLS,
     STEER_TICKS,
     TESTED,
 )
 from benchmr.robots import point_robot
+from benchmr.sampling import check_sampler
+from benchmr.sampling.halton import seed_offset
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.steering.base import CompiledSteer, SteerFunction, SteerKernel
 from benchmr.steering.linear import LinearSteer
 
 #: entries of the anytime progress kept (each an improvement of the best cost)
 MAX_PROGRESS = 100_000
+#: the first state samples of a solve kept in ``last_samples`` (for checks of the sampler)
+RECORDED_SAMPLES = 64
 
 
 class NativeBackend(Backend):
@@ -157,7 +164,7 @@ def specialized_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
         lines.append(line)
     source = "\n".join(lines) + "\n"
     modules = ["benchmr.planners.rrt_core", "benchmr.planners.cycles", "benchmr.steering.dubins",
-               "benchmr.steering.reeds_shepp", *(m for m, _ in chosen.values())]
+               "benchmr.steering.reeds_shepp", "benchmr.sampling.halton", *(m for m, _ in chosen.values())]
     tag = hashlib.sha256((source + _sources_digest(modules)).encode()).hexdigest()[:20]
     folder = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "benchmr" / "native"
     folder.mkdir(parents=True, exist_ok=True)
@@ -192,6 +199,8 @@ class NativeRRT(Planner):
         range: extension length (m, steer distance); 0: 0.2 × the diagonal of the environment's bounds.
         goal_bias: probability of drawing the goal pose.
         max_nodes: capacity of the tree; the planner stops (and says so) when it is full.
+        sampler: ``uniform`` or ``halton`` (the k-th state sample is the Halton point of index offset + k, the
+            offset from the run's seed: :func:`benchmr.sampling.halton.seed_offset`); the goal bias stays random.
     """
 
     name = "native_rrt"
@@ -199,13 +208,17 @@ class NativeRRT(Planner):
     backend = NATIVE_CLOCK
     star = False
 
-    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, max_nodes: int = 500_000) -> None:
+    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, max_nodes: int = 500_000,
+                 sampler: str = "uniform") -> None:
+        self.sampler = check_sampler(self.name, sampler)
         self.range = _number(range, "range", self.name, 0.0)
         self.goal_bias = _number(goal_bias, "goal_bias", self.name, 0.0, 1.0)
         if isinstance(max_nodes, bool) or not isinstance(max_nodes, int) or max_nodes < 2:
             raise ValueError(f"planner {self.name}: max_nodes must be an integer >= 2, got {max_nodes!r}")
         self.max_nodes = int(max_nodes)
         self.rewire_factor = 1.1
+        #: the first :data:`RECORDED_SAMPLES` state samples of the last solve, ``(n, 3)``, in the order drawn
+        self.last_samples = np.zeros((0, 3))
 
     def check_compatible(self, steer: SteerFunction) -> None:
         refusal = geometric_refusal(steer, self.name)
@@ -215,14 +228,18 @@ class NativeRRT(Planner):
             raise ValueError(f"planner {self.name} needs a compiled steer function (numba kernels); "
                              f"{steer.name!r} is not one")
 
-    def parameters(self, extension: float) -> dict[str, Any]:
-        values: dict[str, Any] = {"range": extension, "goal_bias": self.goal_bias, "max_nodes": self.max_nodes}
+    def parameters(self, extension: float, seed: int) -> dict[str, Any]:
+        values: dict[str, Any] = {"range": extension, "goal_bias": self.goal_bias, "max_nodes": self.max_nodes,
+                                  "sampler": self.sampler}
+        if self.sampler == "halton":
+            values["halton_offset"] = seed_offset(seed)
         if self.star:
             values["rewire_factor"] = self.rewire_factor
         return values
 
     def _caller(self, problem: Problem) -> Any:
-        """``call(limit_s, capacity) -> (poses, parent, cost, progress, counters)``: one compiled run on ``problem``."""
+        """``call(limit_s, capacity) -> (poses, parent, cost, progress, counters, drawn)``: one compiled run on
+        ``problem`` (``drawn``: its first state samples)."""
         self.check_compatible(problem.steer)
         assert isinstance(problem.steer, CompiledSteer)
         scenario = problem.scenario
@@ -242,20 +259,23 @@ class NativeRRT(Planner):
         radius = float(metric.turning_radius or 0.0) if metric.kind in ("dubins", "reeds_shepp") else 0.0
         # an inexact Dubins / Reeds-Shepp metric is a lower bound of the steer distance (CC, HC): a cheap filter
         bound_kind = 0 if metric.exact or radius == 0.0 else {"dubins": 1, "reeds_shepp": 2}.get(metric.kind, 0)
+        halton = self.sampler == "halton"
+        offset = seed_offset(problem.seed) if halton else 0
 
         def call(limit_s: float, capacity: int) -> tuple[np.ndarray, ...]:
             poses = np.zeros((capacity, 3))
             parent = np.full(capacity, -1, dtype=np.int64)
             cost = np.zeros(capacity)
             progress = np.zeros((MAX_PROGRESS if capacity > 2 else 1, 2))
-            counters = np.zeros(9, dtype=np.int64)
+            counters = np.zeros(10, dtype=np.int64)
+            drawn = np.zeros((RECORDED_SAMPLES if capacity > 2 else 0, 3))
             grower(steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
                    problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias, self.star,
                    self.rewire_factor, radius, float(problem.steer.heading_weight), bound_kind,
                    np.array([radius]),
-                   int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, poses, parent,
-                   cost, progress, counters)
-            return poses, parent, cost, progress, counters
+                   int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, halton, offset,
+                   poses, parent, cost, progress, counters, drawn)
+            return poses, parent, cost, progress, counters, drawn
 
         return call
 
@@ -277,8 +297,9 @@ class NativeRRT(Planner):
         extension = self.extension(problem)
         call(0.0, 2)  # compile (or load from numba's cache) before the clock starts
         started = time.perf_counter()
-        poses, parent, cost, progress, counters = call(problem.time_limit, self.max_nodes)
+        poses, parent, cost, progress, counters, drawn = call(problem.time_limit, self.max_nodes)
         planning_time = time.perf_counter() - started
+        self.last_samples = drawn[: min(int(counters[SAMPLES]), RECORDED_SAMPLES)].copy()
 
         best = int(counters[BEST])
         status: PlanStatus = "failed"
@@ -290,7 +311,9 @@ class NativeRRT(Planner):
                 chain.append(int(parent[chain[-1]]))
             waypoints = poses[chain[::-1]].copy()
             status, path_cost = "exact", float(cost[best])
-        message = f"{counters[ITERATIONS]} iterations, {counters[NODES]} nodes"
+        message = f"{counters[ITERATIONS]} iterations, {counters[NODES]} nodes, {counters[SAMPLES]} state samples"
+        if self.sampler == "halton":
+            message += f"; sampler halton, index offset {seed_offset(problem.seed)} (from seed {problem.seed})"
         if counters[FULL]:
             message += f"; stopped: the tree is full (max_nodes = {self.max_nodes})"
         if status == "failed":
@@ -301,7 +324,7 @@ class NativeRRT(Planner):
             cost=path_cost, collision_checks=int(counters[TESTED]),
             collision_time_s=float(counters[COLLISION_TICKS]) / rate, steer_calls=int(counters[STEER_CALLS]),
             steer_time_s=float(counters[STEER_TICKS]) / rate, progress=history if self.optimizing else [],
-            message=message, parameters=self.parameters(extension),
+            message=message, parameters=self.parameters(extension, problem.seed),
             nearest_metric=f"{problem.steer.name} distance (exact: the steer function's own)")
 
 
@@ -309,7 +332,7 @@ class NativeRRTStar(NativeRRT):
     """benchmr's compiled RRT* (k-nearest) with any compiled steer function (see the module doc).
 
     Args:
-        range, goal_bias, max_nodes: as :class:`NativeRRT`.
+        range, goal_bias, max_nodes, sampler: as :class:`NativeRRT`.
         rewire_factor: scales k_rrt = rewire_factor · e · (1 + 1/3), as OMPL's ``rewire_factor``.
     """
 
@@ -318,6 +341,6 @@ class NativeRRTStar(NativeRRT):
     star = True
 
     def __init__(self, range: float = 0.0, goal_bias: float = 0.05, rewire_factor: float = 1.1,
-                 max_nodes: int = 500_000) -> None:
-        super().__init__(range, goal_bias, max_nodes)
+                 max_nodes: int = 500_000, sampler: str = "uniform") -> None:
+        super().__init__(range, goal_bias, max_nodes, sampler)
         self.rewire_factor = _number(rewire_factor, "rewire_factor", self.name, 1.0)

@@ -33,11 +33,15 @@ from benchmr.core.problem import Problem
 from benchmr.dynamics.equations import bound, wrap
 from benchmr.dynamics.integrate import rk4_step, state_distance, step_count
 from benchmr.dynamics.models import Model, ModelKernel
+from benchmr.sampling.halton import PRIMES, radical_inverse
 
 #: planner iterations between two looks at the clock (each iteration takes microseconds)
 BATCH_ITERATIONS = 256
-#: ``counts[...]`` slots shared between Python and the compiled loops
-NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS = range(7)
+#: ``counts[...]`` slots shared between Python and the compiled loops (SAMPLES: state samples drawn, goal-bias
+#: draws left out)
+NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS, SAMPLES = range(8)
+#: the first state samples of a solve kept for checks of the sampler
+RECORDED_SAMPLES = 64
 
 
 @njit(cache=True)
@@ -152,11 +156,16 @@ def seed_random(seed: int) -> None:
 
 
 @njit(cache=True)
-def sample_state(low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """A state drawn uniformly inside the box ``[low, high]`` (the heading's bounds are [-π, π))."""
+def sample_state(low: np.ndarray, high: np.ndarray, halton: bool, index: int) -> np.ndarray:
+    """A state sample inside the box ``[low, high]`` (the heading's bounds are [-π, π)): uniform from numba's
+    generator, or with ``halton`` the Halton point of ``index`` in the first primes (2, 3, 5 for x, y, heading;
+    7, 11 for the single-track's v and δ), :mod:`benchmr.sampling.halton`."""
     out = np.empty(low.shape[0])
     for i in range(low.shape[0]):
-        out[i] = np.random.uniform(low[i], high[i])
+        if halton:
+            out[i] = low[i] + radical_inverse(index, PRIMES[i]) * (high[i] - low[i])
+        else:
+            out[i] = np.random.uniform(low[i], high[i])
     return out
 
 
@@ -264,7 +273,7 @@ def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarra
 
 _SPECIALIZED: dict[int, ModuleType] = {}
 #: the sources the copies are compiled from: a change in any of them makes new copies
-_SOURCES = ("planners/fp_core.py", "planners/propagation.py", "dynamics", "collision", "geometry.py")
+_SOURCES = ("planners/fp_core.py", "planners/propagation.py", "dynamics", "collision", "geometry.py", "sampling")
 _KERNEL_LINE = re.compile(r"^from \S+ import \S+ as POSE_FREE  # kernel$")
 
 

@@ -6,6 +6,10 @@ the functions it calls are globals, not arguments. :func:`benchmr.planners.nativ
 copy of this file whose four imports name another pair's kernels, so each (steer, collision) pair is
 compiled once and then loaded from numba's cache. As shipped, the kernels are straight-line steering and the point
 robot on a grid.
+
+A state sample (every draw but the goal bias's) is uniform from numba's generator, or with ``halton`` the Halton
+point of index ``halton_offset + k`` for the k-th state sample (k = 1, 2, ...; bases 2, 3, 5 for x, y and heading,
+:mod:`benchmr.sampling.halton`), scaled to the same bounds and headings.
 """
 
 from __future__ import annotations
@@ -17,19 +21,37 @@ from numba import njit
 
 from benchmr.collision.grid import _point_pose_free as POSE_FREE
 from benchmr.planners import cycles
+from benchmr.sampling.halton import PRIMES, radical_inverse
 from benchmr.steering.dubins import dubins_distance
 from benchmr.steering.linear import linear_distance as DISTANCE
 from benchmr.steering.linear import linear_interpolate as INTERPOLATE
 from benchmr.steering.linear import linear_sample as SAMPLE
 from benchmr.steering.reeds_shepp import reeds_shepp_distance
 
-# counters[...] slots returned by the compiled loop
-NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL = range(9)
+# counters[...] slots returned by the compiled loop (SAMPLES: the state samples drawn, goal-bias draws left out)
+NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL, SAMPLES = range(10)
 
 
 @njit(cache=True)
 def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True)
+def draw_pose(query: np.ndarray, bounds: np.ndarray, halton: bool, index: int) -> None:
+    """Write a state sample into ``query``: x, y in ``bounds`` ``[x_min, y_min, x_max, y_max]`` (m), heading in
+    [-π, π) (rad); uniform from numba's generator, or with ``halton`` the Halton point of ``index`` (bases 2, 3, 5)."""
+    if halton:
+        u = radical_inverse(index, PRIMES[0])
+        v = radical_inverse(index, PRIMES[1])
+        w = radical_inverse(index, PRIMES[2])
+    else:
+        u = np.random.random()
+        v = np.random.random()
+        w = np.random.random()
+    query[0] = bounds[0] + u * (bounds[2] - bounds[0])
+    query[1] = bounds[1] + v * (bounds[3] - bounds[1])
+    query[2] = -math.pi + w * 2.0 * math.pi
 
 
 @njit(cache=True)
@@ -172,11 +194,13 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
          bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float, extension: float,
          goal_bias: float, star: bool, rewire_factor: float, radius: float, heading_weight: float, metric: int,
          metric_params: np.ndarray,
-         limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, poses: np.ndarray,
-         parent: np.ndarray, cost: np.ndarray, progress: np.ndarray, counters: np.ndarray) -> None:
+         limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool, halton_offset: int,
+         poses: np.ndarray, parent: np.ndarray, cost: np.ndarray, progress: np.ndarray, counters: np.ndarray,
+         drawn: np.ndarray) -> None:
     """Grow the tree from ``start`` until ``limit_ticks`` of the time-stamp counter have passed (or the stop rule,
     or the arrays are full). Fills ``poses``/``parent``/``cost`` (the tree), ``progress`` rows (ticks since the
-    start, best cost) and ``counters`` (see the slots above; BEST is the best goal node or -1)."""
+    start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with the
+    first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``)."""
     np.random.seed(seed)
     began = cycles.ticks()
     capacity = poses.shape[0]
@@ -196,6 +220,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     query = np.empty(3)
     one = np.empty(1)
     iterations = 0
+    samples = 0
     if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
         goals[0] = 0
         n_goals = 1
@@ -212,9 +237,10 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         if np.random.random() < goal_bias:
             query[:] = goal
         else:
-            query[0] = bounds[0] + np.random.random() * (bounds[2] - bounds[0])
-            query[1] = bounds[1] + np.random.random() * (bounds[3] - bounds[1])
-            query[2] = -math.pi + np.random.random() * 2.0 * math.pi
+            samples += 1
+            draw_pose(query, bounds, halton, halton_offset + samples)
+            if samples <= drawn.shape[0]:
+                drawn[samples - 1] = query
         found, dists = k_nearest(poses, count, query, 1, steer_params, radius, heading_weight, metric,
                                  metric_params, scratch, counters)
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
@@ -286,3 +312,4 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     counters[BEST] = best_node
     counters[PROGRESS] = n_progress
     counters[ITERATIONS] = iterations
+    counters[SAMPLES] = samples

@@ -7,6 +7,7 @@ ompl_name: EST
 params:
   goal_bias: 0.05              # probability of sampling the goal (no setter in the wheel: default only)
   range: 0.0                   # 0: chosen at setup (no setter in the wheel: default only)
+sampler: uniform              # the only choice: its samples only aim a one-control directed sampler, which ignores them
 propagation_step_size: 0.1    # s per propagation step (Bench-MR: setPropagationStepSize(0.1))
 min_control_duration: 2       # propagation steps (Bench-MR: setMinMaxControlDuration(2, 10))
 max_control_duration: 10      # propagation steps

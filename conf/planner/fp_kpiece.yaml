@@ -10,6 +10,7 @@ params:
   bad_score_factor: 0.45
   good_score_factor: 0.9
   max_close_samples: 30
+sampler: uniform              # the only choice: it draws no states
 propagation_step_size: 0.1    # s per propagation step (Bench-MR: setPropagationStepSize(0.1))
 min_control_duration: 2       # propagation steps (Bench-MR: setMinMaxControlDuration(2, 10))
 max_control_duration: 10      # propagation steps

@@ -7,6 +7,7 @@ ompl_name: RRT
 params:
   goal_bias: 0.05              # probability of sampling the goal
   intermediate_states: false    # keep every propagation step's state in the tree
+sampler: uniform              # the only choice: it draws from OMPL's state sampler, which the wheel cannot replace
 propagation_step_size: 0.1    # s per propagation step (Bench-MR: setPropagationStepSize(0.1))
 min_control_duration: 2       # propagation steps (Bench-MR: setMinMaxControlDuration(2, 10))
 max_control_duration: 10      # propagation steps

@@ -5,6 +5,7 @@
 # Parameters: OMPL's names and defaults (control SST), Bench-MR's propagation settings.
 _target_: benchmr.planners.fp_sst.FpSst
 goal_bias: 0.05               # probability of drawing the goal state
+sampler: uniform              # uniform or halton (Bench-MR's deterministic sampling, index offset from the seed)
 selection_radius: 0.2         # δ_BN, state metric (‖Δp‖ m + 0.5·|Δθ| rad + |Δv| + |Δδ|)
 pruning_radius: 0.1           # δ_s, state metric
 propagation_step_size: 0.1    # s per propagation step (Bench-MR: setPropagationStepSize(0.1))

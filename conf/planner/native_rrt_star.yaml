@@ -5,5 +5,6 @@
 _target_: benchmr.planners.native_rrt.NativeRRTStar
 range: 0.0            # m of steer distance per extension; 0: 0.2 x the diagonal of the environment's bounds
 goal_bias: 0.05       # probability of drawing the goal pose
+sampler: uniform      # uniform or halton (Bench-MR's deterministic sampling, index offset from the seed)
 rewire_factor: 1.1    # k = ceil(rewire_factor * e * (1 + 1/3) * log n) neighbours (OMPL's k_rrt)
 max_nodes: 500000     # capacity of the tree; the planner stops (and says so) when it is full

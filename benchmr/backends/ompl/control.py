@@ -15,6 +15,10 @@ nearest-neighbour search uses, projected on (x, y) for EST and KPIECE1.
 
 The path is the integrated trajectory of OMPL's control sequence, re-integrated by the same compiled kernel from
 OMPL's states (never re-steered), with the controls and durations in ``PlanResult.controls``.
+
+Sampling: ``sampler`` takes only ``uniform`` (:data:`SAMPLER_REFUSALS` says why for each planner, as measured with
+the wheel: a Python ``ValidStateSampler`` installed with ``setValidStateSamplerAllocator`` is the only sampler the
+wheel lets Python replace, ompl-wheel-notes §7).
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from benchmr.planners.propagation import (
     trajectory_of,
     warm_up_kernels,
 )
+from benchmr.sampling import check_sampler
 from benchmr.steering.base import SteerFunction
 
 #: the control planners the wheel constructs: each declared parameter with its OMPL default and typed setter (None:
@@ -49,6 +54,19 @@ CONTROL_PARAMETERS: dict[str, dict[str, tuple[bool | float | int, str | None]]] 
     "EST": {"goal_bias": (0.05, None), "range": (0.0, None)},
     "KPIECE1": {"goal_bias": (0.05, None), "border_fraction": (0.8, None), "bad_score_factor": (0.45, None),
                 "good_score_factor": (0.9, None), "max_close_samples": (30, None)},
+}
+
+
+#: why each control planner cannot take ``sampler=halton`` (measured with the wheel's ompl 2.0: a counting Python
+#: valid-state sampler, 0.5 s on an empty 10 m square)
+SAMPLER_REFUSALS: dict[str, str] = {
+    "RRT": "control RRT draws its states from the state space's StateSampler, which the ompl wheel cannot replace "
+           "(no setStateSamplerAllocator; 0 draws from a Python valid-state sampler, measured)",
+    "EST": "control EST draws states from the valid-state sampler only as the target of OMPL's directed control "
+           "sampler, which with one control sample draws a random control whatever the target (a sampler of other "
+           "states gave the identical tree, measured), so a Halton sequence would change nothing",
+    "KPIECE1": "control KPIECE1 draws no states: it selects cells of its projection's grid and propagates random "
+               "controls (0 draws from a Python valid-state sampler, measured)",
 }
 
 
@@ -72,17 +90,24 @@ class OmplControlPlanner(Planner):
         params: OMPL parameters by their declared names; values other than the default need a bound setter.
         propagation_step_size: s per propagation step.
         min_control_duration, max_control_duration: a control's duration bounds, in propagation steps.
+        sampler: ``uniform`` only (OMPL's own sampling); ``halton`` is refused with the reason of
+            :data:`SAMPLER_REFUSALS`.
     """
 
     backend = OMPL_PROPAGATION
 
     def __init__(self, ompl_name: str, params: Mapping[str, Any] | None = None, propagation_step_size: float = 0.1,
-                 min_control_duration: int = 2, max_control_duration: int = 10, name: str | None = None) -> None:
+                 min_control_duration: int = 2, max_control_duration: int = 10, sampler: str = "uniform",
+                 name: str | None = None) -> None:
         if ompl_name not in CONTROL_PARAMETERS:
             raise ValueError(f"unknown OMPL control planner {ompl_name!r}; the ompl wheel constructs "
                              f"{', '.join(CONTROL_PARAMETERS)} (SST and PDST: use fp_sst and fp_pdst)")
         self.ompl_name = ompl_name
         self.name = name or f"fp_{ompl_name.lower()}"
+        self.sampler = check_sampler(self.name, sampler)
+        if self.sampler != "uniform":
+            raise ValueError(f"planner {self.name} ({ompl_name}): sampler {sampler!r} is not possible: "
+                             f"{SAMPLER_REFUSALS[ompl_name]}; only sampler=uniform")
         check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
         self.propagation_step_size = float(propagation_step_size)
         self.min_control_duration = int(min_control_duration)
@@ -163,7 +188,7 @@ class OmplControlPlanner(Planner):
             steer_calls=propagator.calls, steer_time_s=propagator.time_s,
             parameters={**_read_back(planner.printSettings()), "propagation_step_size": self.propagation_step_size,
                         "min_control_duration": self.min_control_duration,
-                        "max_control_duration": self.max_control_duration},
+                        "max_control_duration": self.max_control_duration, "sampler": self.sampler},
             nearest_metric="se2" if model.state_dim == 3 else "euclidean in (x, y, yaw, v, delta)")
         if not simple_setup.haveSolutionPath():
             return PlanResult(status="failed", message=message, **common)

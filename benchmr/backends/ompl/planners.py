@@ -29,7 +29,7 @@ from benchmr.backends.ompl.sampling import VALID_STATE_SAMPLER_PLANNERS, install
 from benchmr.backends.ompl.setup import make_setup, path_to_array, planner_data_vertices
 from benchmr.dynamics.steer import geometric_refusal
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
-from benchmr.sampling import SAMPLERS
+from benchmr.sampling import check_sampler
 from benchmr.sampling.halton import HaltonSequence, seed_offset
 from benchmr.steering.base import SteerFunction
 
@@ -112,8 +112,7 @@ class OmplPlanner(Planner):
         declared = declared_parameters(ompl_name)
         self.ompl_name = ompl_name
         self.name = name or ompl_name
-        if sampler not in SAMPLERS:
-            raise ValueError(f"planner {self.name}: sampler must be one of {', '.join(SAMPLERS)}, got {sampler!r}")
+        check_sampler(self.name, sampler)
         if sampler != "uniform" and ompl_name not in VALID_STATE_SAMPLER_PLANNERS:
             raise ValueError(
                 f"planner {self.name} ({ompl_name}): sampler {sampler!r} is not possible: it draws from OMPL's "
