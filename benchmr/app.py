@@ -25,9 +25,9 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
-from benchmr.records import RECORD_FILE
+from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
-from benchmr.run import identity_config, run, run_seed
+from benchmr.run import SeedIdentity, run, run_seed
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
@@ -114,9 +114,10 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
     quiet = cfg.control.quiet or os.environ.get("BENCHMR_PROGRESS") == "bar"
     records = []
     first_seed = cfg.seed
+    identity = SeedIdentity(cfg)
     try:
         for seed, folder in plan:
-            records.append(_run_or_skip(cfg, choices, seed, folder, len(plan), quiet))
+            records.append(_run_or_skip(cfg, choices, seed, folder, len(plan), quiet, identity))
     finally:
         with open_dict(cfg):
             cfg.seed = first_seed  # the job's config is used for each run (no copy per run): give it back intact
@@ -124,11 +125,11 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[
 
 
 def _run_or_skip(cfg: DictConfig, choices: dict[str, str], seed: int, folder: Path, runs: int,
-                 quiet: bool) -> dict[str, Any]:
+                 quiet: bool, identity_of: SeedIdentity) -> dict[str, Any]:
     with open_dict(cfg):
         cfg.seed = seed
     _remove_temporary_files(folder)
-    identity = identity_config(cfg)
+    identity = identity_of(cfg)
     existing = _existing_record(folder, compute_run_id(identity))
     # A record of the same run id is kept, unless it is an error (a configuration or input problem, cheap to
     # retry once fixed outside the config, e.g. a missing map file).
@@ -163,6 +164,7 @@ def write_job_marker(cfg: DictConfig, output_dir: Path, overrides: list[str], fi
         if status == "error":
             return False  # no marker: the next invocation retries the runs that ended in an error
         records.append(str(path.relative_to(output_dir)))
+    sync_files(folder / RECORD_FILE for _, folder in runs)  # on disk before the marker claims them
     marker = {"fingerprint": fingerprint, "overrides": sorted(overrides), "records": sorted(records)}
     temporary = output_dir / f"{JOB_MARKER}.{os.getpid()}.tmp"
     temporary.write_text(json.dumps(marker))

@@ -26,9 +26,11 @@ This module also decides where benchmr's own configs are (:func:`shipped_folder`
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import importlib
 import inspect
+import json
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, cast
@@ -271,15 +273,20 @@ def _describe(obj: Any) -> str:
     return f"the {type(obj).__name__} {_qualified(obj) if hasattr(obj, '__qualname__') else repr(obj)[:80]}"
 
 
-def _checked_component(node: DictConfig, group: str, choice: str | None) -> tuple[dict[str, Any], Any]:
-    """The node resolved, with every target checked (see the module's docstring), and the component's target."""
-    where = _source(group, choice)
+def _resolved(node: DictConfig | Mapping[str, Any], group: str, choice: str | None) -> dict[str, Any]:
+    """The node as plain data, resolved (a plain mapping, e.g. from the run's resolved config, is taken as is)."""
+    if not isinstance(node, DictConfig):
+        return dict(node)
     try:
-        plain = cast(dict[str, Any], OmegaConf.to_container(node, resolve=True))
+        return cast(dict[str, Any], OmegaConf.to_container(node, resolve=True))
     except Exception as exc:
-        raise ConfigError(f"{where}: {type(exc).__name__}: {str(exc).splitlines()[0]}") from exc
+        raise ConfigError(f"{_source(group, choice)}: {type(exc).__name__}: {str(exc).splitlines()[0]}") from exc
+
+
+def _checked_component(plain: dict[str, Any], group: str, choice: str | None) -> tuple[dict[str, Any], Any]:
+    """The resolved node with every target checked (see the module's docstring), and the component's target."""
     if group not in INTERFACES:
-        raise ConfigError(f"{where}: unknown component group {group!r} (one of {', '.join(GROUPS)})")
+        raise ConfigError(f"{_source(group, choice)}: unknown component group {group!r} (one of {', '.join(GROUPS)})")
     required = interface(group)
     noun = INTERFACES[group][1]
     target = plain.get("_target_")
@@ -294,10 +301,19 @@ def _checked_component(node: DictConfig, group: str, choice: str | None) -> tupl
     return checked, obj
 
 
-def _check_signature(plain: Mapping[str, Any], target: Callable[..., Any], where: str, named: bool) -> None:
+@functools.lru_cache(maxsize=1024)
+def _parameters(target: Callable[..., Any]) -> Mapping[str, inspect.Parameter] | None:
+    """The target's parameters (None: it has no inspectable signature); cached, signatures cost ~1 ms each."""
     try:
-        parameters = inspect.signature(target).parameters
+        return inspect.signature(target).parameters
     except (TypeError, ValueError):
+        return None
+
+
+def _check_signature(plain: Mapping[str, Any], target: Callable[..., Any], where: Callable[[], str],
+                     named: bool) -> None:
+    parameters = _parameters(target)
+    if parameters is None:
         return
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
         return
@@ -307,21 +323,52 @@ def _check_signature(plain: Mapping[str, Any], target: Callable[..., Any], where
     accepted = {name for name, p in parameters.items() if p.kind is not inspect.Parameter.VAR_POSITIONAL}
     unknown = sorted(given - accepted)
     if unknown:
-        raise ConfigError(f"{where}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}; "
+        raise ConfigError(f"{where()}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}; "
                           f"valid keys are: {', '.join(sorted(accepted))}")
     positional = len(plain.get("_args_") or [])
     required = [n for n, p in parameters.items() if p.default is inspect.Parameter.empty
                 and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)][positional:]
     absent = [n for n in required if n not in given]
     if absent:
-        raise ConfigError(f"{where}: missing required key{'s' if len(absent) > 1 else ''}: {', '.join(absent)}")
+        raise ConfigError(f"{where()}: missing required key{'s' if len(absent) > 1 else ''}: {', '.join(absent)}")
 
 
-def check_keys(node: DictConfig, group: str, choice: str | None = None) -> None:
+def check_keys(node: DictConfig | Mapping[str, Any], group: str, choice: str | None = None) -> None:
     """Raise :class:`ConfigError` if a ``_target_`` of ``node`` is not what its group claims (see the module's
     docstring), or if ``node`` has a key its ``_target_`` does not accept, or lacks a required one."""
-    plain, target = _checked_component(node, group, choice)
-    _check_signature(plain, target, _source(group, choice), choice is not None)
+    _checked(_resolved(node, group, choice), group, choice)
+
+
+#: checked components by (group, option, resolved node): filled by :func:`prepare` before a run's fork, so
+#: that the child only constructs
+_prepared: dict[str, tuple[dict[str, Any], Any]] = {}
+
+
+def _prepared_key(plain: Mapping[str, Any], group: str, choice: str | None) -> str | None:
+    try:
+        return json.dumps([group, choice, plain], sort_keys=True)
+    except (TypeError, ValueError):
+        return None
+
+
+def _checked(plain: dict[str, Any], group: str, choice: str | None) -> tuple[dict[str, Any], Any]:
+    """:func:`_checked_component` and the key check of ``plain``, taken from :func:`prepare`'s cache if there."""
+    key = _prepared_key(plain, group, choice)
+    if key is not None and key in _prepared:
+        return _prepared[key]
+    checked, target = _checked_component(plain, group, choice)
+    _check_signature(checked, target, lambda: _source(group, choice), choice is not None)
+    return checked, target
+
+
+def prepare(node: DictConfig | Mapping[str, Any], group: str, choice: str | None = None) -> None:
+    """Check ``node``'s targets and keys now and remember the result, so that :func:`build` of the same node
+    (in a process forked after this call) only constructs. Never raises: :func:`build` reports a problem."""
+    with contextlib.suppress(Exception):  # the build in the run's child reports it, naming the file and the key
+        plain = _resolved(node, group, choice)
+        key = _prepared_key(plain, group, choice)
+        if key is not None and key not in _prepared:
+            _prepared[key] = _checked(plain, group, choice)
 
 
 # ---- building ---------------------------------------------------------------------------------------------------
@@ -355,28 +402,27 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def build(node: DictConfig, group: str, choice: str | None = None) -> Any:
+def build(node: DictConfig | Mapping[str, Any], group: str, choice: str | None = None) -> Any:
     """Check the targets and keys of ``node`` and build it; any failure becomes a :class:`ConfigError` naming the
     file.
 
-    The node is resolved once; its checked targets are called directly with the resolved keys (nested targets
-    first), which is what Hydra's ``instantiate`` would do, at a fraction of its cost (runs build their
-    components once per seed). The built object must be an instance of the group's interface.
+    The node is resolved once (a plain mapping is taken as resolved); its checked targets are called directly
+    with the resolved keys (nested targets first), which is what Hydra's ``instantiate`` would do, at a fraction
+    of its cost (runs build their components once per seed). The built object must be an instance of the group's
+    interface.
     """
-    plain, target = _checked_component(node, group, choice)
-    where = _source(group, choice)
-    _check_signature(plain, target, where, choice is not None)
+    checked, target = _checked(_resolved(node, group, choice), group, choice)
     try:
-        arguments = dict(plain)
-        if choice is not None and "name" not in arguments and "name" in inspect.signature(target).parameters:
+        arguments = dict(checked)
+        parameters = _parameters(target)
+        if choice is not None and "name" not in arguments and parameters is not None and "name" in parameters:
             arguments["name"] = choice  # the public name is the YAML file's name: no second list of names
         component = _construct({"_target_": _Checked(target), **arguments})
     except ConfigError:
         raise
     except Exception as exc:
-        raise ConfigError(f"{where}: {type(exc).__name__}: {exc}") from exc
+        raise ConfigError(f"{_source(group, choice)}: {type(exc).__name__}: {exc}") from exc
     if not isinstance(component, interface(group)):
-        raise ConfigError(f"{where}: _target_ built {type(component).__name__}, not {INTERFACES[group][1]}: "
-                          f"expected an instance of {INTERFACES[group][0]}")
+        raise ConfigError(f"{_source(group, choice)}: _target_ built {type(component).__name__}, not "
+                          f"{INTERFACES[group][1]}: expected an instance of {INTERFACES[group][0]}")
     return component
-

@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import faulthandler
+import gc
 import os
 import pickle
 import resource
@@ -82,6 +83,9 @@ def _send(descriptor: int, kind: bytes, payload: bytes) -> None:
 def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, memory_limit: int | None) -> None:
     global _channel
     _channel = descriptor
+    # The parent's objects stay out of the child's garbage collections: a collection writes to every object it
+    # visits, which would copy the parent's whole heap into the child page by page (copy-on-write).
+    gc.freeze()
     try:
         os.setpgid(0, 0)
         with contextlib.suppress(OSError, AttributeError):  # die with the parent, however it ends (Linux)

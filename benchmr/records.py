@@ -11,6 +11,7 @@ Bump :data:`SCHEMA_VERSION` whenever a field is added, removed, renamed or chang
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -19,7 +20,7 @@ import platform
 import socket
 import subprocess
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from datetime import UTC, datetime
 from functools import cache
 from importlib import metadata
@@ -112,7 +113,10 @@ def path_rows(states: np.ndarray | None, decimals: int = 6) -> list[list[float]]
 def write_record(record: Mapping[str, Any], folder: Path) -> Path:
     """Validate and write ``record`` (plain data, see :func:`to_plain`) as ``folder/record.json`` atomically.
 
-    Returns the path. The file is compact JSON (``python -m json.tool record.json`` shows it indented).
+    Returns the path. The file is compact JSON (``python -m json.tool record.json`` shows it indented). It is
+    written to a temporary file and renamed, so a reader never sees half a record; it is not synced to disk one
+    by one (a few ms a run): :func:`sync_files` syncs a job's records before its marker claims them, and a record
+    that a machine crash left empty is unreadable, so a rerun runs it again.
     """
     plain = record
     validate_record(plain)
@@ -124,13 +128,23 @@ def write_record(record: Mapping[str, Any], folder: Path) -> Path:
         with os.fdopen(descriptor, "w") as stream:
             stream.write(json.dumps(plain, separators=(",", ":"), allow_nan=False))
             stream.write("\n")
-            stream.flush()
-            os.fsync(stream.fileno())
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
     return target
+
+
+def sync_files(paths: Iterable[Path]) -> None:
+    """Flush ``paths`` and their folders to disk (``fsync``), e.g. a job's records before its marker is written."""
+    targets = list(dict.fromkeys(target for path in paths for target in (Path(path), Path(path).parent)))
+    for target in targets:
+        with contextlib.suppress(OSError):
+            descriptor = os.open(target, os.O_RDONLY | (os.O_DIRECTORY if target.is_dir() else 0))
+            try:
+                os.fsync(descriptor)
+            finally:
+                os.close(descriptor)
 
 
 def read_record(path: Path) -> dict[str, Any]:

@@ -23,6 +23,7 @@ import math
 import os
 import signal
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -33,7 +34,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from benchmr import metrics
 from benchmr.backends.base import Backend
-from benchmr.components import GROUPS, ConfigError, build
+from benchmr.components import GROUPS, ConfigError, build, prepare
 from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
 from benchmr.core.path import Trajectory, WaypointPath
@@ -51,6 +52,7 @@ from benchmr.records import (
     to_plain,
     write_record,
 )
+from benchmr.robots import Robot
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.smoothers.base import Smoother
 from benchmr.steering.base import SteerFunction
@@ -103,14 +105,17 @@ class ChildResult:
     elapsed_s: float  # time spent in the child from its first line to its result (s)
 
 
-def compose_scenario(cfg: DictConfig, choices: dict[str, str] | None = None) -> Scenario:
-    """Build the environment and the robot and choose the start and goal poses."""
+def compose_scenario(cfg: DictConfig | Mapping[str, Any], choices: dict[str, str] | None = None,
+                     robot: Robot | None = None) -> Scenario:
+    """Build the environment and the robot (unless given) and choose the start and goal poses; ``cfg`` is the
+    run's config or its resolved plain form (:func:`identity_config`)."""
     choices = choices or {}
-    environment = build(cfg.env, "env", choices.get("env"))
-    robot = build(cfg.robot, "robot", choices.get("robot"))
-    tolerance = cfg.get("goal_tolerance") or {}
+    config = cast(dict[str, Any], OmegaConf.to_container(cfg, resolve=True)) if isinstance(cfg, DictConfig) else cfg
+    environment = build(config.get("env") or {}, "env", choices.get("env"))
+    robot = build(config.get("robot") or {}, "robot", choices.get("robot")) if robot is None else robot
+    tolerance = config.get("goal_tolerance") or {}
     try:
-        goal_tolerance = GoalTolerance(**OmegaConf.to_container(tolerance, resolve=True))  # type: ignore[arg-type]
+        goal_tolerance = GoalTolerance(**tolerance)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"goal_tolerance: expected {{position: m, heading: rad}} > 0 ({exc})") from exc
     start, goal = environment.start_goal(robot)
@@ -132,6 +137,50 @@ def identity_config(cfg: DictConfig) -> dict[str, Any]:
     """The resolved config that defines what a run computes (run-control keys left out)."""
     plain = cast(dict[str, Any], OmegaConf.to_container(cfg, resolve=True))
     return {k: v for k, v in plain.items() if k not in RUN_CONTROL_KEYS and k != "hydra"}
+
+
+class SeedIdentity:
+    """:func:`identity_config` of a job's runs, which differ only in ``seed``: the config is resolved once; for
+    each seed only the interpolated values (``env.seed: ${seed}``, and any other ``${...}``) are resolved again
+    (resolving a whole config costs ~3 ms a run)."""
+
+    def __init__(self, cfg: DictConfig) -> None:
+        self.base = identity_config(cfg)
+        raw = OmegaConf.to_container(cfg, resolve=False)
+        self.interpolated = [keys for keys, value in _leaves(raw) if isinstance(value, str) and "${" in value
+                             and keys[0] in self.base]
+
+    def __call__(self, cfg: DictConfig) -> dict[str, Any]:
+        """The identity of ``cfg``: the config this object was made from, with another ``seed``."""
+        plain = _copied(self.base)
+        plain["seed"] = cfg.seed
+        for keys in self.interpolated:
+            node: Any = cfg
+            for key in keys:
+                node = node[key]
+            parent = plain
+            for key in keys[:-1]:
+                parent = parent[key]
+            parent[keys[-1]] = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
+        return plain
+
+
+def _leaves(value: Any, keys: tuple[Any, ...] = ()) -> list[tuple[tuple[Any, ...], Any]]:
+    """Every (key path, value) of the scalars of a plain tree of dicts and lists."""
+    if isinstance(value, dict):
+        return [leaf for k, v in value.items() for leaf in _leaves(v, (*keys, k))]
+    if isinstance(value, list):
+        return [leaf for i, v in enumerate(value) for leaf in _leaves(v, (*keys, i))]
+    return [(keys, value)]
+
+
+def _copied(value: Any) -> Any:
+    """A copy of a plain tree of dicts and lists (scalars shared)."""
+    if isinstance(value, dict):
+        return {k: _copied(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copied(v) for v in value]
+    return value
 
 
 def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
@@ -160,13 +209,13 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     if reason is not None:
         return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
     try:
-        _prepare_parent(cfg, scenario, steer, motion_step)
+        _prepare_parent(cfg, config, choices, scenario, steer, motion_step)
     except (ValueError, NotImplementedError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
 
     planner_name = choices.get("planner", "planner")
     outcome = run_isolated(
-        lambda: _run_in_child(cfg, choices, scenario, steer, limits, motion_step),
+        lambda: _run_in_child(config, choices, scenario, steer, limits, motion_step),
         hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s, memory_limit=limits.memory_limit)
     if outcome.status == "crashed" and outcome.exitcode in _STOP_SIGNALS:
         # killed from outside (scancel, kill, a closing session), not by its own fault: no record, stop the job
@@ -266,6 +315,7 @@ def default_memory_limit_gib(workers: int | None = None) -> float:
 
 
 _scenario_cache: tuple[str, Scenario] | None = None
+_robot_cache: tuple[str, Robot] | None = None
 _steer_cache: tuple[str, SteerFunction] | None = None
 
 
@@ -274,14 +324,17 @@ def _cache_key(config: dict[str, Any], keys: tuple[str, ...], choices: dict[str,
 
 
 def _cached_scenario(cfg: DictConfig, choices: dict[str, str], config: dict[str, Any]) -> Scenario:
-    """:func:`compose_scenario`, reusing the last scenario while its resolved config (``config``: environment,
-    robot, goal tolerance; a seeded environment changes with the seed) stays the same."""
-    global _scenario_cache
+    """:func:`compose_scenario` of the resolved ``config``, reusing the last scenario while its config
+    (environment, robot, goal tolerance; a seeded environment changes with the seed) stays the same, and the last
+    robot while the robot's config does."""
+    global _scenario_cache, _robot_cache
     key = _cache_key(config, ("env", "robot", "goal_tolerance"), choices)
     if _scenario_cache is not None and _scenario_cache[0] == key:
         return _scenario_cache[1]
-    scenario = compose_scenario(cfg, choices)
-    _scenario_cache = (key, scenario)
+    robot_key = _cache_key(config, ("robot",), choices)
+    robot = _robot_cache[1] if _robot_cache is not None and _robot_cache[0] == robot_key else None
+    scenario = compose_scenario(config, choices, robot)
+    _scenario_cache, _robot_cache = (key, scenario), (robot_key, scenario.robot)
     return scenario
 
 
@@ -291,7 +344,7 @@ def _cached_steer(cfg: DictConfig, choices: dict[str, str], config: dict[str, An
     key = _cache_key(config, ("steer",), choices)
     if _steer_cache is not None and _steer_cache[0] == key:
         return _steer_cache[1]
-    steer = build(cfg.steer, "steer", choices.get("steer"))
+    steer = build(config.get("steer") or {}, "steer", choices.get("steer"))
     _steer_cache = (key, steer)
     return steer
 
@@ -313,10 +366,18 @@ def _target_backends(cfg: DictConfig) -> list[Backend]:
     return list(backends.values())
 
 
-def _prepare_parent(cfg: DictConfig, scenario: Scenario, steer: SteerFunction, motion_step: float) -> None:
-    """Let the backends import what the child should inherit, and compile the motion check's kernels here, once
-    per process, instead of in every child. Raises ``NotImplementedError`` for a checker without a kernel."""
+#: the groups whose components are built in the run's child (the parent builds the scenario and the steer function)
+CHILD_GROUPS = ("planner", "smoother", "objective")
+
+
+def _prepare_parent(cfg: DictConfig, config: dict[str, Any], choices: dict[str, str], scenario: Scenario,
+                    steer: SteerFunction, motion_step: float) -> None:
+    """Let the backends import what the child should inherit, compile the motion check's kernels here, once per
+    process, instead of in every child, and check the child's component configs (their targets and keys), so that
+    the child only constructs them. Raises ``NotImplementedError`` for a checker without a kernel."""
     backends = _target_backends(cfg)
+    for group in CHILD_GROUPS:
+        prepare(config.get(group) or {}, group, choices.get(group))
     for backend in backends:
         backend.prepare_parent()
     start = np.asarray(scenario.start, dtype=float)
@@ -325,7 +386,7 @@ def _prepare_parent(cfg: DictConfig, scenario: Scenario, steer: SteerFunction, m
         backend.prepare_problem(scenario, steer, motion_step)
 
 
-def _run_in_child(cfg: DictConfig, choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
+def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
                   limits: RunLimits, motion_step: float) -> ChildResult:
     """Build the planner, smoother and objective, check them, plan, smooth and evaluate: in the forked child only.
 
@@ -334,10 +395,9 @@ def _run_in_child(cfg: DictConfig, choices: dict[str, str], scenario: Scenario, 
     """
     clock = time.perf_counter()
     try:
-        components = Components(
-            planner=build(cfg.planner, "planner", choices.get("planner")), steer=steer,
-            smoother=build(cfg.smoother, "smoother", choices.get("smoother")),
-            objective=build(cfg.objective, "objective", choices.get("objective")))
+        built = {group: build(config.get(group) or {}, group, choices.get(group)) for group in CHILD_GROUPS}
+        components = Components(planner=built["planner"], steer=steer, smoother=built["smoother"],
+                                objective=built["objective"])
         components.planner.check_compatible(steer)
     except (ConfigError, ValueError) as exc:
         raise ExpectedError(str(exc)) from None

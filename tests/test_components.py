@@ -246,3 +246,19 @@ def test_nested_targets_are_refused_at_any_depth(plugin: str, tmp_path: Path, ne
     with pytest.raises(ConfigError, match=r"robot=car \(robot\.footprint\): nested _target_.*defined in benchmr, got"):
         build(node(_target_="benchmr.robots.polygon_robot", footprint=text), "robot", "car")
     assert not marker.exists(), "a refused nested target was called"
+
+
+def test_prepared_component_is_only_constructed_when_built(monkeypatch: pytest.MonkeyPatch) -> None:
+    """prepare() checks targets and keys once (before a run's fork); build() of the same node then constructs
+    without checking again, and a bad node is still reported by build(), not by prepare()."""
+    import benchmr.components as components
+
+    good = {"_target_": "benchmr.smoothers.none.NoSmoother"}
+    components.prepare(good, "smoother", "none")
+    monkeypatch.setattr(components, "_checked_component", lambda *a: pytest.fail("checked again"))
+    assert build(good, "smoother", "none").name == "none"
+    monkeypatch.undo()
+    bad = {"_target_": "benchmr.smoothers.none.NoSmoother", "typo": 1}
+    components.prepare(bad, "smoother", "none")  # never raises
+    with pytest.raises(ConfigError, match="unknown key 'typo'"):
+        build(bad, "smoother", "none")

@@ -10,8 +10,8 @@ import pytest
 from conftest import Composer
 from omegaconf import OmegaConf, open_dict
 
-from benchmr.records import read_record
-from benchmr.run import run
+from benchmr.records import read_record, run_id
+from benchmr.run import SeedIdentity, compose_scenario, identity_config, run
 
 QUICK = ("env=random_outdoor", "env.width=30", "env.height=30", "env.obstacle_ratio=0.05", "robot=point",
          "planner=rrt", "steer=reeds_shepp", "time_limit=0.5", "seed=2")
@@ -195,3 +195,35 @@ def test_bad_value_is_an_error_record_naming_the_key(compose_run: Composer, tmp_
     assert record["status"] == "error"
     assert record["message"].startswith(f"{key}: expected"), record["message"]
     assert read_record(tmp_path / "record.json")["status"] == "error"
+
+
+@pytest.mark.parametrize("overrides", [
+    ("env=random_indoor", "steer=reeds_shepp", "robot=car"),
+    ("env=random_polygons", "steer=dubins", "planner=prm_star", "objective=max_min_clearance"),
+    ("+sweep=smoothers_grips",),  # nested interpolations (${experiment.scales.${experiment.scale}.size})
+    ("+sweep=forward_propagation", "steer=kinematic_car", "planner=fp_sst"),
+    ("env=random_indoor", "+env.note=seed ${seed} of ${time_limit}"),  # an interpolation inside a string
+])
+def test_seed_identity_equals_resolving_each_seed(compose_run: Composer, overrides: tuple[str, ...]) -> None:
+    """The per-job identity (resolved once, interpolations again per seed) is the whole config resolved per seed."""
+    cfg, _ = compose_run(*overrides)
+    identity_of = SeedIdentity(cfg)
+    for seed in (0, 7, 123):
+        with open_dict(cfg):
+            cfg.seed = seed
+        expected = identity_config(cfg)
+        assert identity_of(cfg) == expected
+        assert run_id(identity_of(cfg)) == run_id(expected)
+    with open_dict(cfg):
+        cfg.seed = 5
+    first = identity_of(cfg)
+    first["env"]["seed"] = -1  # a returned identity is a copy: changing it leaves the next one intact
+    assert identity_of(cfg)["env"].get("seed", 5) != -1
+
+
+def test_scenario_from_plain_config_equals_from_dict_config(compose_run: Composer) -> None:
+    cfg, choices = compose_run("env=random_indoor", "robot=car", "seed=4")
+    from_cfg = compose_scenario(cfg, choices)
+    from_plain = compose_scenario(identity_config(cfg), choices)
+    assert from_cfg.start == from_plain.start and from_cfg.goal == from_plain.goal
+    np.testing.assert_array_equal(from_cfg.environment.occupied, from_plain.environment.occupied)
