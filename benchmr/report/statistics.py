@@ -9,7 +9,8 @@ and the tests check them against scipy's own references and hand-computed cases)
   defined while fewer than half of the runs are unsolved;
 * pairwise comparisons of planners (:func:`compare_pairs`): Wilcoxon's signed-rank test over the runs that pair
   up (same scenario, same seed), Mann-Whitney's U test when fewer than :data:`MIN_PAIRS` do, Holm's step-down
-  correction over the comparisons of one metric, and Cliff's delta as the effect size;
+  correction over the comparisons of one metric, and Cliff's delta as the effect size; the same comparisons of
+  the values of a varied axis (a sampler, an objective, a smoother) within each planner;
 * across scenarios (:func:`friedman_ranks`): Friedman's test over blocks (a scenario and seed) and the planners'
   mean ranks with Nemenyi's critical difference (Demšar 2006), drawn by the ``critical_difference`` figure.
 """
@@ -20,6 +21,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -114,7 +116,9 @@ def holm(p_values: Sequence[float]) -> list[float]:
 
 @dataclass(frozen=True)
 class Comparison:
-    """One pairwise comparison of planners ``a`` and ``b`` on a metric, within one group (e.g. a steer function).
+    """One pairwise comparison of ``a`` and ``b``, two values of the column ``by`` (two planners, or two samplers,
+    objectives or smoothers of one planner), on a metric within one group: ``group`` holds the values of the
+    columns ``group_keys`` (e.g. a steer function; for an axis, the planner among them).
 
     ``delta`` is Cliff's delta of a's values against b's (negative: a's values tend to be lower); ``test`` is
     ``"wilcoxon"`` (``n_a == n_b == pairs``) or ``"mann-whitney"``; ``p_holm`` is Holm-adjusted over the
@@ -134,26 +138,30 @@ class Comparison:
     p: float
     delta: float
     p_holm: float = math.nan
+    by: str = "planner"
+    group_keys: tuple[str, ...] = ()
 
 
-def paired_values(rows: pd.DataFrame, metric: str, a: str, b: str) -> pd.DataFrame:
-    """The runs of planners ``a`` and ``b`` that pair up: same scenario and seed, both with a value; columns
-    ``a`` and ``b``."""
-    keyed = rows.dropna(subset=[metric]).groupby(["planner", "scenario_id", "seed"])[metric].median()
+def paired_values(rows: pd.DataFrame, metric: str, a: Any, b: Any, by: str = "planner") -> pd.DataFrame:
+    """The runs of ``a`` and ``b`` (values of the column ``by``: planners by default) that pair up: same scenario
+    and seed, both with a value; columns ``a`` and ``b``."""
+    keyed = rows.dropna(subset=[metric]).groupby([by, "scenario_id", "seed"])[metric].median()
     table = pd.DataFrame({"a": keyed.get(a, pd.Series(dtype=float)), "b": keyed.get(b, pd.Series(dtype=float))})
     return table.dropna()
 
 
-def compare(rows: pd.DataFrame, metric: str, a: str, b: str, group: tuple[str, ...] = ()) -> Comparison:
-    """Compare planners ``a`` and ``b`` on ``metric`` over ``rows`` (one row per run; NaN: no value).
+def compare(rows: pd.DataFrame, metric: str, a: Any, b: Any, group: tuple[str, ...] = (), by: str = "planner",
+            group_keys: tuple[str, ...] = ()) -> Comparison:
+    """Compare ``a`` and ``b``, values of the column ``by`` (planners by default), on ``metric`` over ``rows`` (one
+    row per run; NaN: no value); ``group`` and ``group_keys`` only label the result.
 
     Wilcoxon's signed-rank test (two-sided, zero differences dropped as scipy's default ``wilcox``) over the
     paired runs when at least :data:`MIN_PAIRS` pair up, else Mann-Whitney's U test (two-sided). +inf values
     (censored) are ranked above every finite one.
     """
-    values_a = rows.loc[rows["planner"] == a, metric].astype(float).dropna().to_numpy()
-    values_b = rows.loc[rows["planner"] == b, metric].astype(float).dropna().to_numpy()
-    pairs = paired_values(rows, metric, a, b)
+    values_a = rows.loc[rows[by] == a, metric].astype(float).dropna().to_numpy()
+    values_b = rows.loc[rows[by] == b, metric].astype(float).dropna().to_numpy()
+    pairs = paired_values(rows, metric, a, b, by)
     p = math.nan
     test = "–"
     if len(pairs) >= MIN_PAIRS:
@@ -167,8 +175,8 @@ def compare(rows: pd.DataFrame, metric: str, a: str, b: str, group: tuple[str, .
     return Comparison(
         metric=metric,
         group=group,
-        a=a,
-        b=b,
+        a=str(a),
+        b=str(b),
         n_a=len(values_a),
         n_b=len(values_b),
         pairs=len(pairs),
@@ -177,6 +185,8 @@ def compare(rows: pd.DataFrame, metric: str, a: str, b: str, group: tuple[str, .
         test=test,
         p=p,
         delta=cliffs_delta(values_a, values_b),
+        by=by,
+        group_keys=tuple(group_keys),
     )
 
 
@@ -188,16 +198,35 @@ def _rankable(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.where(np.isinf(x), top, x), np.where(np.isinf(y), top, y)
 
 
-def compare_pairs(rows: pd.DataFrame, metric: str, group_keys: Sequence[str] = ()) -> list[Comparison]:
-    """Every pair of planners compared on ``metric`` within each group of ``group_keys``, Holm-adjusted together."""
+def compare_values(rows: pd.DataFrame, metric: str, by: str = "planner",
+                   group_keys: Sequence[str] = ()) -> list[Comparison]:
+    """Every pair of values of the column ``by`` (missing values left out) compared on ``metric`` within each group
+    of ``group_keys``; not adjusted (:func:`compare_pairs` adjusts)."""
     groups = rows.groupby(list(group_keys), sort=True, dropna=False) if group_keys else [((), rows)]
     found: list[Comparison] = []
     for key, group in groups:
         label = tuple(str(k) for k in (key if isinstance(key, tuple) else (key,)))
-        planners = sorted(group["planner"].unique())
-        found += [compare(group, metric, a, b, label) for a, b in itertools.combinations(planners, 2)]
-    adjusted = holm([c.p for c in found])
-    return [Comparison(**{**c.__dict__, "p_holm": q}) for c, q in zip(found, adjusted, strict=True)]
+        values = sorted(group[by].dropna().unique(), key=str)
+        found += [compare(group, metric, a, b, label, by, tuple(group_keys))
+                  for a, b in itertools.combinations(values, 2)]
+    return found
+
+
+def compare_pairs(rows: pd.DataFrame, metric: str, group_keys: Sequence[str] = (),
+                  axes: Sequence[tuple[str, Sequence[str]]] = ()) -> list[Comparison]:
+    """Every pair of planners compared on ``metric`` within each group of ``group_keys`` and, for each ``(axis,
+    keys)`` of ``axes``, every pair of the axis's values (two samplers, objectives, ...) within each group of
+    ``keys`` (the planner among them), paired on scenario and seed; Holm-adjusted together."""
+    found = compare_values(rows, metric, "planner", group_keys)
+    for axis, keys in axes:
+        found += compare_values(rows, metric, axis, keys)
+    return holm_adjusted(found)
+
+
+def holm_adjusted(comparisons: Sequence[Comparison]) -> list[Comparison]:
+    """``comparisons`` with ``p_holm`` adjusted over all of them (Holm's method)."""
+    adjusted = holm([c.p for c in comparisons])
+    return [Comparison(**{**c.__dict__, "p_holm": q}) for c, q in zip(comparisons, adjusted, strict=True)]
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,10 @@ the planning time over every run that counts, an unsolved run censored at its ti
 rank tests as larger than every measured time). Medians carry a 95 % interval from order statistics (ten runs or
 more per group: six at the least), n stated. Planners are compared pairwise within each group (Wilcoxon
 signed-rank over runs on the same scenario and seed, Mann-Whitney otherwise; Holm-adjusted over the comparisons
-of one metric; Cliff's delta), and ranked over all scenarios with Friedman's test (Nemenyi's critical
-difference). The mean ± std table of the paper stays, over the same rows.
+of one metric; Cliff's delta); where the sweep varies a planner's sampler (any categorical parameter), the
+objective or the smoother, the values of that axis are compared the same way within each planner (Fig. 9: PRM*
+uniform against Halton; Fig. 10: PRM's objectives). Planners are ranked over all scenarios with Friedman's test
+(Nemenyi's critical difference). The mean ± std table of the paper stays, over the same rows.
 """
 
 from __future__ import annotations
@@ -210,15 +212,38 @@ def comparison_groups(keys: Sequence[str]) -> list[str]:
     return [k for k in keys if k != "planner"]
 
 
+#: the summary keys whose values are compared within a planner when the sweep varies them (besides the planner's
+#: categorical parameters, ``planner.<key>``)
+COMPARED_AXES = ("objective", "smoother")
+
+
+def compared_axes(keys: Sequence[str]) -> list[tuple[str, list[str]]]:
+    """The varied axes of the summary ``keys`` compared within a planner (:data:`COMPARED_AXES`, the planner's
+    categorical parameters such as its sampler), each with what it is compared within: the other keys."""
+    axes = [k for k in keys if k in COMPARED_AXES or k.startswith("planner.")]
+    return [(axis, [k for k in keys if k != axis]) for axis in axes]
+
+
 def all_comparisons(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[statistics.Comparison]:
-    """Every pairwise comparison of planners on each summary metric within each group, Holm-adjusted per metric;
-    ``rows``: :func:`statistic_rows` of ``runs``, if already computed."""
+    """Every pairwise comparison of planners on each summary metric within each group, and of the values of each
+    compared axis within each planner (:func:`compared_axes`; smoothers on their smoothed paths only: the raw
+    paths they start from do not differ by smoother), Holm-adjusted per metric; ``rows``: :func:`statistic_rows`
+    of ``runs``, if already computed."""
     keys = summary_keys(runs)
     rows = statistic_rows(runs, keys) if rows is None else rows
     found: list[statistics.Comparison] = []
     for metric in SUMMARY_METRICS:
-        found += statistics.compare_pairs(rows, metric, comparison_groups(keys))
+        per_metric = statistics.compare_values(rows, metric, "planner", comparison_groups(keys))
+        for axis, within in compared_axes(keys):
+            part = rows[rows["variant"] == "smoothed"] if axis == "smoother" and "variant" in within else rows
+            per_metric += statistics.compare_values(part, metric, axis, within)
+        found += statistics.holm_adjusted(per_metric)
     return found
+
+
+def _axis_label(by: str) -> str:
+    """How a compared axis names its values in sentences: ``sampler`` for ``planner.sampler``."""
+    return by.removeprefix("planner.")
 
 
 def friedman_groups(keys: Sequence[str]) -> list[str]:
@@ -268,10 +293,11 @@ def significance_statements(comparisons: Sequence[statistics.Comparison], keys: 
             continue
         definition = metric_definition(c.metric)
         better = definition.lower_is_better is not False
-        lower, higher = (c.a, c.b) if c.delta < 0 else (c.b, c.a)
-        median = {c.a: c.median_a, c.b: c.median_b}
+        named = {c.a: c.a, c.b: c.b} if c.by == "planner" else {v: f"{_axis_label(c.by)} {v}" for v in (c.a, c.b)}
+        median = {named[c.a]: c.median_a, named[c.b]: c.median_b}
+        lower, higher = (named[c.a], named[c.b]) if c.delta < 0 else (named[c.b], named[c.a])
         unit = "" if definition.unit in ("1", "count") else f" {definition.unit}"
-        where = _group_words(c.group, keys)
+        where = _group_words(c.group, c.group_keys or keys)
         winner = lower if better else higher
         name = definition.label.split(" (")[0]
         test = (
@@ -300,6 +326,21 @@ def _comparison_rows(comparisons: Sequence[statistics.Comparison]) -> list[list[
             "–" if math.isnan(c.delta) else f"{c.delta:+.2f} ({statistics.effect_size_words(c.delta)})",
         ])  # fmt: skip
     return rows
+
+
+def comparison_blocks(
+    comparisons: Sequence[statistics.Comparison], groups: Sequence[str]
+) -> list[tuple[str, list[str], list[statistics.Comparison]]]:
+    """The comparisons as tables ``(title, group columns, comparisons)``: the planners' (within ``groups``), then
+    one per compared axis (its values within each planner), in the order first met; empty tables left out."""
+    blocks: dict[str, tuple[str, list[str], list[statistics.Comparison]]] = {
+        "planner": ("Pairwise comparisons", list(groups), [])}
+    for c in comparisons:
+        if c.by not in blocks:
+            blocks[c.by] = (f"Pairwise comparisons of the {_axis_label(c.by)} values within a planner",
+                            list(c.group_keys), [])
+        blocks[c.by][2].append(c)
+    return [block for block in blocks.values() if block[2]]
 
 
 COMPARISON_CAPTION = (
@@ -339,10 +380,10 @@ def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) 
     statements = significance_statements(comparisons, groups)
     lines += ["", "#### Significant differences (5 %, Holm-adjusted)", ""]
     lines += [f"- {text}" for text in statements] or ["(none: no pairwise difference is significant at 5 %)"]
-    if comparisons:
-        headings = [*groups, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
-        lines += ["", "#### Pairwise comparisons", ""]
-        lines += _markdown_table(headings, _comparison_rows(comparisons), len(groups) + 2)
+    for title, within, block in comparison_blocks(comparisons, groups):
+        headings = [*within, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
+        lines += ["", f"#### {title}", ""]
+        lines += _markdown_table(headings, _comparison_rows(block), len(within) + 2)
         lines += ["", COMPARISON_CAPTION]
     lines += _friedman_markdown(numbers.friedman)
     return "\n".join(lines) + "\n"
@@ -408,13 +449,11 @@ def summary_latex(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> 
     lines += _latex_table(_median_headings(keys), _median_rows(stats, keys), keys, MEDIAN_CAPTION)
     lines += [""]
     lines += _latex_table(_headings(keys), _mean_rows(stats, keys, " ± "), keys, SUMMARY_CAPTION)
-    comparisons = numbers.comparisons
-    if comparisons:
-        groups = comparison_groups(keys)
-        headings = [*groups, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
-        rows = [[c.replace("δ", "") for c in row] for row in _comparison_rows(comparisons)]
-        lines += [""]
-        lines += _latex_table(headings, rows, [*groups, "metric", "pair"], COMPARISON_CAPTION)
+    for title, within, block in comparison_blocks(numbers.comparisons, comparison_groups(keys)):
+        headings = [*within, "metric", "a vs b", "median a vs b", "n a / b", "test", "p", "p (Holm)", "Cliff's δ"]
+        rows = [[c.replace("δ", "") for c in row] for row in _comparison_rows(block)]
+        lines += ["", f"% {title}"]
+        lines += _latex_table(headings, rows, [*within, "metric", "pair"], COMPARISON_CAPTION)
     return "\n".join(lines).replace("δ", r"$\delta$").replace("χ²", r"$\chi^2$") + "\n"
 
 
