@@ -35,7 +35,8 @@ def _length(planner: str, better: bool, seed: int) -> float:
 
 def _write_sweep(root: Path, axis: str, values: tuple[str, str]) -> Path:
     """rrt and rrt_star on ratio 0.1, seeds 1-12, each with the two ``values`` of ``axis`` (``sampler``: the
-    planner's parameter, ``objective``: the component); ``values[1]`` is the better one for rrt_star."""
+    planner's parameter, ``objective`` or ``smoother``: the component); ``values[1]`` is the better one for
+    rrt_star (for smoothers: its smoothed paths; the raw paths are the same)."""
     for planner in ("rrt", "rrt_star"):
         for value in values:
             for seed in SEEDS:
@@ -44,10 +45,13 @@ def _write_sweep(root: Path, axis: str, values: tuple[str, str]) -> Path:
                 if axis == "sampler":
                     record["components"]["planner"]["params"]["sampler"] = value
                 else:
-                    record["components"]["objective"]["name"] = value
+                    record["components"][axis]["name"] = value
                 length = _length(planner, value == values[1], seed)
                 for variant in ("raw", "smoothed"):
-                    record["metrics"][variant]["path_length"] = length - (5.0 if variant == "smoothed" else 0.0)
+                    if axis == "smoother" and variant == "raw":  # one planner run, smoothed two ways
+                        record["metrics"][variant]["path_length"] = _length(planner, False, seed) + 5.0
+                    else:
+                        record["metrics"][variant]["path_length"] = length - (5.0 if variant == "smoothed" else 0.0)
                 write_record(record, root / f"{axis}={value},planner={planner}" / f"seed={seed}")
     return root
 
@@ -111,3 +115,13 @@ def test_compare_pairs_compares_an_axis_within_each_planner() -> None:
     assert axis[("prm",)].p_holm < 0.05 and axis[("prm",)].delta > 0  # min_curvature's values are the higher
     assert axis[("prm_star",)].p_holm > 0.05
     assert [c.p_holm for c in comparisons] == pytest.approx(holm([c.p for c in comparisons]))
+
+
+def test_smoothers_are_compared_on_their_smoothed_paths_only(tmp_path: Path) -> None:
+    runs, _ = collect(_write_sweep(tmp_path / "sweep", "smoother", ("shortcut", "grips")))
+    found = [c for c in all_comparisons(runs) if c.by == "smoother" and c.metric == "path_length"]
+    assert {c.group for c in found} == {("rrt", "smoothed"), ("rrt_star", "smoothed")}
+    star = next(c for c in found if c.group[0] == "rrt_star")
+    assert (star.a, star.b) == ("grips", "shortcut") and star.delta < 0 and star.p_holm < 0.05
+    assert "planner rrt_star, variant smoothed: smoother grips's path length is lower than smoother shortcut's" \
+        in summary_markdown(runs)
