@@ -14,6 +14,7 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable, Iterable, Iterator
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -104,20 +105,32 @@ def _primary_keys() -> dict[str, Any]:
     return {str(k): v for k, v in plain.items() if k not in ("defaults", "hydra")}
 
 
-def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path) -> list[dict[str, Any]]:
-    """Run the job's runs (of its ``control.part``): one per seed (see :func:`job_seeds`), one record each."""
+#: hands out the indices of a job's runs (given their number) to this process, one at a time: a launcher that
+#: shares a job's runs between its workers passes one (hydra_plugins.benchmr_plugins.launcher)
+Claim = Callable[[int], Iterator[int]]
+
+
+def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
+            claim: Claim | None = None) -> list[dict[str, Any]]:
+    """Run the job's runs: one per seed (see :func:`job_seeds`), one record each; those of its ``control.part``,
+    or those that ``claim`` hands out."""
     violation = known_keys_violation(cfg)
     if violation is not None:
         raise ConfigError(violation)
-    index, count = job_part(cfg)
-    plan = job_runs(cfg, output_dir)[index::count]
+    runs = job_runs(cfg, output_dir)
+    if claim is None:
+        index, count = job_part(cfg)
+        order: Iterable[int] = range(index, len(runs), count)
+    else:
+        order = claim(len(runs))
     quiet = cfg.control.quiet or os.environ.get("BENCHMR_PROGRESS") == "bar"
     records = []
     first_seed = cfg.seed
     identity = SeedIdentity(cfg)
     try:
-        for seed, folder in plan:
-            records.append(_run_or_skip(cfg, choices, seed, folder, len(plan), quiet, identity))
+        for position in order:
+            seed, folder = runs[position]
+            records.append(_run_or_skip(cfg, choices, seed, folder, len(runs), quiet, identity))
     finally:
         with open_dict(cfg):
             cfg.seed = first_seed  # the job's config is used for each run (no copy per run): give it back intact
@@ -293,7 +306,7 @@ def _error_line(exc: Exception) -> str:
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
-def _hydra_main(cfg: DictConfig) -> Any:
+def _hydra_main(cfg: DictConfig, claim: Claim | None = None) -> Any:
     hydra_cfg = HydraConfig.get()
     choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
     output_dir = Path(hydra_cfg.runtime.output_dir)
@@ -301,7 +314,7 @@ def _hydra_main(cfg: DictConfig) -> Any:
     if multirun:
         _watch_sweep_parent()
     try:
-        records = run_job(cfg, choices, output_dir)
+        records = run_job(cfg, choices, output_dir, claim)
         fingerprint = os.environ.get("BENCHMR_SWEEP_FINGERPRINT")
         if multirun and fingerprint:
             overrides = [o for o in hydra_cfg.overrides.task if not o.startswith("control.part=")]

@@ -9,7 +9,7 @@ defaults:
   - smoother: none
   - objective: path_length
   - override hydra/sweeper: benchmr
-  - override hydra/launcher: joblib
+  - override hydra/launcher: benchmr
   - _self_
 
 seed: 0                    # drives the environment generator (env.seed) and the planner's sampling
@@ -41,7 +41,8 @@ show:                      # benchmr-show: where to write the scenario picture (
 report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
   figures: null
 
-hydra:                     # sweeps run on joblib workers, one per core (hydra.launcher.n_jobs=N to change)
+hydra:                     # sweeps run on benchmr's workers, one per core (hydra.launcher.n_jobs=N to change;
+                           # hydra/launcher=joblib for Hydra's, hydra/launcher=submitit_slurm for a cluster)
   help:
     app_name: benchmr
     header: |

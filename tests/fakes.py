@@ -154,3 +154,14 @@ class WorkerKillingPlanner(Planner):
 
     def solve(self, problem: Problem) -> PlanResult:
         raise AssertionError("unreachable")
+
+
+class SleepingPlanner(Planner):
+    """Plans for ``duration_s`` (sleeping) and finds nothing: a run of a known length."""
+
+    def __init__(self, duration_s: float = 0.5) -> None:
+        self.duration_s = duration_s
+
+    def solve(self, problem: Problem) -> PlanResult:
+        time.sleep(self.duration_s)
+        return PlanResult("failed", planning_time_s=self.duration_s)

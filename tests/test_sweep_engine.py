@@ -3,6 +3,7 @@ a stale result or a process left behind."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import signal
@@ -127,19 +128,39 @@ def _wait_for(condition, timeout: float = 120) -> None:  # type: ignore[no-untyp
 
 
 def _children(pid: int) -> set[int]:
-    """Every process whose environment names ``pid`` as its sweep's main process."""
+    """Every live process whose environment names ``pid`` as its sweep's main process (Hydra's joblib workers,
+    started fresh), or that descends from ``pid`` (benchmr's forked workers and their runs)."""
     found = set()
+    parents: dict[int, int] = {}
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit():
             continue
         try:
+            status = (entry / "status").read_text()
+            if "State:\tZ" in status:
+                continue
+            parents[int(entry.name)] = int(status.split("PPid:\t", 1)[1].split()[0])
             if f"BENCHMR_SWEEP_PID={pid}".encode() in (entry / "environ").read_bytes():
-                status = (entry / "status").read_text()
-                if "State:\tZ" not in status:
-                    found.add(int(entry.name))
+                found.add(int(entry.name))
+        except (OSError, IndexError, ValueError):
+            continue
+    frontier = {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+def _alive(pids: set[int]) -> set[int]:
+    """Those of ``pids`` still running (not ended, not zombies)."""
+    alive = set()
+    for pid in pids:
+        try:
+            if "State:\tZ" not in Path(f"/proc/{pid}/status").read_text():
+                alive.add(pid)
         except OSError:
             continue
-    return found
+    return alive
 
 
 LONG = ["-m", *FAST, "planner=rrt", "time_limit=0.3", "control.runs=24", "hydra.launcher.n_jobs=2",
@@ -150,11 +171,13 @@ def test_sigterm_mid_sweep_ends_cleanly_and_the_rerun_completes_exactly_the_miss
     process = start(*LONG, cwd=tmp_path)
     sweep = tmp_path / "sweep"
     _wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 3)
+    workers = _children(process.pid)
+    assert workers
     process.send_signal(signal.SIGTERM)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr[-3000:]
     assert "run the same command again to resume" in stderr
-    _wait_for(lambda: not _children(process.pid), timeout=15)
+    _wait_for(lambda: not _alive(workers), timeout=15)
     kept = {name: (sweep / name).stat().st_mtime_ns for name in records_below(sweep)}
     assert 3 <= len(kept) < 24
     leftover = next(iter(sweep.rglob("record.json"))).parent.parent / "seed=23" / ".record-x.tmp"
@@ -172,10 +195,11 @@ def test_sigterm_mid_sweep_ends_cleanly_and_the_rerun_completes_exactly_the_miss
 def test_workers_end_when_the_main_process_is_killed(tmp_path: Path) -> None:
     process = start(*LONG, cwd=tmp_path)
     _wait_for(lambda: len(list((tmp_path / "sweep").rglob("record.json"))) >= 2)
-    assert _children(process.pid)
+    workers = _children(process.pid)
+    assert workers
     process.kill()
     process.communicate(timeout=30)
-    _wait_for(lambda: not _children(process.pid), timeout=15)
+    _wait_for(lambda: not _alive(workers), timeout=15)
 
 
 def test_a_second_sweep_into_the_same_folder_says_so_and_exits(tmp_path: Path) -> None:
@@ -206,8 +230,54 @@ def test_a_dead_worker_loses_only_its_runs_and_the_sweep_says_so(tmp_path: Path)
     result = benchmr("-m", *FAST, "planner=rrt,killer", "control.seeds=[0,1]", "hydra.launcher.n_jobs=2",
                      "hydra.sweep.dir=sweep", "hydra.sweeper.split=false", cwd=tmp_path)
     assert result.returncode == 1
-    assert "the launcher lost jobs of this sweep" in result.stderr
+    assert "planner=killer control.seeds=[0,1] failed: RuntimeError: a sweep worker died" in result.stderr
     assert "2 runs left no record" in result.stderr
     assert "Traceback" not in result.stderr
     assert len(records_below(tmp_path / "sweep")) == 2
     assert (tmp_path / "sweep" / "report" / "summary.md").is_file()
+
+
+def _intervals(sweep: Path) -> list[tuple[float, float]]:
+    """(start, end) epoch seconds of every run below ``sweep``."""
+    from datetime import datetime
+
+    spans = []
+    for record in records_below(sweep).values():
+        start = datetime.fromisoformat(record["provenance"]["start_time"]).timestamp()
+        spans.append((start, start + record["provenance"]["wall_time"]))
+    return spans
+
+
+def test_the_runs_of_one_job_are_shared_by_every_worker(tmp_path: Path) -> None:
+    """benchmr's launcher hands out a job's runs one at a time: a one-job sweep keeps both workers busy (runs
+    overlap in time) and every run is done once."""
+    user_planner(tmp_path, "sleeper", "_target_: fakes.SleepingPlanner\nduration_s: 0.4\n")
+    result = benchmr("-m", *FAST, "planner=sleeper", "control.runs=8", "hydra.launcher.n_jobs=2",
+                     "hydra.sweep.dir=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    records = records_below(tmp_path / "sweep")
+    assert sorted(r["seed"] for r in records.values()) == list(range(8))
+    assert result.stdout.count("record.json") == 8  # each run ran once
+    spans = sorted(_intervals(tmp_path / "sweep"))
+    overlapping = sum(1 for (_, end), (start, _) in itertools.pairwise(spans) if start < end)
+    assert overlapping >= 4, spans
+    assert len(list((tmp_path / "sweep").rglob(".benchmr-job.json"))) == 1
+
+
+def test_many_one_run_jobs_each_get_their_record_and_marker(tmp_path: Path) -> None:
+    result = benchmr("-m", *FAST, "planner=rrt", "seed=range(0,6)", "hydra.launcher.n_jobs=2",
+                     "hydra.sweep.dir=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert sorted(r["seed"] for r in records_below(tmp_path / "sweep").values()) == list(range(6))
+    assert len(list((tmp_path / "sweep").rglob(".benchmr-job.json"))) == 6
+    again = benchmr("-m", *FAST, "planner=rrt", "seed=range(0,6)", "hydra.launcher.n_jobs=2",
+                    "hydra.sweep.dir=sweep", cwd=tmp_path)
+    assert "6 jobs, 6 already done, 0 to run" in again.stdout
+
+
+def test_hydras_joblib_launcher_still_runs_a_split_sweep(tmp_path: Path) -> None:
+    result = benchmr("-m", *FAST, "planner=rrt", "control.runs=4", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                     "hydra.sweep.dir=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert sorted(r["seed"] for r in records_below(tmp_path / "sweep").values()) == [0, 1, 2, 3]
+    assert len(list((tmp_path / "sweep").rglob(".benchmr-job.json"))) == 1

@@ -147,8 +147,14 @@ class ProgressBar:
 
     def _loop(self) -> None:
         while not self.stop.wait(0.25):
-            sys.stdout.write("\r" + self.line())
-            sys.stdout.flush()
+            self._show("\r" + self.line())
+
+    @staticmethod
+    def _show(text: str) -> None:
+        """Write to the terminal without sys.stdout's lock: a worker forked while this thread held it would
+        inherit it locked and hang at its first print."""
+        with contextlib.suppress(OSError):
+            os.write(sys.stdout.fileno(), text.encode())
 
     def __enter__(self) -> "ProgressBar":
         self.thread.start()
@@ -157,8 +163,8 @@ class ProgressBar:
     def __exit__(self, *exc: object) -> None:
         self.stop.set()
         self.thread.join()
-        sys.stdout.write("\r" + self.line() + "\n")
         sys.stdout.flush()
+        self._show("\r" + self.line() + "\n")
 
 
 class BenchmrSweeper(BasicSweeper):
@@ -320,8 +326,8 @@ class BenchmrSweeper(BasicSweeper):
         """The launches: each job, or, when there are fewer jobs than four per worker, each job split into parts
         of its seeds (``control.part=i/n``) so that every worker stays busy until the end."""
         workers = self._workers()
-        if not self.split or len(todo) >= 4 * workers:
-            return todo
+        if not self.split or getattr(self.launcher, "dispatches_runs", False) or len(todo) >= 4 * workers:
+            return todo  # benchmr's launcher shares each job's runs between its workers itself
         tasks = []
         for job in todo:
             count = len(seeds[tuple(job)] or [0])
