@@ -47,6 +47,7 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 
 from benchmr.geometry import as_path, wrap_angles
 from benchmr.metrics.definitions import names
@@ -119,25 +120,31 @@ def curvature_triples(xy: np.ndarray, spacing: float = TRIPLE_SPACING) -> tuple[
 
     Follows the triple rule of the module docstring; returns ``(0.0, 0.0)`` for fewer than 3 points.
     """
-    points = [(float(x), float(y)) for x, y in np.asarray(xy, dtype=float)]
-    count = len(points)
+    points = np.ascontiguousarray(np.asarray(xy, dtype=float).reshape(-1, 2))
+    max_curvature, normalized = _curvature_triples(points, float(spacing))
+    return float(max_curvature), float(normalized)
+
+
+@njit(cache=True)
+def _curvature_triples(points: np.ndarray, spacing: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    count = points.shape[0]
     max_curvature = 0.0
     normalized = 0.0
     i = 0
     while i < count - 2:
-        x1, y1 = points[i]
+        x1, y1 = points[i, 0], points[i, 1]
         j = i + 1
-        while j < count and math.hypot(points[j][0] - x1, points[j][1] - y1) < spacing:
+        while j < count and math.hypot(points[j, 0] - x1, points[j, 1] - y1) < spacing:
             j += 1
         if j >= count:
             break
-        x2, y2 = points[j]
+        x2, y2 = points[j, 0], points[j, 1]
         k = j + 1
-        while k < count and math.hypot(points[k][0] - x2, points[k][1] - y2) < spacing:
+        while k < count and math.hypot(points[k, 0] - x2, points[k, 1] - y2) < spacing:
             k += 1
         if k >= count:
             break
-        x3, y3 = points[k]
+        x3, y3 = points[k, 0], points[k, 1]
         i = k + 1
         # p1 = p2 and p2 = p3 cannot occur (both pairs are >= spacing apart); p1 = p3 is a return trip
         if x1 == x3 and y1 == y3:
