@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,7 @@ class Robot:
     def is_point(self) -> bool:
         return self.footprint is None
 
-    @property
+    @cached_property
     def circumscribed_radius(self) -> float:
         """Largest distance (m) from the body origin to the footprint; 0 for a point."""
         if self.footprint is None:

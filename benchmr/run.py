@@ -382,8 +382,28 @@ def _prepare_parent(cfg: DictConfig, config: dict[str, Any], choices: dict[str, 
         backend.prepare_parent()
     start = np.asarray(scenario.start, dtype=float)
     MotionChecker(steer, scenario.collision_checker, motion_step, scenario.robot.circumscribed_radius).warm_up(start)
+    _warm_evaluation(scenario, steer)
     for backend in backends:
         backend.prepare_problem(scenario, steer, motion_step)
+
+
+_warmed: set[tuple[type, ...]] = set()
+
+
+def _warm_evaluation(scenario: Scenario, steer: SteerFunction) -> None:
+    """Evaluate a short path here, once per (environment, collision checker, steer function) type, so that the
+    compiled functions the evaluation calls are loaded in this process and not again in every run's child (a
+    numba function first called in the child is loaded from its cache there, ~5-400 ms a run)."""
+    key = (type(scenario.environment), type(scenario.collision_checker), type(steer))
+    if key in _warmed:
+        return
+    _warmed.add(key)
+    start = np.asarray(scenario.start, dtype=float)
+    poses = start + np.array([[0.0, 0.0, 0.0], [0.3, 0.2, 0.1], [0.6, 0.1, 0.0]])
+    plan = PlanResult("approximate", WaypointPath(poses))
+    with contextlib.suppress(Exception):  # the run's own evaluation reports any problem
+        for kind in (WaypointPath, Trajectory):
+            _evaluate(_variant(kind(poses), scenario, steer, None), scenario, plan)
 
 
 def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Scenario, steer: SteerFunction,

@@ -227,3 +227,19 @@ def test_scenario_from_plain_config_equals_from_dict_config(compose_run: Compose
     from_plain = compose_scenario(identity_config(cfg), choices)
     assert from_cfg.start == from_plain.start and from_cfg.goal == from_plain.goal
     np.testing.assert_array_equal(from_cfg.environment.occupied, from_plain.environment.occupied)
+
+
+def test_evaluation_kernels_are_loaded_before_the_fork(compose_run: Composer) -> None:
+    """The parent evaluates a short path once, so that no run's child loads the evaluation's compiled functions
+    again (a numba function first called in a child is loaded from its cache there, in every run)."""
+    from benchmr import run as run_module
+    from benchmr.metrics import formulas
+
+    cfg, choices = compose_run("env=random_indoor", "robot=car", "steer=reeds_shepp", "seed=1")
+    config = identity_config(cfg)
+    scenario = compose_scenario(config, choices)
+    steer = run_module.build(config["steer"], "steer", "reeds_shepp")
+    run_module._warmed.clear()
+    run_module._warm_evaluation(scenario, steer)
+    assert formulas._curvature_triples.signatures
+    assert (type(scenario.environment), type(scenario.collision_checker), type(steer)) in run_module._warmed

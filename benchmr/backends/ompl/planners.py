@@ -248,6 +248,8 @@ class OmplPlanner(Planner):
         """
         declared = declared_parameters(self.ompl_name)
         pending = self.changed_params()
+        if not pending:
+            return
         for _ in range(2):
             for key, value in pending.items():
                 setter = declared[key].setter
@@ -338,9 +340,13 @@ def _checked_value(ompl_name: str, key: str, parameter: DeclaredParameter, value
     return checked
 
 
+#: a ``name = value`` line of ``printSettings()`` (compiled at import: before a run's fork, not in every child)
+_SETTING = re.compile(r"^(\S+) = (.*?)\s*$", flags=re.M)
+
+
 def parse_settings(text: str) -> dict[str, str]:
     """The ``name = value`` lines of OMPL's ``Planner.printSettings()`` (the wheel cannot return ``params()``)."""
-    return dict(re.findall(r"^(\S+) = (.*?)\s*$", text, flags=re.M))
+    return dict(_SETTING.findall(text))
 
 
 def _parse_value(kind: str, text: str) -> ParameterValue:
