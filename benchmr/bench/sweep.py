@@ -6,7 +6,8 @@
 runs ``benchmr -m OVERRIDES`` into a fresh temporary sweep folder (report stage off, so the sweep is measured
 alone), then the same command again (the resume of the finished sweep), and prints from the records:
 
-- the sweep's wall time against the ideal: the runs' planning times summed, over the workers;
+- the sweep's wall time against the ideal: the runs' planning times summed, over the workers, for the whole
+  command and for the sweeper's own part (from its start, after Python and Hydra started, as it prints it);
 - the median per-run overhead, ``provenance.wall_time − planning_time`` (everything a run costs beyond planning);
 - the time from the command to the first run's start.
 """
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -53,6 +55,10 @@ def bench_sweep(overrides: list[str], workers: int | None) -> None:
     ideal = sum(planning) / workers
     print(f"sweep of {len(records)} runs on {workers} workers: {wall:.2f} s for the command "
           f"(planning {sum(planning):.2f} s in total: ideal {ideal:.2f} s, {ideal / wall:.0%} of ideal)")
+    sweeper = re.search(r"sweep finished in ([0-9.]+) s", result.stdout)
+    if sweeper:
+        own = float(sweeper.group(1))
+        print(f"the sweeper's own time (from its start): {own:.1f} s, {ideal / own:.0%} of ideal")
     print(f"per-run overhead (wall_time - planning_time): median {statistics.median(overhead) * 1e3:.1f} ms, "
           f"mean {statistics.fmean(overhead) * 1e3:.1f} ms")
     print(f"first run started {min(starts) - epoch:.2f} s after the command")
