@@ -313,6 +313,10 @@ def _hydra_main(cfg: DictConfig, claim: Claim | None = None) -> Any:
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
     if multirun:
         _watch_sweep_parent()
+        if os.environ.get("SUBMITIT_EXECUTOR") and threading.current_thread() is threading.main_thread():
+            # a cluster job: submitit ignores SIGTERM ("Bypassing signal SIGTERM"), so scancel would wait for
+            # Slurm's SIGKILL; end at once instead (the run's child dies with its group, records stay whole)
+            signal.signal(signal.SIGTERM, _terminate)
     try:
         records = run_job(cfg, choices, output_dir, claim)
         fingerprint = os.environ.get("BENCHMR_SWEEP_FINGERPRINT")

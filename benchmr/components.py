@@ -303,19 +303,40 @@ def _checked_component(plain: dict[str, Any], group: str, choice: str | None) ->
 
 @functools.lru_cache(maxsize=1024)
 def _parameters(target: Callable[..., Any]) -> Mapping[str, inspect.Parameter] | None:
-    """The target's parameters (None: it has no inspectable signature); cached, signatures cost ~1 ms each."""
+    """The keyword parameters ``target`` accepts (None: it has no inspectable signature); cached, signatures cost
+    ~1 ms each. A class whose ``__init__`` passes ``**options`` on to its base's accepts the base's parameters
+    too (followed up the class hierarchy); only a ``**kwargs`` that no base ``__init__`` names stays open."""
     try:
-        return inspect.signature(target).parameters
+        parameters = dict(inspect.signature(target).parameters)
     except (TypeError, ValueError):
         return None
+    if not inspect.isclass(target) or not _open(parameters):
+        return parameters
+    for base in target.__mro__[1:]:
+        if "__init__" not in vars(base) or base is object:
+            continue
+        try:
+            inherited = inspect.signature(vars(base)["__init__"]).parameters
+        except (TypeError, ValueError):
+            return parameters
+        parameters = {**{k: v for k, v in inherited.items() if k != "self"},
+                      **{k: v for k, v in parameters.items() if v.kind is not inspect.Parameter.VAR_KEYWORD}}
+        if _open(inherited):
+            parameters.update({k: v for k, v in inherited.items() if v.kind is inspect.Parameter.VAR_KEYWORD})
+            continue
+        return parameters
+    return parameters
+
+
+def _open(parameters: Mapping[str, inspect.Parameter]) -> bool:
+    """Whether a signature takes any keyword (``**kwargs``)."""
+    return any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values())
 
 
 def _check_signature(plain: Mapping[str, Any], target: Callable[..., Any], where: Callable[[], str],
                      named: bool) -> None:
     parameters = _parameters(target)
-    if parameters is None:
-        return
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
+    if parameters is None or _open(parameters):
         return
     given = {k for k in plain if not (k.startswith("_") and k.endswith("_"))}
     if named and "name" in parameters:

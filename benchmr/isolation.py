@@ -90,8 +90,13 @@ def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, m
         os.setpgid(0, 0)
         with contextlib.suppress(OSError, AttributeError):  # die with the parent, however it ends (Linux)
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-        for number in (signal.SIGINT, signal.SIGTERM):
+        for number in (signal.SIGINT, signal.SIGTERM, signal.SIGCONT):
             signal.signal(number, signal.SIG_DFL)
+        # A cluster job's requeue signal (submitit: USR2, or USR1) reaches every process of the job; the job's
+        # own process requeues it (and kills this run, which runs again after the requeue). Handlers inherited
+        # from it would make this child write the job's checkpoint as well.
+        for number in (signal.SIGUSR1, signal.SIGUSR2):
+            signal.signal(number, signal.SIG_IGN)
         if memory_limit is not None:
             resource.setrlimit(resource.RLIMIT_AS, (memory_limit, memory_limit))
         faulthandler.enable(file=crash_log, all_threads=False)

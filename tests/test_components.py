@@ -262,3 +262,13 @@ def test_prepared_component_is_only_constructed_when_built(monkeypatch: pytest.M
     components.prepare(bad, "smoother", "none")  # never raises
     with pytest.raises(ConfigError, match="unknown key 'typo'"):
         build(bad, "smoother", "none")
+
+
+def test_keys_passed_on_to_a_base_class_are_checked_too() -> None:
+    """ARA*'s __init__ passes **options on to the lattice planner's: a key neither accepts is refused with the
+    keys of both, a key of either is accepted."""
+    with pytest.raises(ConfigError, match=r"unknown key 'sampler'; valid keys are: .*initial_epsilon.*primitives"):
+        build({"_target_": "benchmr.planners.lattice.ARAStar", "sampler": "halton"}, "planner", "arastar")
+    planner = build({"_target_": "benchmr.planners.lattice.ARAStar", "initial_epsilon": 2.0,
+                     "nominal_speed": 0.5}, "planner", "arastar")
+    assert planner.name == "arastar"

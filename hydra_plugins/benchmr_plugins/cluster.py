@@ -10,6 +10,9 @@ the sweep says to leave them running (``hydra.sweeper.cancel_on_interrupt=false`
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -49,7 +52,8 @@ def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]
                Singleton.get_state()) for i, overrides in enumerate(job_overrides)]
     jobs = executor.map_array(launcher, *zip(*params, strict=True))
     ids = [str(job.job_id) for job in jobs]
-    print(f"[benchmr] submitted {len(jobs)} {launcher._EXECUTOR} jobs: {_ranges(ids)}; logs in "
+    remember_submitted(Path(str(launcher.config.hydra.sweep.dir)), ids, job_overrides)
+    print(f"[benchmr] submitted {len(jobs)} {launcher._EXECUTOR} jobs: {id_ranges(ids)}; logs in "
           f"{launcher.params['submitit_folder']}", flush=True)
     try:
         last = time.time()
@@ -64,10 +68,10 @@ def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]
         if cancel_on_interrupt:
             for job in waiting:
                 job.cancel(check=False)
-            print(f"\n[benchmr] cancelled {len(waiting)} jobs: {_ranges([str(j.job_id) for j in waiting])}",
+            print(f"\n[benchmr] cancelled {len(waiting)} jobs: {id_ranges([str(j.job_id) for j in waiting])}",
                   file=sys.stderr)
         else:
-            print(f"\n[benchmr] left {len(waiting)} jobs running: {_ranges([str(j.job_id) for j in waiting])}; "
+            print(f"\n[benchmr] left {len(waiting)} jobs running: {id_ranges([str(j.job_id) for j in waiting])}; "
                   "their records land in the sweep folder, rerun the command when they end", file=sys.stderr)
         raise
     returns = []
@@ -82,7 +86,7 @@ def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]
     return returns
 
 
-def _ranges(ids: list[str]) -> str:
+def id_ranges(ids: list[str]) -> str:
     """Job ids, an array's tasks shortened to ``1234_[0-9]``."""
     arrays: dict[str, list[int]] = {}
     plain = []
@@ -96,3 +100,46 @@ def _ranges(ids: list[str]) -> str:
              for base, tasks in arrays.items()]
     return ", ".join(parts + plain) or "none"
 
+
+
+#: the sweep folder's list of submitted cluster jobs: job id -> the job's overrides
+SUBMITTED = ".submitted.json"
+
+
+def remember_submitted(sweep_dir: Path, ids: list[str], job_overrides: Sequence[Sequence[str]]) -> None:
+    """Add the submitted jobs to the sweep folder's list, so that a rerun (the parent may have died meanwhile) can
+    tell which of its jobs are still queued or running."""
+    path = sweep_dir / SUBMITTED
+    try:
+        known = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        known = {}
+    known.update({job_id: job_key(overrides) for job_id, overrides in zip(ids, job_overrides, strict=True)})
+    temporary = path.with_suffix(f".{os.getpid()}.tmp")
+    temporary.write_text(json.dumps(known))
+    os.replace(temporary, path)
+
+
+def job_key(overrides: Sequence[str]) -> list[str]:
+    """A job's overrides without the sweeper's part of it (a part belongs to its job)."""
+    return sorted(o for o in overrides if not o.startswith("control.part="))
+
+
+def still_running(sweep_dir: Path) -> tuple[dict[str, list[str]], str | None]:
+    """The jobs this sweep folder submitted that Slurm still has queued or running ({job id: overrides}), and why
+    that could not be asked (``squeue`` missing or failing), or None."""
+    try:
+        known = json.loads((sweep_dir / SUBMITTED).read_text())
+    except (OSError, json.JSONDecodeError):
+        return {}, None
+    if not known:
+        return {}, None
+    try:
+        result = subprocess.run(["squeue", "-h", "-r", "-o", "%i"], capture_output=True, text=True, timeout=30,
+                                check=False)
+    except (OSError, subprocess.SubprocessError) as exc:
+        return {}, f"squeue could not be asked ({type(exc).__name__}: {exc})"
+    if result.returncode != 0:
+        return {}, f"squeue failed ({(result.stderr.strip().splitlines() or ['no message'])[0]})"
+    queued = set(result.stdout.split())
+    return {job_id: overrides for job_id, overrides in known.items() if job_id in queued}, None

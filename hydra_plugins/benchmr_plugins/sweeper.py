@@ -201,12 +201,18 @@ class BenchmrSweeper(BasicSweeper):
         fingerprint = config_fingerprint(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
         states = {tuple(job): self._state(sweep_dir, job, parser, fingerprint) for job in jobs}
         todo = [job for job in jobs if not (self.resume and states[tuple(job)] == "done")]
-        print(f"[benchmr] sweep {sweep_dir}: {len(jobs)} jobs, {len(jobs) - len(todo)} already done, "
+        todo, busy = self._not_still_running(sweep_dir, todo)
+        print(f"[benchmr] sweep {sweep_dir}: {len(jobs)} jobs, {len(jobs) - len(todo) - len(busy)} already done, "
               f"{len(todo)} to run{self._reasons(states, todo)}", flush=True)
         (sweep_dir / "plan.json").write_text(json.dumps({"jobs": len(jobs), "to_run": len(todo)}))
 
         returns: list[list[JobReturn]] = []
         problems: list[str] = []
+        if busy:
+            problems.append(f"{len(busy)} job{'s' if len(busy) > 1 else ''} of an earlier invocation "
+                            f"{'are' if len(busy) > 1 else 'is'} still queued or running on the cluster and "
+                            f"{'were' if len(busy) > 1 else 'was'} not submitted again: run the same command when "
+                            "they have ended")
         expected: dict[tuple[str, ...], list[Path]] = {}
         if todo:
             self._validate_first(todo[0])
@@ -251,11 +257,34 @@ class BenchmrSweeper(BasicSweeper):
             raise SystemExit(1)
         return returns
 
+    def _on_cluster(self) -> bool:
+        """Whether the jobs go through Hydra's submitit launchers (Slurm, or submitit's local executor)."""
+        return type(self.launcher).__module__.startswith("hydra_plugins.hydra_submitit_launcher")
+
+    def _not_still_running(self, sweep_dir: Path, todo: list[list[str]]) -> tuple[list[list[str]], list[list[str]]]:
+        """Split ``todo`` into the jobs to submit and those an earlier invocation submitted that the cluster still
+        has queued or running (the parent may have died, or left them running after Ctrl-C): never submitted
+        twice."""
+        if not self._on_cluster() or not todo:
+            return todo, []
+        cluster = importlib.import_module("hydra_plugins.benchmr_plugins.cluster")
+        running, why = cluster.still_running(sweep_dir)
+        if why is not None:
+            print(f"[benchmr] could not see which jobs of an earlier invocation still run: {why}; such jobs would "
+                  "run twice", file=sys.stderr)
+        keys = {tuple(overrides): job_id for job_id, overrides in running.items()}
+        busy = [job for job in todo if tuple(cluster.job_key(job)) in keys]
+        if busy:
+            ids = cluster.id_ranges(sorted({keys[tuple(cluster.job_key(job))] for job in busy}))
+            print(f"[benchmr] {len(busy)} jobs of this sweep are still queued or running on the cluster ({ids}): "
+                  "not submitted again", flush=True)
+        return [job for job in todo if job not in busy], busy
+
     def _launch(self, batch: list[list[str]], first: int, sweep_dir: Path, total: int,
                 started: float) -> list[JobReturn]:
         """Launch a batch; through submitit, wait for every job, print their ids and progress (cluster.py)."""
         assert self.launcher is not None
-        if not type(self.launcher).__module__.startswith("hydra_plugins.hydra_submitit_launcher"):
+        if not self._on_cluster():
             return list(self.launcher.launch(batch, initial_job_idx=first))
         cluster = importlib.import_module("hydra_plugins.benchmr_plugins.cluster")  # submitit: imported when used
 

@@ -22,7 +22,7 @@ fi
 # MariaDB and the accounting database (Debian's policy blocks starting services from the package)
 if ! pgrep -x mariadbd >/dev/null; then
     runuser -u mysql -- /usr/sbin/mariadbd --socket=/run/mysqld/mysqld.sock >"$SCRATCH/log/mariadb.log" 2>&1 &
-    for _ in $(seq 50); do [ -S /run/mysqld/mysqld.sock ] && break; sleep 0.2; done
+    for _ in $(seq 300); do mariadb -e "SELECT 1" >/dev/null 2>&1 && break; sleep 0.2; done  # crash recovery can take a while
 fi
 mariadb -e "CREATE DATABASE IF NOT EXISTS slurm_acct_db; CREATE USER IF NOT EXISTS 'slurm'@'localhost';
             GRANT ALL ON slurm_acct_db.* TO 'slurm'@'localhost'; FLUSH PRIVILEGES;"

@@ -108,3 +108,115 @@ def test_ctrl_c_cancels_the_submitted_jobs(tmp_path: Path) -> None:
     assert process.returncode == 130, stderr[-3000:]
     assert "cancelled" in stderr and "run the same command again to resume" in stderr
     _wait_for(lambda: not _queued(ids), timeout=60)
+
+
+TESTS = Path(__file__).resolve().parents[1]
+
+
+def _sleeper(folder: Path, duration_s: float) -> dict[str, str]:
+    """A user planner that plans ``duration_s`` (sleeping); returns the environment that finds it (tests/fakes)."""
+    (folder / "conf" / "planner").mkdir(parents=True, exist_ok=True)
+    (folder / "conf" / "planner" / "sleeper.yaml").write_text(
+        f"_target_: fakes.SleepingPlanner\nduration_s: {duration_s}\n")
+    env = environment()
+    env["PYTHONPATH"] = os.pathsep.join([str(TESTS), env.get("PYTHONPATH", "")])
+    return env
+
+
+def _states(ids: list[str]) -> dict[str, str]:
+    out = subprocess.run(["squeue", "-h", "-r", "-o", "%i %T"], capture_output=True, text=True,
+                         check=False).stdout.split("\n")
+    return {line.split()[0]: line.split()[1] for line in out if line.strip() and
+            any(line.split()[0].startswith(i) for i in ids)}
+
+
+def test_a_rerun_does_not_submit_jobs_that_still_run(tmp_path: Path) -> None:
+    """The parent died; its jobs run on. A rerun submits nothing for them, says so, and exits 1."""
+    env = _sleeper(tmp_path, 2.0)
+    arguments = [*FAST, "planner=sleeper,rrt", "time_limit=5", "control.runs=8", "hydra.sweeper.split=false"]
+    process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=tmp_path, env=env)
+    sweep = tmp_path / "sweep"
+    _wait_for(lambda: (sweep / ".submitted.json").is_file())
+    ids = list(json.loads((sweep / ".submitted.json").read_text()))
+    process.kill()
+    process.communicate(timeout=30)
+    try:
+        assert _queued([i.partition("_")[0] for i in ids])
+        again = subprocess.run([*BENCHMR, *arguments], capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                               check=False, env=env)
+        assert "still queued or running on the cluster" in again.stdout
+        assert "not submitted again" in again.stderr
+        assert "submitted" not in again.stdout.replace("not submitted again", "")
+        assert again.returncode == 1, again.stderr[-3000:]
+        assert set(json.loads((sweep / ".submitted.json").read_text())) == set(ids)  # nothing new submitted
+    finally:
+        subprocess.run(["scancel", *{i.partition("_")[0] for i in ids}], check=False)
+        _wait_for(lambda: not _queued([i.partition("_")[0] for i in ids]), timeout=120)
+
+
+def _job_pythons(job_id: str) -> list[int]:
+    """The pids of the Python processes that run Slurm job ``job_id`` (submitit's ``_submit``), not the runs'
+    forked children."""
+    base, _, task = job_id.partition("_")
+    found: dict[int, int] = {}  # pid -> parent pid, of the job's processes (a run's forked child looks the same)
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            command = (entry / "cmdline").read_bytes()
+            environ = (entry / "environ").read_bytes()
+            parent = int((entry / "status").read_text().split("PPid:\t", 1)[1].split()[0])
+        except (OSError, IndexError, ValueError):
+            continue
+        program = Path(command.split(b"\0")[0].decode(errors="replace")).name
+        if program.startswith("python") and b"submitit.core._submit" in command and \
+                f"SLURM_ARRAY_JOB_ID={base}".encode() in environ and \
+                f"SLURM_ARRAY_TASK_ID={task}".encode() in environ:
+            found[int(entry.name)] = parent
+    top = [pid for pid, parent in found.items() if parent not in found]
+    assert top, f"no Python process of job {job_id}"
+    return top
+
+
+def test_scancel_ends_a_running_job_at_once(tmp_path: Path) -> None:
+    """submitit ignores SIGTERM; benchmr's job does not: scancel ends it before Slurm's SIGKILL (KillWait 30 s)."""
+    env = _sleeper(tmp_path, 20.0)
+    arguments = [*FAST, "planner=sleeper", "time_limit=30", "control.runs=3"]
+    process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=tmp_path, env=env)
+    sweep = tmp_path / "sweep"
+    try:
+        _wait_for(lambda: (sweep / ".submitted.json").is_file())
+        ids = list(json.loads((sweep / ".submitted.json").read_text()))
+        _wait_for(lambda: "RUNNING" in _states(ids).values())
+        time.sleep(3.0)  # inside its first run
+        running = [i for i, state in _states(ids).items() if state == "RUNNING"]
+        jobs = _job_pythons(running[0])
+        cancelled = time.time()
+        for pid in jobs:  # what the job's own processes get from scancel (the runs' children aside)
+            os.kill(pid, signal.SIGTERM)
+        _wait_for(lambda: _states([running[0]]).get(running[0]) != "RUNNING", timeout=60)
+        assert time.time() - cancelled < 15
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.communicate(timeout=120)
+
+
+def test_a_job_at_its_time_limit_is_requeued_and_finishes(tmp_path: Path) -> None:
+    """hydra/launcher=slurm requeues a job that Slurm signals before its time limit; the requeued job skips the
+    runs it recorded, so every run ends with one record. 40 runs of 3 s cannot finish within the job's 2 minutes;
+    Slurm signals up to 60 s early and holds a requeued job ~2 minutes: this test takes about 5 minutes."""
+    env = _sleeper(tmp_path, 3.0)
+    arguments = ["-m", "env=random_outdoor", "env.width=20", "env.height=20", "robot=point", "steer=linear",
+                 "report.figures=[summary]", "hydra/launcher=slurm", "hydra.launcher.partition=cpu",
+                 "hydra.launcher.cpus_per_task=1", "hydra.launcher.timeout_min=2", "hydra.launcher.signal_delay_s=30",
+                 "hydra.sweep.dir=sweep", "hydra.sweeper.split=false", "planner=sleeper", "time_limit=10",
+                 "control.runs=40"]
+    result = subprocess.run([*BENCHMR, *arguments], capture_output=True, text=True, cwd=tmp_path, timeout=1200,
+                            check=False, env=env)
+    logs = "\n".join(p.read_text() for p in (tmp_path / "sweep" / ".submitit").rglob("*.err"))
+    assert "DUE TO JOB REQUEUE" in logs, logs[-3000:]
+    assert result.returncode == 0, result.stderr[-3000:] + logs[-3000:]
+    records = records_below(tmp_path / "sweep")
+    assert sorted(r["seed"] for r in records.values()) == list(range(40))
