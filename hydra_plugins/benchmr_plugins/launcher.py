@@ -112,9 +112,11 @@ class BenchmrLauncher(Launcher):
             workers[serial] = (process, parent_end)
             serial += 1
 
-        for _ in range(worker_count(self.n_jobs) if claims else min(worker_count(self.n_jobs), len(jobs))):
+        count = worker_count(self.n_jobs) if claims else min(worker_count(self.n_jobs), len(jobs))
+        for _ in range(count):
             start()
         finished: list[tuple[Any, Connection]] = []
+        deaths = 0
         waiting: list[int] = []  # workers that asked for a job while the only work left was being composed
         try:
             while workers:
@@ -129,7 +131,9 @@ class BenchmrLauncher(Launcher):
                         del workers[number]
                         if number in waiting:
                             waiting.remove(number)
-                        if any(not job.started or job.remaining for job in jobs):
+                        deaths += 1
+                        # replace it while work is left (bounded: a worker that dies before any job would loop)
+                        if any(not job.started or job.remaining for job in jobs) and deaths <= len(jobs) + count:
                             start()
                         continue
                     if message[0] == "job":
