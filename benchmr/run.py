@@ -21,6 +21,7 @@ import importlib
 import json
 import math
 import os
+import re
 import signal
 import time
 from collections.abc import Mapping
@@ -141,28 +142,61 @@ def identity_config(cfg: DictConfig) -> dict[str, Any]:
 
 class SeedIdentity:
     """:func:`identity_config` of a job's runs, which differ only in ``seed``: the config is resolved once; for
-    each seed only the interpolated values (``env.seed: ${seed}``, and any other ``${...}``) are resolved again
-    (resolving a whole config costs ~3 ms a run)."""
+    each seed only the interpolations that can depend on it are resolved again (resolving a whole config costs
+    ~3 ms a run, one interpolation ~0.7 ms): those naming ``seed`` or another such value, and, to be safe, every
+    resolver call (``${oc.env:...}``) and nested interpolation. ``${seed}`` itself is the seed."""
 
     def __init__(self, cfg: DictConfig) -> None:
         self.base = identity_config(cfg)
         raw = OmegaConf.to_container(cfg, resolve=False)
-        self.interpolated = [keys for keys, value in _leaves(raw) if isinstance(value, str) and "${" in value
-                             and keys[0] in self.base]
+        interpolations = {keys: value for keys, value in _leaves(raw) if isinstance(value, str) and "${" in value}
+        dependent: set[tuple[Any, ...]] = set()
+        changed = True
+        while changed:  # the interpolations that reach ``seed``, directly or through other interpolations
+            changed = False
+            seeded = {"seed"} | {".".join(map(str, keys)) for keys in dependent}
+            for keys, value in interpolations.items():
+                if keys not in dependent and _may_depend(value, seeded):
+                    dependent.add(keys)
+                    changed = True
+        self.interpolated = [keys for keys in interpolations if keys in dependent and keys[0] in self.base]
+        self.exact_seed = {keys for keys in self.interpolated if interpolations[keys].strip() == "${seed}"}
 
     def __call__(self, cfg: DictConfig) -> dict[str, Any]:
         """The identity of ``cfg``: the config this object was made from, with another ``seed``."""
         plain = _copied(self.base)
         plain["seed"] = cfg.seed
         for keys in self.interpolated:
-            node: Any = cfg
-            for key in keys:
-                node = node[key]
             parent = plain
             for key in keys[:-1]:
                 parent = parent[key]
+            if keys in self.exact_seed:
+                parent[keys[-1]] = cfg.seed
+                continue
+            node: Any = cfg
+            for key in keys:
+                node = node[key]
             parent[keys[-1]] = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
         return plain
+
+
+#: an innermost interpolation ``${...}``
+_REFERENCE = re.compile(r"\$\{([^${}]*)\}")
+
+
+def _may_depend(value: str, seeded: set[str]) -> bool:
+    """Whether the interpolation string ``value`` may change with the seed: it names a key of ``seeded`` (or a
+    node above or below one); to be safe also when it nests interpolations, calls a resolver or is relative."""
+    references = _REFERENCE.findall(value)
+    if value.count("${") != len(references):
+        return True
+    for reference in references:
+        name = reference.strip()
+        if ":" in name or name.startswith("."):
+            return True
+        if any(name == key or name.startswith(key + ".") or key.startswith(name + ".") for key in seeded):
+            return True
+    return False
 
 
 def _leaves(value: Any, keys: tuple[Any, ...] = ()) -> list[tuple[tuple[Any, ...], Any]]:

@@ -203,6 +203,8 @@ def test_bad_value_is_an_error_record_naming_the_key(compose_run: Composer, tmp_
     ("+sweep=smoothers_grips",),  # nested interpolations (${experiment.scales.${experiment.scale}.size})
     ("+sweep=forward_propagation", "steer=kinematic_car", "planner=fp_sst"),
     ("env=random_indoor", "+env.note=seed ${seed} of ${time_limit}"),  # an interpolation inside a string
+    ("env=random_indoor", "+experiment.base=${seed}", "+env.note=${experiment.base}"),  # through another key
+    ("env=random_indoor", "+env.note=${oc.env:HOME}-${seed}"),  # a resolver call
 ])
 def test_seed_identity_equals_resolving_each_seed(compose_run: Composer, overrides: tuple[str, ...]) -> None:
     """The per-job identity (resolved once, interpolations again per seed) is the whole config resolved per seed."""
