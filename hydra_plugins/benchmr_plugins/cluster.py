@@ -41,10 +41,48 @@ def _executor(launcher: BaseSubmititLauncher) -> Any:
     return executor
 
 
+class QueueWatch:
+    """Notices Slurm jobs that left the queue without a result: submitit learns that a job ended from ``sacct``;
+    without accounting (or with ``sacct`` failing) a cancelled job never looks ended to it ("Bypassing sacct
+    error") and the sweep would wait forever. A job that ``squeue`` has not listed for ``lost_after_s`` seconds
+    and that left no result is taken as ended (the margin covers a result file that a shared file system shows
+    late)."""
+
+    def __init__(self, lost_after_s: float, every_s: float = 5.0) -> None:
+        self.lost_after_s, self.every_s = lost_after_s, every_s
+        self.checked = 0.0
+        self.missing: dict[str, float] = {}  # job id -> when squeue first did not list it
+        self.gone: set[str] = set()
+
+    def lost(self, waiting: Sequence[Any]) -> set[str]:
+        """The ids of ``waiting`` jobs taken as ended without a result."""
+        now = time.time()
+        if now - self.checked < self.every_s:
+            return self.gone
+        self.checked = now
+        try:
+            result = subprocess.run(["squeue", "-h", "-r", "-o", "%i"], capture_output=True, text=True, timeout=30,
+                                    check=False)
+        except (OSError, subprocess.SubprocessError):
+            return self.gone
+        if result.returncode != 0:
+            return self.gone  # the controller does not answer: nothing can be said
+        queued = set(result.stdout.split())
+        for job in waiting:
+            job_id = str(job.job_id)
+            if job_id in queued:
+                self.missing.pop(job_id, None)
+            else:
+                self.missing.setdefault(job_id, now)
+        self.gone = {job_id for job_id, since in self.missing.items() if now - since >= self.lost_after_s}
+        return self.gone
+
+
 def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]], initial_job_idx: int,
            progress: Callable[[], str], cancel_on_interrupt: bool = True,
-           every_s: float = 30.0) -> list[JobReturn]:
-    """Submit the jobs, wait for all of them, and return one JobReturn each (failed for a job that died)."""
+           every_s: float = 30.0, lost_after_s: float = 60.0) -> list[JobReturn]:
+    """Submit the jobs, wait for all of them, and return one JobReturn each (failed for a job that died, also one
+    that left Slurm's queue without a result, see :class:`QueueWatch`)."""
     assert launcher.config is not None
     executor = _executor(launcher)
     Path(str(launcher.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
@@ -55,13 +93,21 @@ def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]
     remember_submitted(Path(str(launcher.config.hydra.sweep.dir)), ids, job_overrides)
     print(f"[benchmr] submitted {len(jobs)} {launcher._EXECUTOR} jobs: {id_ranges(ids)}; logs in "
           f"{launcher.params['submitit_folder']}", flush=True)
+    watch = QueueWatch(lost_after_s) if launcher._EXECUTOR == "slurm" else None
+    gone: set[str] = set()
+
+    def ended(job: Any) -> bool:
+        return bool(job.done()) or str(job.job_id) in gone
+
     try:
         last = time.time()
-        while not all(job.done() for job in jobs):
+        while not all(ended(job) for job in jobs):
             time.sleep(1.0)
+            if watch is not None:
+                gone = watch.lost([job for job in jobs if not job.done()])
             if not sys.stdout.isatty() and time.time() - last >= every_s:
                 last = time.time()
-                running = sum(1 for job in jobs if not job.done())
+                running = sum(1 for job in jobs if not ended(job))
                 print(f"[benchmr] {running} jobs running {progress()}", flush=True)
     except KeyboardInterrupt:
         waiting = [job for job in jobs if not job.done()]
@@ -76,6 +122,13 @@ def launch(launcher: BaseSubmititLauncher, job_overrides: Sequence[Sequence[str]
         raise
     returns = []
     for job, overrides in zip(jobs, job_overrides, strict=True):
+        if not job.done() and str(job.job_id) in gone:
+            failed = JobReturn(overrides=list(overrides), status=JobStatus.FAILED)
+            failed._return_value = RuntimeError(
+                f"{launcher._EXECUTOR} job {job.job_id}: left the queue without a result (cancelled, timed out or "
+                f"its node lost; submitit could not read its end from sacct)")
+            returns.append(failed)
+            continue
         try:
             returns.append(job.results()[0])
         except Exception as exc:  # cancelled, timed out, node lost: what it finished is on disk

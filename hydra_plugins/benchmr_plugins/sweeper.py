@@ -56,6 +56,7 @@ class BenchmrSweeperConf:
     report: bool = True  # run the report stage at the end
     split: bool = True  # split jobs into parts of their seeds when there are fewer than four jobs per worker
     cancel_on_interrupt: bool = True  # Ctrl-C or SIGTERM cancels submitted cluster jobs (false: leave them running)
+    lost_after_s: float = 60.0  # s a Slurm job may be missing from squeue, without a result, before it counts as ended
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
@@ -170,9 +171,10 @@ class ProgressBar:
 class BenchmrSweeper(BasicSweeper):
     def __init__(self, max_batch_size: int | None = None, params: dict[str, str] | None = None,
                  resume: bool = True, report: bool = True, split: bool = True,
-                 cancel_on_interrupt: bool = True) -> None:
+                 cancel_on_interrupt: bool = True, lost_after_s: float = 60.0) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
         self.cancel_on_interrupt = cancel_on_interrupt
+        self.lost_after_s = lost_after_s
         self.resume = resume
         self.report = report
         self.split = split
@@ -296,7 +298,8 @@ class BenchmrSweeper(BasicSweeper):
             return progress_text(marks, total, started)
 
         returns: list[JobReturn] = cluster.launch(self.launcher, batch, first, progress,
-                                                  cancel_on_interrupt=self.cancel_on_interrupt)
+                                                  cancel_on_interrupt=self.cancel_on_interrupt,
+                                                  lost_after_s=self.lost_after_s)
         return returns
 
     def _reasons(self, states: dict[tuple[str, ...], str], todo: list[list[str]]) -> str:

@@ -220,3 +220,33 @@ def test_a_job_at_its_time_limit_is_requeued_and_finishes(tmp_path: Path) -> Non
     assert result.returncode == 0, result.stderr[-3000:] + logs[-3000:]
     records = records_below(tmp_path / "sweep")
     assert sorted(r["seed"] for r in records.values()) == list(range(40))
+
+
+def test_a_cancelled_job_is_seen_without_slurm_accounting(tmp_path: Path) -> None:
+    """With sacct failing, submitit never sees a cancelled job end ("Bypassing sacct error"); the sweep notices
+    that it left the queue without a result, reports it and ends (it used to wait forever)."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "sacct").write_text("#!/bin/sh\necho 'sacct: error: Slurm accounting storage is disabled' >&2\nexit 1\n")
+    (fake / "sacct").chmod(0o755)
+    env = _sleeper(tmp_path, 2.0)
+    env["PATH"] = f"{fake}{os.pathsep}{env['PATH']}"
+    arguments = [*FAST, "planner=sleeper,rrt", "time_limit=5", "control.runs=10", "hydra.sweeper.split=false",
+                 "hydra.sweeper.lost_after_s=5"]
+    process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=tmp_path, env=env)
+    sweep = tmp_path / "sweep"
+    try:
+        _wait_for(lambda: (sweep / ".submitted.json").is_file() and any(sweep.rglob("record.json")))
+        submitted = json.loads((sweep / ".submitted.json").read_text())
+        sleeper = next(job_id for job_id, overrides in submitted.items() if "planner=sleeper" in overrides)
+        subprocess.run(["scancel", sleeper], check=True)
+        _, stderr = process.communicate(timeout=300)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            subprocess.run(["scancel", *{i.partition("_")[0] for i in submitted}], check=False)
+    assert process.returncode == 1, stderr[-3000:]
+    assert f"slurm job {sleeper}: left the queue without a result" in stderr
+    assert "left no record" in stderr
+    assert (sweep / "report" / "summary.md").is_file()
