@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import faulthandler
+import functools
 import gc
 import os
 import pickle
@@ -37,6 +38,12 @@ IsolatedStatus = Literal["ok", "crashed", "timeout", "error"]
 _HEADER = struct.Struct("!cQ")  # message kind (b"p" planned, b"r" result) and payload length
 _PR_SET_PDEATHSIG = 1
 _channel: int | None = None  # the child's write end of the pipe (None in the parent)
+
+
+@functools.cache
+def _libc() -> ctypes.CDLL:
+    """The C library (for ``prctl``), loaded once in the parent: not again in every child."""
+    return ctypes.CDLL(None, use_errno=True)
 
 
 class ExpectedError(Exception):
@@ -89,7 +96,7 @@ def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, m
     try:
         os.setpgid(0, 0)
         with contextlib.suppress(OSError, AttributeError):  # die with the parent, however it ends (Linux)
-            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+            _libc().prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
         for number in (signal.SIGINT, signal.SIGTERM, signal.SIGCONT):
             signal.signal(number, signal.SIG_DFL)
         # A cluster job's requeue signal (submitit: USR2, or USR1) reaches every process of the job; the job's
@@ -127,6 +134,8 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
     ``memory_limit`` caps the child's address space (bytes); reaching it ends as ``crashed``, "memory limit".
     """
     post = hard_limit_s if post_limit_s is None else post_limit_s
+    with contextlib.suppress(OSError, AttributeError):
+        _libc()
     with tempfile.TemporaryFile() as crash_log:
         receiver, sender = os.pipe()
         started = time.perf_counter()
