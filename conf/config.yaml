@@ -42,7 +42,7 @@ report:                    # what the report stage draws at the end of a sweep (
   figures: null
 
 hydra:                     # sweeps run on benchmr's workers, one per core (hydra.launcher.n_jobs=N to change;
-                           # hydra/launcher=joblib for Hydra's, hydra/launcher=submitit_slurm for a cluster)
+                           # hydra/launcher=joblib for Hydra's, hydra/launcher=slurm for a Slurm cluster)
   help:
     app_name: benchmr
     header: |
