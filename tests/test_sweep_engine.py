@@ -4,45 +4,15 @@ a stale result or a process left behind."""
 from __future__ import annotations
 
 import itertools
-import json
-import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from sweep_runs import benchmr, records_below, start, user_planner, wait_for
 
-TESTS = Path(__file__).resolve().parent
-BENCHMR = [sys.executable, "-c", "from benchmr.app import main; main()"]
 FAST = ["env=random_outdoor", "env.width=20", "env.height=20", "env.obstacle_ratio=0.05", "robot=point",
         "steer=linear", "time_limit=0.1", "report.figures=[summary]"]
-
-
-def environment() -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
-    env["PYTHONPATH"] = os.pathsep.join([str(TESTS), env.get("PYTHONPATH", "")])
-    return env
-
-
-def benchmr(*arguments: str, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([*BENCHMR, *arguments], capture_output=True, text=True, cwd=cwd, timeout=timeout,
-                          check=False, env=environment())
-
-
-def start(*arguments: str, cwd: Path) -> subprocess.Popen[str]:
-    return subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=cwd, env=environment())
-
-
-def records_below(folder: Path) -> dict[str, dict]:
-    return {str(p.relative_to(folder)): json.loads(p.read_text()) for p in folder.rglob("record.json")}
-
-
-def user_planner(folder: Path, name: str, text: str) -> None:
-    (folder / "conf" / "planner").mkdir(parents=True, exist_ok=True)
-    (folder / "conf" / "planner" / f"{name}.yaml").write_text(text)
 
 
 def test_planner_that_segfaults_when_built_is_a_record_and_the_sweep_goes_on(tmp_path: Path) -> None:
@@ -104,27 +74,19 @@ def test_bad_command_is_one_clear_line(tmp_path: Path, arguments: list[str], wor
     assert not list(tmp_path.rglob("record.json"))
 
 
-def test_one_job_is_split_over_the_workers(tmp_path: Path) -> None:
+def test_one_job_runs_each_seed_once_and_resumes(tmp_path: Path) -> None:
     result = benchmr("-m", *FAST, "planner=rrt", "control.runs=6", "hydra.launcher.n_jobs=2", "hydra.sweep.dir=sweep",
                      cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     sweep = tmp_path / "sweep"
     (job,) = [p.parent for p in sweep.rglob(".benchmr-job.json")]
     assert sorted(p.parent.name for p in job.rglob("record.json")) == [f"seed={s}" for s in range(6)]
-    hosts = {r["provenance"]["start_time"] for r in records_below(sweep).values()}
-    assert len(hosts) == 6
+    starts = {r["provenance"]["start_time"] for r in records_below(sweep).values()}
+    assert len(starts) == 6
     assert "6/6 runs" in result.stdout
     again = benchmr("-m", *FAST, "planner=rrt", "control.runs=6", "hydra.launcher.n_jobs=2", "hydra.sweep.dir=sweep",
                     cwd=tmp_path)
     assert "1 jobs, 1 already done, 0 to run" in again.stdout
-
-
-def _wait_for(condition, timeout: float = 120) -> None:  # type: ignore[no-untyped-def]
-    deadline = time.time() + timeout
-    while not condition():
-        if time.time() > deadline:
-            raise AssertionError("timed out waiting")
-        time.sleep(0.1)
 
 
 def _children(pid: int) -> set[int]:
@@ -170,14 +132,14 @@ LONG = ["-m", *FAST, "planner=rrt", "time_limit=0.3", "control.runs=24", "hydra.
 def test_sigterm_mid_sweep_ends_cleanly_and_the_rerun_completes_exactly_the_missing_runs(tmp_path: Path) -> None:
     process = start(*LONG, cwd=tmp_path)
     sweep = tmp_path / "sweep"
-    _wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 3)
+    wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 3)
     workers = _children(process.pid)
     assert workers
     process.send_signal(signal.SIGTERM)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr[-3000:]
     assert "run the same command again to resume" in stderr
-    _wait_for(lambda: not _alive(workers), timeout=15)
+    wait_for(lambda: not _alive(workers), timeout=15)
     kept = {name: (sweep / name).stat().st_mtime_ns for name in records_below(sweep)}
     assert 3 <= len(kept) < 24
     leftover = next(iter(sweep.rglob("record.json"))).parent.parent / "seed=23" / ".record-x.tmp"
@@ -194,18 +156,18 @@ def test_sigterm_mid_sweep_ends_cleanly_and_the_rerun_completes_exactly_the_miss
 
 def test_workers_end_when_the_main_process_is_killed(tmp_path: Path) -> None:
     process = start(*LONG, cwd=tmp_path)
-    _wait_for(lambda: len(list((tmp_path / "sweep").rglob("record.json"))) >= 2)
+    wait_for(lambda: len(list((tmp_path / "sweep").rglob("record.json"))) >= 2)
     workers = _children(process.pid)
     assert workers
     process.kill()
     process.communicate(timeout=30)
-    _wait_for(lambda: not _alive(workers), timeout=15)
+    wait_for(lambda: not _alive(workers), timeout=15)
 
 
 def test_a_second_sweep_into_the_same_folder_says_so_and_exits(tmp_path: Path) -> None:
     process = start(*LONG, cwd=tmp_path)
     try:
-        _wait_for(lambda: (tmp_path / "sweep" / ".lock").is_file() and (tmp_path / "sweep" / ".progress").is_file())
+        wait_for(lambda: (tmp_path / "sweep" / ".lock").is_file() and (tmp_path / "sweep" / ".progress").is_file())
         second = benchmr(*LONG, cwd=tmp_path, timeout=60)
         assert second.returncode == 3
         assert "another sweep" in second.stderr and "hydra.sweep.dir" in second.stderr

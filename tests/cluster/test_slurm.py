@@ -8,11 +8,11 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from sweep_runs import BENCHMR, environment, records_below, wait_for
 
 
 def _slurm_reason() -> str | None:
@@ -31,27 +31,10 @@ def _slurm_reason() -> str | None:
 REASON = _slurm_reason()
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
 
-BENCHMR = [sys.executable, "-c", "from benchmr.app import main; main()"]
 SLURM = ["hydra/launcher=submitit_slurm", "hydra.launcher.partition=cpu", "hydra.launcher.cpus_per_task=1",
          "hydra.launcher.timeout_min=10", "hydra.sweep.dir=sweep"]
 FAST = ["-m", "env=random_outdoor", "env.width=20", "env.height=20", "env.obstacle_ratio=0.05", "robot=point",
         "steer=linear", "report.figures=[summary]", *SLURM]
-
-
-def environment() -> dict[str, str]:
-    return {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
-
-
-def records_below(folder: Path) -> dict[str, dict]:
-    return {str(p.relative_to(folder)): json.loads(p.read_text()) for p in folder.rglob("record.json")}
-
-
-def _wait_for(condition, timeout: float = 180) -> None:  # type: ignore[no-untyped-def]
-    deadline = time.time() + timeout
-    while not condition():
-        if time.time() > deadline:
-            raise AssertionError("timed out waiting")
-        time.sleep(0.2)
 
 
 def _queued(ids: list[str]) -> list[str]:
@@ -83,7 +66,7 @@ def test_cancelled_job_is_reported_and_the_rest_finishes(tmp_path: Path) -> None
     process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                cwd=tmp_path, env=environment())
     sweep = tmp_path / "sweep"
-    _wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 1)
+    wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 1)
     array = sorted(p.name for p in (sweep / ".submitit").iterdir() if "_" in p.name)
     assert array, "no array task folders under .submitit/"
     subprocess.run(["scancel", array[-1]], check=True)
@@ -101,16 +84,13 @@ def test_ctrl_c_cancels_the_submitted_jobs(tmp_path: Path) -> None:
     process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                cwd=tmp_path, env=environment())
     sweep = tmp_path / "sweep"
-    _wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 1)
+    wait_for(lambda: len(list(sweep.rglob("record.json"))) >= 1)
     ids = sorted(p.name for p in (sweep / ".submitit").iterdir() if "_" in p.name)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
     assert process.returncode == 130, stderr[-3000:]
     assert "cancelled" in stderr and "run the same command again to resume" in stderr
-    _wait_for(lambda: not _queued(ids), timeout=60)
-
-
-TESTS = Path(__file__).resolve().parents[1]
+    wait_for(lambda: not _queued(ids), timeout=60)
 
 
 def _sleeper(folder: Path, duration_s: float) -> dict[str, str]:
@@ -118,9 +98,7 @@ def _sleeper(folder: Path, duration_s: float) -> dict[str, str]:
     (folder / "conf" / "planner").mkdir(parents=True, exist_ok=True)
     (folder / "conf" / "planner" / "sleeper.yaml").write_text(
         f"_target_: fakes.SleepingPlanner\nduration_s: {duration_s}\n")
-    env = environment()
-    env["PYTHONPATH"] = os.pathsep.join([str(TESTS), env.get("PYTHONPATH", "")])
-    return env
+    return environment()
 
 
 def _states(ids: list[str]) -> dict[str, str]:
@@ -137,7 +115,7 @@ def test_a_rerun_does_not_submit_jobs_that_still_run(tmp_path: Path) -> None:
     process = subprocess.Popen([*BENCHMR, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                cwd=tmp_path, env=env)
     sweep = tmp_path / "sweep"
-    _wait_for(lambda: (sweep / ".submitted.json").is_file())
+    wait_for(lambda: (sweep / ".submitted.json").is_file())
     ids = list(json.loads((sweep / ".submitted.json").read_text()))
     process.kill()
     process.communicate(timeout=30)
@@ -152,7 +130,7 @@ def test_a_rerun_does_not_submit_jobs_that_still_run(tmp_path: Path) -> None:
         assert set(json.loads((sweep / ".submitted.json").read_text())) == set(ids)  # nothing new submitted
     finally:
         subprocess.run(["scancel", *{i.partition("_")[0] for i in ids}], check=False)
-        _wait_for(lambda: not _queued([i.partition("_")[0] for i in ids]), timeout=120)
+        wait_for(lambda: not _queued([i.partition("_")[0] for i in ids]), timeout=120)
 
 
 def _job_pythons(job_id: str) -> list[int]:
@@ -187,16 +165,16 @@ def test_scancel_ends_a_running_job_at_once(tmp_path: Path) -> None:
                                cwd=tmp_path, env=env)
     sweep = tmp_path / "sweep"
     try:
-        _wait_for(lambda: (sweep / ".submitted.json").is_file())
+        wait_for(lambda: (sweep / ".submitted.json").is_file())
         ids = list(json.loads((sweep / ".submitted.json").read_text()))
-        _wait_for(lambda: "RUNNING" in _states(ids).values())
+        wait_for(lambda: "RUNNING" in _states(ids).values())
         time.sleep(3.0)  # inside its first run
         running = [i for i, state in _states(ids).items() if state == "RUNNING"]
         jobs = _job_pythons(running[0])
         cancelled = time.time()
         for pid in jobs:  # what the job's own processes get from scancel (the runs' children aside)
             os.kill(pid, signal.SIGTERM)
-        _wait_for(lambda: _states([running[0]]).get(running[0]) != "RUNNING", timeout=60)
+        wait_for(lambda: _states([running[0]]).get(running[0]) != "RUNNING", timeout=60)
         assert time.time() - cancelled < 15
     finally:
         process.send_signal(signal.SIGINT)
@@ -237,7 +215,7 @@ def test_a_cancelled_job_is_seen_without_slurm_accounting(tmp_path: Path) -> Non
                                cwd=tmp_path, env=env)
     sweep = tmp_path / "sweep"
     try:
-        _wait_for(lambda: (sweep / ".submitted.json").is_file() and any(sweep.rglob("record.json")))
+        wait_for(lambda: (sweep / ".submitted.json").is_file() and any(sweep.rglob("record.json")))
         submitted = json.loads((sweep / ".submitted.json").read_text())
         sleeper = next(job_id for job_id, overrides in submitted.items() if "planner=sleeper" in overrides)
         subprocess.run(["scancel", sleeper], check=True)
