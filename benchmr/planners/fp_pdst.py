@@ -37,6 +37,7 @@ from benchmr.planners.propagation import (
     WITNESSES,
     PropagationSettings,
     check_durations,
+    check_search_limits,
     seed_random,
     specialized,
     trajectory_of,
@@ -127,16 +128,9 @@ class FpPdst(Planner):
             raise ValueError(f"planner {self.name}: sampler {sampler!r} is not possible: PDST draws no states (it "
                              "selects samples by its subdivision's priority and propagates random controls), so "
                              "only sampler=uniform")
-        if not 0.0 <= goal_bias <= 1.0:
-            raise ValueError(f"planner {self.name}: goal_bias must be in [0, 1], got {goal_bias!r}")
-        check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
-        if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 0:
-            raise ValueError(f"planner {self.name}: max_iterations must be an integer >= 0, got {max_iterations!r}")
-        self.goal_bias = float(goal_bias)
-        self.propagation_step_size = float(propagation_step_size)
-        self.min_control_duration = int(min_control_duration)
-        self.max_control_duration = int(max_control_duration)
-        self.max_iterations = int(max_iterations)
+        self.goal_bias, self.max_iterations = check_search_limits(self.name, goal_bias, max_iterations)
+        self.propagation_step_size, self.min_control_duration, self.max_control_duration = check_durations(
+            self.name, propagation_step_size, min_control_duration, max_control_duration)
         self.last_tree: PdstTree | None = None
 
     def check_compatible(self, steer: SteerFunction) -> None:

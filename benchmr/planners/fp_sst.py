@@ -46,6 +46,7 @@ from benchmr.planners.propagation import (
     WITNESSES,
     PropagationSettings,
     check_durations,
+    check_search_limits,
     grid_cell,
     grid_insert,
     make_grid,
@@ -146,21 +147,14 @@ class FpSst(Planner):
                  max_iterations: int = 0, sampler: str = "uniform", name: str | None = None) -> None:
         self.name = name or self.name
         self.sampler = check_sampler(self.name, sampler)
-        if not 0.0 <= goal_bias <= 1.0:
-            raise ValueError(f"planner {self.name}: goal_bias must be in [0, 1], got {goal_bias!r}")
+        self.goal_bias, self.max_iterations = check_search_limits(self.name, goal_bias, max_iterations)
         for key, value in (("selection_radius", selection_radius), ("pruning_radius", pruning_radius)):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"planner {self.name}: {key} must be a finite number >= 0, got {value!r}")
-        check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
-        if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 0:
-            raise ValueError(f"planner {self.name}: max_iterations must be an integer >= 0, got {max_iterations!r}")
-        self.goal_bias = float(goal_bias)
         self.selection_radius = float(selection_radius)
         self.pruning_radius = float(pruning_radius)
-        self.propagation_step_size = float(propagation_step_size)
-        self.min_control_duration = int(min_control_duration)
-        self.max_control_duration = int(max_control_duration)
-        self.max_iterations = int(max_iterations)
+        self.propagation_step_size, self.min_control_duration, self.max_control_duration = check_durations(
+            self.name, propagation_step_size, min_control_duration, max_control_duration)
         self.last_tree: SstTree | None = None  # the tree of the last solve (for tests and inspection)
 
     def check_compatible(self, steer: SteerFunction) -> None:

@@ -215,8 +215,8 @@ class PropagationSettings:
 
 
 def check_durations(planner: str, propagation_step_size: float, min_control_duration: int,
-                    max_control_duration: int) -> None:
-    """Refuse invalid propagation settings with one line naming the parameter."""
+                    max_control_duration: int) -> tuple[float, int, int]:
+    """The propagation settings (s, steps, steps), or a ValueError of one line naming the parameter."""
     if not (math.isfinite(propagation_step_size) and propagation_step_size > 0):
         raise ValueError(f"planner {planner}: propagation_step_size must be a number > 0 (s), "
                          f"got {propagation_step_size!r}")
@@ -227,6 +227,17 @@ def check_durations(planner: str, propagation_step_size: float, min_control_dura
     if min_control_duration > max_control_duration:
         raise ValueError(f"planner {planner}: min_control_duration {min_control_duration} exceeds "
                          f"max_control_duration {max_control_duration}")
+    return float(propagation_step_size), int(min_control_duration), int(max_control_duration)
+
+
+def check_search_limits(planner: str, goal_bias: float, max_iterations: int) -> tuple[float, int]:
+    """benchmr's propagation planners' ``goal_bias`` (a probability) and ``max_iterations`` (0: only the time
+    limit stops the search), or a ValueError of one line naming the parameter."""
+    if isinstance(goal_bias, bool) or not isinstance(goal_bias, int | float) or not 0.0 <= goal_bias <= 1.0:
+        raise ValueError(f"planner {planner}: goal_bias must be in [0, 1], got {goal_bias!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 0:
+        raise ValueError(f"planner {planner}: max_iterations must be an integer >= 0, got {max_iterations!r}")
+    return float(goal_bias), int(max_iterations)
 
 
 def state_bounds(problem: Problem, model: Model) -> tuple[np.ndarray, np.ndarray]:

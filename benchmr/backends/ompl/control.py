@@ -108,10 +108,8 @@ class OmplControlPlanner(Planner):
         if self.sampler != "uniform":
             raise ValueError(f"planner {self.name} ({ompl_name}): sampler {sampler!r} is not possible: "
                              f"{SAMPLER_REFUSALS[ompl_name]}; only sampler=uniform")
-        check_durations(self.name, propagation_step_size, min_control_duration, max_control_duration)
-        self.propagation_step_size = float(propagation_step_size)
-        self.min_control_duration = int(min_control_duration)
-        self.max_control_duration = int(max_control_duration)
+        self.propagation_step_size, self.min_control_duration, self.max_control_duration = check_durations(
+            self.name, propagation_step_size, min_control_duration, max_control_duration)
         declared = CONTROL_PARAMETERS[ompl_name]
         self.params: dict[str, Any] = {}
         for key, value in (params or {}).items():
