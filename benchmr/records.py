@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 
 from benchmr.metrics.definitions import MetricMapping
 
@@ -105,29 +106,41 @@ def to_plain(value: Any) -> Any:
 
 def path_rows(states: np.ndarray | None, decimals: int = 6) -> list[list[float]]:
     """An ``(N, 3)`` path as rounded JSON rows."""
+    return path_array(states, decimals).tolist()
+
+
+def path_array(states: np.ndarray | None, decimals: int = 6) -> np.ndarray:
+    """An ``(N, k)`` path rounded as the record stores it, still an array: :func:`write_record` writes arrays as
+    rows, and an array crosses a process boundary (pickle) as one buffer, not as N·k float objects."""
     if states is None or len(states) == 0:
-        return []
-    return np.round(np.asarray(states, dtype=float), decimals).tolist()
+        return np.zeros((0, 3))
+    return np.round(np.asarray(states, dtype=float), decimals)
+
+
+def rows_of_paths(paths: Mapping[str, Any]) -> dict[str, Any]:
+    """``paths`` with every array (see :func:`path_array`) turned into rows: the record as a reader sees it."""
+    return {variant: {key: value.tolist() if isinstance(value, np.ndarray) else value for key, value in entry.items()}
+            if isinstance(entry, dict) else entry for variant, entry in paths.items()}
 
 
 def write_record(record: Mapping[str, Any], folder: Path) -> Path:
-    """Validate and write ``record`` (plain data, see :func:`to_plain`) as ``folder/record.json`` atomically.
+    """Validate and write ``record`` (plain data, see :func:`to_plain`; paths may be arrays, see :func:`path_array`)
+    as ``folder/record.json`` atomically.
 
     Returns the path. The file is compact JSON (``python -m json.tool record.json`` shows it indented). It is
     written to a temporary file and renamed, so a reader never sees half a record; it is not synced to disk one
     by one (a few ms a run): :func:`sync_files` syncs a job's records before its marker claims them, and a record
     that a machine crash left empty is unreadable, so a rerun runs it again.
     """
-    plain = record
-    validate_record(plain)
+    validate_record(record)
+    text = orjson.dumps(record, option=orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE)
     folder.mkdir(parents=True, exist_ok=True)
     target = folder / RECORD_FILE
     descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".record-", suffix=".tmp")
     try:
         os.fchmod(descriptor, 0o644)  # mkstemp creates 0600; records are shared (cluster file systems)
-        with os.fdopen(descriptor, "w") as stream:
-            stream.write(json.dumps(plain, separators=(",", ":"), allow_nan=False))
-            stream.write("\n")
+        with os.fdopen(descriptor, "wb") as stream:
+            stream.write(text)
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
@@ -166,12 +179,18 @@ def read_record(path: Path) -> dict[str, Any]:
     return record
 
 
-def path_record(kind: str | None = None, waypoints: list[list[float]] | None = None,
-                trajectory: list[list[float]] | None = None, directions: list[float] | None = None,
-                controls: list[list[float]] | None = None) -> dict[str, Any]:
-    """One entry of ``paths`` (plain rows, see :func:`path_rows`); no arguments: no path."""
-    return {"kind": kind, "waypoints": waypoints or [], "trajectory": trajectory or [], "directions": directions or [],
-            "controls": controls or []}
+Rows = list[list[float]] | np.ndarray
+
+
+def path_record(kind: str | None = None, waypoints: Rows | None = None, trajectory: Rows | None = None,
+                directions: list[float] | np.ndarray | None = None, controls: Rows | None = None) -> dict[str, Any]:
+    """One entry of ``paths`` (rows, see :func:`path_rows`, or arrays, see :func:`path_array`); no arguments:
+    no path."""
+    def given(value: Any) -> Any:
+        return [] if value is None else value
+
+    return {"kind": kind, "waypoints": given(waypoints), "trajectory": given(trajectory),
+            "directions": given(directions), "controls": given(controls)}
 
 
 def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:

@@ -46,9 +46,10 @@ from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
     SCHEMA_VERSION,
     empty_metrics,
+    path_array,
     path_record,
-    path_rows,
     provenance,
+    rows_of_paths,
     run_id,
     to_plain,
     write_record,
@@ -232,18 +233,18 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     config = identity_config(cfg) if identity is None else identity
     record = _skeleton(config, choices)
     try:
-        limits = run_limits(cfg)
-        scenario = _cached_scenario(cfg, choices, config)
-        record["scenario"] = _scenario_summary(scenario, cfg)
-        motion_step = _motion_check_step(cfg, scenario)
-        steer = _cached_steer(cfg, choices, config)
+        limits = run_limits(config)  # the resolved plain config: ~10x faster to read than the DictConfig
+        scenario = _cached_scenario(choices, config)
+        record["scenario"] = _scenario_summary(scenario, config)
+        motion_step = _motion_check_step(config, scenario)
+        steer = _cached_steer(choices, config)
     except (ConfigError, ValueError, FileNotFoundError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
     reason = scenario.invalid_reason()
     if reason is not None:
         return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
     try:
-        _prepare_parent(cfg, config, choices, scenario, steer, motion_step)
+        _prepare_parent(config, choices, scenario, steer, motion_step)
     except (ValueError, NotImplementedError) as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
 
@@ -285,10 +286,22 @@ class RunLimits:
     memory_limit: int | None  # bytes of address space of the run's child, None: unlimited
 
 
-def _number(cfg: DictConfig, key: str, expected: str, minimum: float = 0.0, strict: bool = True,
+def _select(config: DictConfig | Mapping[str, Any], key: str) -> Any:
+    """The value at the dotted ``key`` of a config or of its resolved plain form; None where it is missing."""
+    if isinstance(config, DictConfig):
+        return OmegaConf.select(config, key, throw_on_missing=False)
+    value: Any = config
+    for part in key.split("."):
+        if not isinstance(value, Mapping) or part not in value:
+            return None
+        value = value[part]
+    return value
+
+
+def _number(cfg: DictConfig | Mapping[str, Any], key: str, expected: str, minimum: float = 0.0, strict: bool = True,
             allow_null: bool = False) -> float | None:
     """``cfg[key]`` as a finite float >= (or >, ``strict``) ``minimum``; else a ConfigError naming the key."""
-    value = OmegaConf.select(cfg, key, throw_on_missing=False)
+    value = _select(cfg, key)
     if value is None and allow_null:
         return None
     number = float("nan")
@@ -302,7 +315,7 @@ def _number(cfg: DictConfig, key: str, expected: str, minimum: float = 0.0, stri
     return number
 
 
-def run_seed(cfg: DictConfig) -> int:
+def run_seed(cfg: DictConfig | Mapping[str, Any]) -> int:
     """The run's seed: an integer >= 0 (a ConfigError naming ``seed`` otherwise)."""
     value = cfg.get("seed")
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -310,15 +323,16 @@ def run_seed(cfg: DictConfig) -> int:
     return int(value)
 
 
-def run_limits(cfg: DictConfig) -> RunLimits:
+def run_limits(cfg: DictConfig | Mapping[str, Any]) -> RunLimits:
     """Validate ``seed``, ``time_limit``, ``isolation.*``, ``motion_check_step`` and ``goal_tolerance`` (finite,
-    positive where they must be); return the run's limits. Raises ConfigError naming the key."""
+    positive where they must be) of the run's config or its resolved plain form; return the run's limits. Raises
+    ConfigError naming the key."""
     seed = run_seed(cfg)
     time_limit = cast(float, _number(cfg, "time_limit", "a positive number of seconds"))
     grace = cast(float, _number(cfg, "isolation.grace", "a number of seconds >= 0", strict=False))
     fraction = cast(float, _number(cfg, "isolation.grace_fraction", "a number >= 0", strict=False))
     post = cast(float, _number(cfg, "isolation.post_limit", "a positive number of seconds"))
-    if OmegaConf.select(cfg, "isolation.memory_limit") == "auto":
+    if _select(cfg, "isolation.memory_limit") == "auto":
         memory_gib: float | None = default_memory_limit_gib()
     else:
         memory_gib = _number(cfg, "isolation.memory_limit", "a positive number of GiB, auto, or null for no limit",
@@ -357,7 +371,7 @@ def _cache_key(config: dict[str, Any], keys: tuple[str, ...], choices: dict[str,
     return json.dumps([config.get(k) for k in keys] + [choices.get(k) for k in keys], sort_keys=True, default=str)
 
 
-def _cached_scenario(cfg: DictConfig, choices: dict[str, str], config: dict[str, Any]) -> Scenario:
+def _cached_scenario(choices: dict[str, str], config: dict[str, Any]) -> Scenario:
     """:func:`compose_scenario` of the resolved ``config``, reusing the last scenario while its config
     (environment, robot, goal tolerance; a seeded environment changes with the seed) stays the same, and the last
     robot while the robot's config does."""
@@ -372,7 +386,7 @@ def _cached_scenario(cfg: DictConfig, choices: dict[str, str], config: dict[str,
     return scenario
 
 
-def _cached_steer(cfg: DictConfig, choices: dict[str, str], config: dict[str, Any]) -> SteerFunction:
+def _cached_steer(choices: dict[str, str], config: dict[str, Any]) -> SteerFunction:
     """The steer function, built again only when its resolved config changes (it keeps no state between runs)."""
     global _steer_cache
     key = _cache_key(config, ("steer",), choices)
@@ -383,11 +397,11 @@ def _cached_steer(cfg: DictConfig, choices: dict[str, str], config: dict[str, An
     return steer
 
 
-def _target_backends(cfg: DictConfig) -> list[Backend]:
+def _target_backends(cfg: DictConfig | Mapping[str, Any]) -> list[Backend]:
     """The backends that the planner's and the smoother's classes name, found without building them."""
     backends: dict[int, Backend] = {}
     for group in ("planner", "smoother"):
-        target = OmegaConf.select(cfg, f"{group}._target_")
+        target = _select(cfg, f"{group}._target_")
         if not isinstance(target, str) or "." not in target:
             continue
         module, _, name = target.rpartition(".")
@@ -404,12 +418,12 @@ def _target_backends(cfg: DictConfig) -> list[Backend]:
 CHILD_GROUPS = ("planner", "smoother", "objective")
 
 
-def _prepare_parent(cfg: DictConfig, config: dict[str, Any], choices: dict[str, str], scenario: Scenario,
-                    steer: SteerFunction, motion_step: float) -> None:
+def _prepare_parent(config: dict[str, Any], choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
+                    motion_step: float) -> None:
     """Let the backends import what the child should inherit, compile the motion check's kernels here, once per
     process, instead of in every child, and check the child's component configs (their targets and keys), so that
     the child only constructs them. Raises ``NotImplementedError`` for a checker without a kernel."""
-    backends = _target_backends(cfg)
+    backends = _target_backends(config)
     for group in CHILD_GROUPS:
         prepare(config.get(group) or {}, group, choices.get(group))
     for backend in backends:
@@ -573,9 +587,9 @@ def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> di
         return path_record()
     if isinstance(path, Trajectory):
         assert path.directions is not None
-        rows = path_rows(controls) if controls is not None and len(controls) else None
-        return path_record("trajectory", None, path_rows(variant.trajectory), path.directions.tolist(), rows)
-    return path_record("waypoints", path_rows(path.waypoints), path_rows(variant.trajectory))
+        rows = path_array(controls) if controls is not None and len(controls) else None
+        return path_record("trajectory", None, path_array(variant.trajectory), path.directions, rows)
+    return path_record("waypoints", path_array(path.waypoints), path_array(variant.trajectory))
 
 
 def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
@@ -586,7 +600,7 @@ def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
     return "approximate", plan.message or "the path does not reach the goal within the goal tolerance"
 
 
-def _motion_check_step(cfg: DictConfig, scenario: Scenario) -> float:
+def _motion_check_step(cfg: DictConfig | Mapping[str, Any], scenario: Scenario) -> float:
     step = cfg.get("motion_check_step")
     if step is None:
         return scenario.environment.motion_check_step
@@ -627,7 +641,7 @@ def _as_number(value: Any, kind: type) -> Any:
     return number if math.isfinite(number) else kind(0)
 
 
-def _scenario_summary(scenario: Scenario, cfg: DictConfig) -> dict[str, Any]:
+def _scenario_summary(scenario: Scenario, cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
     environment = scenario.environment
     return {
         "start": list(scenario.start),
@@ -644,7 +658,7 @@ def _scenario_summary(scenario: Scenario, cfg: DictConfig) -> dict[str, Any]:
     }
 
 
-def _safe_step(cfg: DictConfig, scenario: Scenario) -> float | None:
+def _safe_step(cfg: DictConfig | Mapping[str, Any], scenario: Scenario) -> float | None:
     try:
         return _motion_check_step(cfg, scenario)
     except ConfigError:
@@ -658,8 +672,9 @@ def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path,
     record["status"] = status
     record["message"] = message
     record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time)
-    paths = record.pop("paths")  # already plain rows (see path_rows): spare them the recursive conversion
+    paths = record.pop("paths")  # rounded arrays or rows (see path_array): spare them the recursive conversion
     plain = to_plain(record)
     plain["paths"] = paths
     write_record(plain, output_dir)
+    plain["paths"] = rows_of_paths(paths)
     return plain

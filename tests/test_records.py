@@ -18,9 +18,12 @@ from benchmr.records import (
     SCHEMA_VERSION,
     RecordError,
     empty_metrics,
+    path_array,
     path_record,
+    path_rows,
     provenance,
     read_record,
+    rows_of_paths,
     run_id,
     to_plain,
     validate_record,
@@ -54,6 +57,25 @@ def test_minimal_record_is_valid_and_round_trips(tmp_path: Path) -> None:
     assert read_record(path) == json.loads(json.dumps(record))
     assert not [p for p in tmp_path.iterdir() if p.name != "record.json"], "no temporary file may be left"
     assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_paths_given_as_arrays_are_written_as_the_rows_of_lists(tmp_path: Path) -> None:
+    """The child hands paths over as rounded arrays (one buffer through the pipe); on disk they are the same
+    rows that lists of floats give, so a reader cannot tell the two apart."""
+    rng = np.random.default_rng(3)
+    poses = rng.normal(scale=40.0, size=(500, 3))
+    poses[0] = [2e-6, -0.0, 123456.7891234]
+    directions = np.where(rng.random(500) < 0.5, -1.0, 1.0)
+    as_arrays = minimal_record()
+    as_lists = copy.deepcopy(as_arrays)
+    as_arrays["paths"]["raw"] = path_record("trajectory", None, path_array(poses), directions)
+    as_lists["paths"]["raw"] = path_record("trajectory", None, path_rows(poses), directions.tolist())
+    first, second = tmp_path / "arrays", tmp_path / "lists"
+    write_record(as_arrays, first)
+    write_record(as_lists, second)
+    assert json.loads((first / "record.json").read_text()) == json.loads((second / "record.json").read_text())
+    assert read_record(first / "record.json")["paths"] == rows_of_paths(as_arrays["paths"]) == as_lists["paths"]
+    assert read_record(first / "record.json")["paths"]["raw"]["trajectory"][0] == [2e-6, -0.0, 123456.789123]
 
 
 @pytest.mark.parametrize("field", sorted(RECORD_FIELDS))

@@ -9,6 +9,7 @@ Python (a point's occupancy; a footprint's exact quick accept and reject), which
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import TYPE_CHECKING
 
@@ -49,13 +50,22 @@ def _pack_model(grid: GridEnvironment, footprint: np.ndarray | None) -> np.ndarr
         radius = 0.0
         origin_inside = False
     else:
-        vertices = np.asarray(footprint, dtype=float) / grid.cell_size
-        radius = float(np.max(np.hypot(vertices[:, 0], vertices[:, 1])))
-        origin_inside = _strictly_inside(vertices, 0.0, 0.0)
+        footprint = np.ascontiguousarray(footprint, dtype=float)
+        vertices, radius, origin_inside = _footprint_in_cells(footprint.tobytes(), len(footprint), grid.cell_size)
     header = np.array(
         [grid.width_cells, grid.height_cells, grid.cell_size, len(vertices), radius, float(origin_inside)]
     )
     return np.ascontiguousarray(np.concatenate([header, vertices.ravel(), cells]), dtype=np.float64)
+
+
+@functools.lru_cache(maxsize=16)
+def _footprint_in_cells(footprint: bytes, count: int, cell_size: float) -> tuple[np.ndarray, float, bool]:
+    """A footprint (the bytes of its ``(count, 2)`` float64 vertices, m) in cells: the vertices, the circumscribed
+    radius about the body origin and whether the origin lies strictly inside (the same for every map of a run's
+    robot and cell size, so computed once)."""
+    vertices = np.frombuffer(footprint, dtype=float).reshape(count, 2) / cell_size
+    vertices.setflags(write=False)
+    return vertices, float(np.max(np.hypot(vertices[:, 0], vertices[:, 1]))), _strictly_inside(vertices, 0.0, 0.0)
 
 
 def _strictly_inside(vertices: np.ndarray, x: float, y: float) -> bool:

@@ -33,9 +33,15 @@ class WaypointPath:
 
     waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     kind: PathKind = field(default="waypoints", init=False)
+    #: the last steer function's evaluation states (read-only), computed once: a planner's final cost and the
+    #: record's metrics are both taken on them
+    _evaluated: list[tuple[SteerFunction, np.ndarray]] = field(default_factory=list, init=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "waypoints", as_path(self.waypoints))
+
+    def __getstate__(self) -> dict[str, object]:
+        return {**self.__dict__, "_evaluated": []}  # a path crosses processes without the steer function
 
     @property
     def poses(self) -> np.ndarray:
@@ -46,7 +52,14 @@ class WaypointPath:
         return steer.densify(self.waypoints, max_step, rotation_radius)
 
     def evaluation_states(self, steer: SteerFunction) -> np.ndarray:
-        return steer.resample(self.waypoints, EVALUATION_STATES)
+        """The path resampled along ``steer`` to about 500 states (read-only; computed once per steer function)."""
+        for known, states in self._evaluated:
+            if known is steer:
+                return states
+        states = steer.resample(self.waypoints, EVALUATION_STATES)
+        states.setflags(write=False)
+        self._evaluated[:] = [(steer, states)]
+        return states
 
 
 @dataclass(frozen=True, eq=False)

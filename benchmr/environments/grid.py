@@ -190,9 +190,15 @@ class GridEnvironment(Environment):
 
     # -- collision --------------------------------------------------------------------------------------
     def collision_checker(self, robot: Robot) -> CollisionChecker:
-        if robot.footprint is None:
-            return GridPointChecker(self)
-        return GridFootprintChecker(self, robot.footprint)
+        """The exact test of ``robot`` here; the last robot's checker is kept (choosing the start and goal and
+        the scenario then share one: building one packs the whole distance field)."""
+        last = getattr(self, "_last_checker", None)
+        if last is not None and last[0] is robot:
+            return last[1]
+        checker: CollisionChecker
+        checker = GridPointChecker(self) if robot.footprint is None else GridFootprintChecker(self, robot.footprint)
+        self._last_checker = (robot, checker)
+        return checker
 
     # -- output -----------------------------------------------------------------------------------------
     def occupancy_image(self) -> tuple[np.ndarray, Bounds]:

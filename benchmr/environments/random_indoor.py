@@ -75,11 +75,13 @@ class RandomIndoorGrid(GridEnvironment):
         occupied = np.ones((height, width), dtype=bool)
         nodes: list[tuple[int, int, float]] = [(width // 2, height // 2, 0.0)]
         corridors: list[tuple[int, int, int, int]] = []
-        for _ in range(branches):
+        node_x = np.empty(branches + 1)  # the nodes' cells, filled as they are added
+        node_y = np.empty(branches + 1)
+        node_x[0], node_y[0] = nodes[0][:2]
+        for count in range(1, branches + 1):
             x = int(rng.integers(margin + radius, width - margin - radius))
             y = int(rng.integers(margin + radius, height - margin - radius))
-            positions = np.array([(node[0], node[1]) for node in nodes], dtype=float)
-            nearest = int(np.argmin(np.hypot(positions[:, 0] - x, positions[:, 1] - y)))
+            nearest = int(np.hypot(node_x[:count] - x, node_y[:count] - y).argmin())
             cx, cy, _yaw = nodes[nearest]
             if abs(x - cx) < abs(y - cy):
                 corridor = (cx - radius, min(cy, y) - radius, cx + radius, max(cy, y) + radius)
@@ -87,6 +89,7 @@ class RandomIndoorGrid(GridEnvironment):
             else:
                 corridor = (min(cx, x) - radius, cy - radius, max(cx, x) + radius, cy + radius)
                 nodes.append((x, cy, -math.pi if cx > x else 0.0))
+            node_x[count], node_y[count] = nodes[-1][:2]
             i_min, j_min, i_max, j_max = corridor
             occupied[j_min : j_max + 1, i_min : i_max + 1] = False
             corridors.append(corridor)

@@ -56,3 +56,17 @@ def test_a_run_records_and_evaluates_a_trajectory(compose_run: Composer, tmp_pat
     assert raw["found"] and raw["cusps"] == 0  # backwards all the way: no change of direction
     assert raw["path_length"] == pytest.approx(5.0 * math.pi / 2, rel=1e-4)  # the arc itself, not re-steered
     assert raw["collision_free"] is not None
+
+
+def test_evaluation_states_are_computed_once_per_steer_function_and_stay_out_of_pickles() -> None:
+    """A planner's final cost and the record's metrics read the same resampled states: computed once."""
+    import pickle
+
+    steer, other = ReedsSheppSteer(2.0), ReedsSheppSteer(3.0)
+    path = WaypointPath(np.array([[0.0, 0.0, 0.0], [5.0, 3.0, 1.0], [2.0, 8.0, 3.0]]))
+    states = path.evaluation_states(steer)
+    assert path.evaluation_states(steer) is states and not states.flags.writeable
+    np.testing.assert_array_equal(states, steer.resample(path.waypoints, EVALUATION_STATES))
+    assert not np.array_equal(path.evaluation_states(other), states)  # another turning radius, other curves
+    copied = pickle.loads(pickle.dumps(path))
+    assert copied._evaluated == [] and np.array_equal(copied.waypoints, path.waypoints)

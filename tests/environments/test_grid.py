@@ -375,3 +375,20 @@ def test_clearance_is_bilinear_between_cell_centres() -> None:
 def test_clearance_on_a_single_row_and_column() -> None:
     env = GridEnvironment(np.array([[True, False, False]]))
     np.testing.assert_allclose(env.clearance(np.array([[2.0, 0.5], [1.5, 0.0], [9.0, 9.0]])), [1.5, 1.0, 2.0])
+
+
+def test_the_last_robots_collision_checker_is_reused() -> None:
+    """Choosing the start and goal and the scenario share one checker (packing the distance field once)."""
+    from benchmr.environments.grid import GridEnvironment
+    from benchmr.robots import Robot
+
+    occupied = np.zeros((10, 12), dtype=bool)
+    occupied[4, 3:9] = True
+    grid = GridEnvironment(occupied, 0.5)
+    car = Robot("box", footprint=np.array([[-0.4, -0.2], [0.4, -0.2], [0.4, 0.2], [-0.4, 0.2]]))
+    point = Robot("point")
+    checker = grid.collision_checker(car)
+    assert grid.collision_checker(car) is checker
+    assert grid.collision_checker(point) is not checker
+    reused = grid.collision_checker(car)
+    assert not reused.is_free(3.0, 2.25, 0.0) and reused.is_free(1.0, 1.0, 0.0)

@@ -219,12 +219,13 @@ class OmplPlanner(Planner):
             progress.append((planning_time, cost))  # the final best cost
         counters = problem.counters()
         del halton_samplers
-        message += objective_note(problem, waypoints, cost, self.optimizing or self.ompl_name == "PRM")
+        solution = WaypointPath(waypoints)
+        message += objective_note(problem, solution, cost, self.optimizing or self.ompl_name == "PRM")
         if halton_offset is not None:
             message += f"; sampler halton, index offset {halton_offset} (from seed {problem.seed})"
         return PlanResult(
             status=status,
-            path=WaypointPath(waypoints),
+            path=solution,
             planning_time_s=planning_time,
             nodes=planner_data_vertices(setup, planner),
             cost=cost,
@@ -266,18 +267,18 @@ class OmplPlanner(Planner):
         )
 
 
-def final_objective_cost(problem: Problem, waypoints: np.ndarray) -> float | None:
+def final_objective_cost(problem: Problem, path: WaypointPath) -> float | None:
     """The objective's cost of the path as the record evaluates it (the steer-resampled evaluation states)."""
-    if len(waypoints) < 2:
+    if len(path.waypoints) < 2:
         return None
-    value = problem.objective.path_cost(WaypointPath(waypoints).evaluation_states(problem.steer))
+    value = problem.objective.path_cost(path.evaluation_states(problem.steer))
     return value if math.isfinite(value) else None
 
 
-def objective_note(problem: Problem, waypoints: np.ndarray, ompl_cost: float | None, optimizing: bool) -> str:
+def objective_note(problem: Problem, path: WaypointPath, ompl_cost: float | None, optimizing: bool) -> str:
     """``; objective NAME optimized: final cost C (OMPL's cost O)`` for the record's message ("" without a path);
     ``objective NAME (not optimized): ...`` for a planner that stops at its first solution."""
-    final = final_objective_cost(problem, waypoints)
+    final = final_objective_cost(problem, path)
     if final is None:
         return ""
     ompl = f" (OMPL's cost {ompl_cost:.6g})" if ompl_cost is not None and math.isfinite(ompl_cost) else ""

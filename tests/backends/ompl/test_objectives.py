@@ -112,7 +112,7 @@ def solve_seed(planner_name: str, objective: Objective, seed: int, time_limit: f
             return result.status, None, None, dict(result.parameters)
         states = WaypointPath(result.waypoints).evaluation_states(chosen)
         clearance = evaluate(states, scenario)["min_clearance"]
-        return result.status, clearance, final_objective_cost(task, result.waypoints), {"message": result.message}
+        return result.status, clearance, final_objective_cost(task, result.path), {"message": result.message}
 
     outcome = run_isolated(target, hard_limit_s=time_limit + 20.0)
     assert outcome.status == "ok", outcome.message
