@@ -26,6 +26,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
+from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
@@ -127,18 +128,30 @@ def run_job(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     records = []
     first_seed = cfg.seed
     identity = SeedIdentity(cfg)
+    runner = Runner() if _reuse_process(cfg) else None
     try:
         for position in order:
             seed, folder = runs[position]
-            records.append(_run_or_skip(cfg, choices, seed, folder, len(runs), quiet, identity))
+            records.append(_run_or_skip(cfg, choices, seed, folder, len(runs), quiet, identity, runner))
     finally:
+        if runner is not None:
+            runner.close()
         with open_dict(cfg):
             cfg.seed = first_seed  # the job's config is used for each run (no copy per run): give it back intact
     return records
 
 
+def _reuse_process(cfg: DictConfig) -> bool:
+    """``control.reuse_process``: run the job's runs of benchmr's own components in one process (a
+    :class:`~benchmr.isolation.Runner`) instead of a fork per run."""
+    value = OmegaConf.select(cfg, "control.reuse_process", default=True)
+    if not isinstance(value, bool):
+        raise ConfigError(f"control.reuse_process: expected true or false, got {value!r}")
+    return value
+
+
 def _run_or_skip(cfg: DictConfig, choices: dict[str, str], seed: int, folder: Path, runs: int,
-                 quiet: bool, identity_of: SeedIdentity) -> dict[str, Any]:
+                 quiet: bool, identity_of: SeedIdentity, runner: Runner | None) -> dict[str, Any]:
     with open_dict(cfg):
         cfg.seed = seed
     _remove_temporary_files(folder)
@@ -149,7 +162,7 @@ def _run_or_skip(cfg: DictConfig, choices: dict[str, str], seed: int, folder: Pa
     if existing is not None and cfg.control.skip_existing and existing.get("status") != "error":
         _sweep_progress(runs, skipped=True)
         return existing
-    record = run(cfg, choices, folder, identity)
+    record = run(cfg, choices, folder, identity, runner)
     progress = _sweep_progress(runs)
     if not quiet:
         print(summary_line(record, folder / RECORD_FILE) + progress, flush=True)

@@ -9,6 +9,11 @@ The child leads its own process group: whatever it starts (a planner's helper pr
 limit and after every attempt. Two limits apply: ``hard_limit_s`` from the fork until the target calls
 :func:`mark_planned` (the part the planner is responsible for), then ``post_limit_s`` for the rest (smoothing,
 evaluation), so that slow post-processing never turns into a planner ``timeout``.
+
+:class:`Runner` keeps one such child for many calls, under the same limits, for work that leaves no state behind:
+a fork per call costs its page-table copy, copy-on-write faults on every page either process then writes, and
+the teardown of the child's address space (measured: ~10 ms of a ~200 MB process, per call). The runner is
+replaced after any call that did not end ``ok``, that left a process or a thread running, or when it grew.
 """
 
 from __future__ import annotations
@@ -29,7 +34,7 @@ import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import BinaryIO, Generic, Literal, TypeVar, cast
+from typing import Any, BinaryIO, Generic, Literal, TypeVar, cast
 
 T = TypeVar("T")
 
@@ -63,6 +68,7 @@ class Isolated(Generic[T]):
         wall_time_s: wall-clock time from the fork to the result or the kill (s).
         planned_s: time from the fork to :func:`mark_planned` (s), ``None`` if the target never called it.
         stage: ``"plan"`` or ``"post"``: which limit applied when the attempt ended.
+        note: what the child last sent with :func:`send_note`, if anything.
     """
 
     status: IsolatedStatus
@@ -72,6 +78,13 @@ class Isolated(Generic[T]):
     wall_time_s: float = 0.0
     planned_s: float | None = None
     stage: str = "plan"
+    note: object = None
+
+
+def send_note(detail: object) -> None:
+    """Send the parent (from the child) something to keep however the call ends (:attr:`Isolated.note`)."""
+    if _channel is not None:
+        _send(_channel, b"n", pickle.dumps(detail))
 
 
 def mark_planned(detail: object = None) -> None:
@@ -87,41 +100,58 @@ def _send(descriptor: int, kind: bytes, payload: bytes) -> None:
         data = data[written:]
 
 
-def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, memory_limit: int | None) -> None:
+def _enter_child(descriptor: int, crash_log: BinaryIO, memory_limit: int | None) -> None:
+    """Set up a freshly forked child: its own process group, death with the parent, default signals, limits."""
     global _channel
     _channel = descriptor
     # The parent's objects stay out of the child's garbage collections: a collection writes to every object it
     # visits, which would copy the parent's whole heap into the child page by page (copy-on-write).
     gc.freeze()
+    os.setpgid(0, 0)
+    with contextlib.suppress(OSError, AttributeError):  # die with the parent, however it ends (Linux)
+        _libc().prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    for number in (signal.SIGINT, signal.SIGTERM, signal.SIGCONT):
+        signal.signal(number, signal.SIG_DFL)
+    # A cluster job's requeue signal (submitit: USR2, or USR1) reaches every process of the job; the job's
+    # own process requeues it (and kills this run, which runs again after the requeue). Handlers inherited
+    # from it would make this child write the job's checkpoint as well.
+    for number in (signal.SIGUSR1, signal.SIGUSR2):
+        signal.signal(number, signal.SIG_IGN)
+    if memory_limit is not None:
+        resource.setrlimit(resource.RLIMIT_AS, (memory_limit, memory_limit))
+    faulthandler.enable(file=crash_log, all_threads=False)
+
+
+def _outcome(target: Callable[[], object]) -> tuple[str, object]:
+    """``target()`` as ``(kind, value)``: ``ok``, ``memory`` (MemoryError) or ``error`` (its message)."""
     try:
-        os.setpgid(0, 0)
-        with contextlib.suppress(OSError, AttributeError):  # die with the parent, however it ends (Linux)
-            _libc().prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-        for number in (signal.SIGINT, signal.SIGTERM, signal.SIGCONT):
-            signal.signal(number, signal.SIG_DFL)
-        # A cluster job's requeue signal (submitit: USR2, or USR1) reaches every process of the job; the job's
-        # own process requeues it (and kills this run, which runs again after the requeue). Handlers inherited
-        # from it would make this child write the job's checkpoint as well.
-        for number in (signal.SIGUSR1, signal.SIGUSR2):
-            signal.signal(number, signal.SIG_IGN)
-        if memory_limit is not None:
-            resource.setrlimit(resource.RLIMIT_AS, (memory_limit, memory_limit))
-        faulthandler.enable(file=crash_log, all_threads=False)
-        outcome: tuple[str, object] = ("ok", target())
+        return "ok", target()
     except MemoryError:
-        outcome = ("memory", "MemoryError")
+        return "memory", "MemoryError"
     except ExpectedError as exc:
-        outcome = ("error", str(exc))
+        return "error", str(exc)
     except BaseException as exc:  # report every failure, including SystemExit and KeyboardInterrupt
-        outcome = ("error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=12)}")
+        return "error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=12)}"
+
+
+def _send_result(descriptor: int, outcome: tuple[str, object], reusable: bool) -> None:
     try:
-        payload = pickle.dumps(outcome, protocol=pickle.HIGHEST_PROTOCOL)
+        payload = pickle.dumps((*outcome, reusable), protocol=pickle.HIGHEST_PROTOCOL)
     except MemoryError:
-        payload = pickle.dumps(("memory", "MemoryError while sending the result"))
+        payload = pickle.dumps(("memory", "MemoryError while sending the result", False))
     except Exception as exc:
-        payload = pickle.dumps(("error", f"the result could not be sent back: {type(exc).__name__}: {exc}"))
+        payload = pickle.dumps(("error", f"the result could not be sent back: {type(exc).__name__}: {exc}", False))
     with contextlib.suppress(OSError):
         _send(descriptor, b"r", payload)
+
+
+def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, memory_limit: int | None) -> None:
+    try:
+        _enter_child(descriptor, crash_log, memory_limit)
+        outcome = _outcome(target)
+    except BaseException as exc:
+        outcome = ("error", f"the child could not be set up: {type(exc).__name__}: {exc}")
+    _send_result(descriptor, outcome, reusable=False)
     # Leave at once: skip interpreter teardown (OMPL's nanobind objects may print leak reports or crash there).
     os._exit(0)
 
@@ -161,31 +191,44 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
             _reap_later(pid)
         else:
             exitcode = _exitcode(_reap(pid))
-        planned_s, planned_detail = messages.get(b"p", (None, None))
-        stage = "post" if planned_s is not None else "plan"
-        if ended == "timeout":
-            limit = post if stage == "post" else hard_limit_s
-            what = "after planning, no result" if stage == "post" else "no result"
-            return Isolated("timeout", value=planned_detail, message=f"{what} within the hard limit of "  # type: ignore[arg-type]
-                            f"{limit:.2f} s; killed", exitcode=exitcode, wall_time_s=elapsed,
-                            planned_s=planned_s, stage=stage)
-        if b"r" not in messages:
-            crash_log.seek(0)
-            stack = crash_log.read().decode(errors="replace").strip()
-            message = _describe_exit(exitcode, memory_limit) + (f"\n{stack}" if stack else "")
-            return Isolated("crashed", value=planned_detail, message=message, exitcode=exitcode,  # type: ignore[arg-type]
-                            wall_time_s=elapsed, planned_s=planned_s, stage=stage)
-    kind, value = pickle.loads(cast(bytes, messages[b"r"][1]))
+        crash_log_text = "" if ended == "result" else _read_log(crash_log)
+    return _interpret(messages, ended, exitcode, crash_log_text, elapsed, hard_limit_s, post, memory_limit)[0]
+
+
+def _read_log(crash_log: BinaryIO) -> str:
+    crash_log.seek(0)
+    return crash_log.read().decode(errors="replace").strip()
+
+
+def _interpret(messages: dict[bytes, tuple[float, object]], ended: str, exitcode: int | None, stack: str,
+               elapsed: float, hard_limit_s: float, post_limit_s: float,
+               memory_limit: int | None) -> tuple[Isolated[Any], bool]:
+    """The :class:`Isolated` of one call from its messages and how it ended, and whether the child that ran it
+    may run another call (a runner's child that ended ``ok`` and left nothing behind)."""
+    planned_s, planned_detail = messages.get(b"p", (None, None))
+    stage = "post" if planned_s is not None else "plan"
+    note = messages.get(b"n", (None, None))[1]
+    if ended == "timeout":
+        limit = post_limit_s if stage == "post" else hard_limit_s
+        what = "after planning, no result" if stage == "post" else "no result"
+        message = f"{what} within the hard limit of {limit:.2f} s; killed"
+        return Isolated("timeout", value=planned_detail, message=message, exitcode=exitcode, wall_time_s=elapsed,
+                        planned_s=planned_s, stage=stage, note=note), False
+    if b"r" not in messages:
+        message = _describe_exit(exitcode, memory_limit) + (f"\n{stack}" if stack else "")
+        return Isolated("crashed", value=planned_detail, message=message, exitcode=exitcode, wall_time_s=elapsed,
+                        planned_s=planned_s, stage=stage, note=note), False
+    kind, value, reusable = pickle.loads(cast(bytes, messages[b"r"][1]))
     if kind == "memory":
         size = "" if memory_limit is None else f" of {memory_limit / 2**30:.2f} GiB"
-        return Isolated("crashed", value=planned_detail,  # type: ignore[arg-type]
+        return Isolated("crashed", value=planned_detail,
                         message=f"the run reached the memory limit{size} (isolation.memory_limit): {value}",
-                        exitcode=exitcode, wall_time_s=elapsed, planned_s=planned_s, stage=stage)
+                        exitcode=exitcode, wall_time_s=elapsed, planned_s=planned_s, stage=stage, note=note), False
     if kind == "error":
-        return Isolated("error", value=planned_detail, message=str(value), exitcode=exitcode,  # type: ignore[arg-type]
-                        wall_time_s=elapsed, planned_s=planned_s, stage=stage)
-    return Isolated("ok", value=value, exitcode=exitcode, wall_time_s=elapsed,  # type: ignore[arg-type]
-                    planned_s=planned_s, stage=stage)
+        return Isolated("error", value=planned_detail, message=str(value), exitcode=exitcode, wall_time_s=elapsed,
+                        planned_s=planned_s, stage=stage, note=note), False
+    return Isolated("ok", value=value, exitcode=exitcode, wall_time_s=elapsed, planned_s=planned_s,
+                    stage=stage, note=note), bool(reusable)
 
 
 def _wait(receiver: int, started: float, hard_limit_s: float,
@@ -193,7 +236,7 @@ def _wait(receiver: int, started: float, hard_limit_s: float,
     """Read the child's messages until its result, its death (``"eof"``) or a limit (``"timeout"``).
 
     Returns ``{kind: (seconds since the fork, payload)}``: ``b"p"`` holds the unpickled :func:`mark_planned`
-    detail, ``b"r"`` the result's pickled bytes.
+    detail, ``b"n"`` the last :func:`send_note`, ``b"r"`` the result's pickled bytes.
     """
     messages: dict[bytes, tuple[float, object]] = {}
     buffer = bytearray()
@@ -223,8 +266,9 @@ def _wait(receiver: int, started: float, hard_limit_s: float,
                 detail = pickle.loads(payload)
             except Exception:
                 detail = None
-            messages[b"p"] = (now, detail)
-            deadline = time.perf_counter() + post_limit_s
+            messages[kind] = (now, detail)
+            if kind == b"p":
+                deadline = time.perf_counter() + post_limit_s
 
 
 def _kill_group(pid: int) -> None:
@@ -279,3 +323,197 @@ def _describe_exit(exitcode: int | None, memory_limit: int | None) -> str:
             message += f"; it may have reached the memory limit of {memory_limit / 2**30:.2f} GiB"
         return message
     return f"the planning process exited with code {exitcode} without a result"
+
+
+_PR_SET_CHILD_SUBREAPER = 36
+
+
+class Runner:
+    """One forked child that runs calls one after the other, each under the limits of :func:`run_isolated`.
+
+    For work that leaves no state behind (a run of benchmr's own components, reseeded per call): it saves the
+    fork, the copy-on-write faults and the teardown of a child per call. ``function`` and ``argument`` of a call
+    are pickled to the child (a module-level function and plain data); the child was forked from this process
+    when it started, so it has what this process had then (imports, compiled kernels).
+
+    The child is replaced at the next call after a call that did not end ``ok`` (it is killed with its process
+    group, as :func:`run_isolated` does), that left a process running (the child is the subreaper of everything
+    it starts, so a daemonised helper counts) or a second thread, after ``max_calls`` calls, when it grew by more
+    than ``growth_limit`` bytes of resident memory (leaks would make a later call hit the memory limit), or when
+    a call asks for another memory limit.
+    """
+
+    def __init__(self, max_calls: int = 1000, growth_limit: int = 256 * 2**20) -> None:
+        self.max_calls = max_calls
+        self.growth_limit = growth_limit
+        self.started = 0  # children started so far
+        self._pid: int | None = None
+        self._memory_limit: int | None = None
+        self._requests = -1
+        self._results = -1
+        self._crash_log: BinaryIO | None = None
+
+    @property
+    def alive(self) -> bool:
+        """Whether a child is ready for the next call."""
+        return self._pid is not None
+
+    def call(self, function: Callable[[Any], T], argument: object, hard_limit_s: float,
+             post_limit_s: float | None = None, memory_limit: int | None = None) -> Isolated[T]:
+        """``function(argument)`` in the runner's child, as :func:`run_isolated` calls ``target()``."""
+        post = hard_limit_s if post_limit_s is None else post_limit_s
+        if self._pid is not None and memory_limit != self._memory_limit:
+            self.close()
+        request = pickle.dumps((function, argument), protocol=pickle.HIGHEST_PROTOCOL)
+        for attempt in range(2):  # a child that died between calls (killed from outside) is replaced once
+            if self._pid is None:
+                self._start(memory_limit)
+            assert self._crash_log is not None
+            self._crash_log.seek(0)
+            self._crash_log.truncate()
+            started = time.perf_counter()
+            try:
+                _send(self._requests, b"c", request)
+                break
+            except OSError:
+                self._end(kill=True)
+                if attempt:
+                    raise
+        messages, ended = _wait(self._results, started, hard_limit_s, post)
+        elapsed = time.perf_counter() - started
+        pid = self._pid
+        exitcode = None
+        stack = ""
+        if ended != "result":
+            assert self._crash_log is not None
+            self._end(kill=True, keep_log=True)
+            exitcode = self._last_exitcode
+            stack = _read_log(self._crash_log)
+            self._crash_log.close()
+            self._crash_log = None
+        outcome, reusable = _interpret(messages, ended, exitcode, stack, elapsed, hard_limit_s, post, memory_limit)
+        if ended == "result" and not reusable and self._pid == pid:
+            self._end(kill=True)
+        return outcome
+
+    def close(self) -> None:
+        """End the child (and everything it started)."""
+        if self._pid is not None:
+            self._end(kill=True)
+
+    def __enter__(self) -> Runner:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    _last_exitcode: int | None = None
+
+    def _start(self, memory_limit: int | None) -> None:
+        with contextlib.suppress(OSError, AttributeError):
+            _libc()
+        requests_in, requests_out = os.pipe()
+        results_in, results_out = os.pipe()
+        crash_log = tempfile.TemporaryFile()  # noqa: SIM115 - kept open for the child's life, closed in _end
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            os.close(requests_out)
+            os.close(results_in)
+            try:
+                _serve(requests_in, results_out, crash_log, memory_limit, self.max_calls, self.growth_limit)
+            finally:
+                os._exit(1)
+        os.close(requests_in)
+        os.close(results_out)
+        with contextlib.suppress(OSError):
+            os.setpgid(pid, pid)
+        self._pid, self._memory_limit = pid, memory_limit
+        self._requests, self._results, self._crash_log = requests_out, results_in, crash_log
+        self.started += 1
+
+    def _end(self, kill: bool, keep_log: bool = False) -> None:
+        pid = self._pid
+        self._pid = None
+        for descriptor in (self._requests, self._results):
+            with contextlib.suppress(OSError):
+                os.close(descriptor)
+        self._requests = self._results = -1
+        if self._crash_log is not None and not keep_log:
+            self._crash_log.close()
+            self._crash_log = None
+        if pid is not None:
+            if kill:
+                _kill_group(pid)
+            self._last_exitcode = _exitcode(_reap(pid))
+
+
+def _serve(requests: int, descriptor: int, crash_log: BinaryIO, memory_limit: int | None, max_calls: int,
+           growth_limit: int) -> None:
+    """The runner's child: run each call it receives until its parent closes the pipe or a call leaves it unfit."""
+    try:
+        _enter_child(descriptor, crash_log, memory_limit)
+        _libc().prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0)  # what its calls start stays its child
+    except BaseException as exc:
+        _send_result(descriptor, ("error", f"the runner could not be set up: {type(exc).__name__}: {exc}"), False)
+        os._exit(0)
+    baseline = _resident_bytes()
+    calls = 0
+    while True:
+        request = _receive(requests)
+        if request is None:
+            os._exit(0)
+        calls += 1
+        outcome = _outcome(functools.partial(_call, request))
+        reusable = (outcome[0] == "ok" and calls < max_calls and _alone()
+                    and _resident_bytes() - baseline <= growth_limit)
+        _send_result(descriptor, outcome, reusable)
+        if not reusable:
+            os._exit(0)
+
+
+def _call(request: bytes) -> object:
+    function, argument = pickle.loads(request)
+    return function(argument)
+
+
+def _receive(descriptor: int) -> bytes | None:
+    """One message's payload from the pipe (blocking), or None once the other end is closed."""
+    header = _read_exactly(descriptor, _HEADER.size)
+    if header is None:
+        return None
+    _kind, length = _HEADER.unpack(header)
+    return _read_exactly(descriptor, length)
+
+
+def _read_exactly(descriptor: int, size: int) -> bytes | None:
+    data = bytearray()
+    while len(data) < size:
+        chunk = os.read(descriptor, size - len(data))
+        if not chunk:
+            return None
+        data += chunk
+    return bytes(data)
+
+
+def _alone() -> bool:
+    """Whether this process runs no other thread and has no child process left (exited ones are reaped)."""
+    while True:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            break
+        if pid == 0:
+            return False
+    try:
+        return len(os.listdir("/proc/self/task")) == 1
+    except OSError:
+        return False
+
+
+def _resident_bytes() -> int:
+    """This process's resident memory (bytes); 0 where /proc is not available."""
+    try:
+        with open("/proc/self/statm") as statm:
+            return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0

@@ -40,7 +40,7 @@ from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
 from benchmr.core.path import Trajectory, WaypointPath
 from benchmr.geometry import Pose
-from benchmr.isolation import ExpectedError, mark_planned, run_isolated
+from benchmr.isolation import ExpectedError, Runner, mark_planned, run_isolated, send_note
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
@@ -219,14 +219,18 @@ def _copied(value: Any) -> Any:
 
 
 def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
-        identity: dict[str, Any] | None = None) -> dict[str, Any]:
+        identity: dict[str, Any] | None = None, runner: Runner | None = None) -> dict[str, Any]:
     """Run one benchmark run and write its record into ``output_dir``; return the record.
 
     Never raises for a failing planner, an invalid scenario, a bad value or a bad component: those end as a
     record with the matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
-    The parent composes the scenario (cached while it does not change) and the steer function, and warms the
-    compiled kernels; the planner, smoother and objective are built, checked, run and evaluated in the child.
     ``identity`` is :func:`identity_config` of ``cfg`` when the caller has it already.
+
+    Without ``runner`` (or for a component from outside benchmr), the parent composes the scenario (cached while
+    it does not change) and the steer function and warms the compiled kernels; the planner, smoother and objective
+    are built, checked, run and evaluated in a child forked for this run. With ``runner`` and only benchmr's own
+    components, the whole run (scenario included) runs in the runner's child, reused from run to run (see
+    :func:`reusable`).
     """
     started_at = datetime.now(UTC)
     clock = time.perf_counter()
@@ -234,24 +238,35 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     record = _skeleton(config, choices)
     try:
         limits = run_limits(config)  # the resolved plain config: ~10x faster to read than the DictConfig
-        scenario = _cached_scenario(choices, config)
-        record["scenario"] = _scenario_summary(scenario, config)
-        motion_step = _motion_check_step(config, scenario)
-        steer = _cached_steer(choices, config)
-    except (ConfigError, ValueError, FileNotFoundError) as exc:
+    except ConfigError as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
-    reason = scenario.invalid_reason()
-    if reason is not None:
-        return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
-    try:
-        _prepare_parent(config, choices, scenario, steer, motion_step)
-    except (ValueError, NotImplementedError) as exc:
-        return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
+    isolation = dict(hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s,
+                     memory_limit=limits.memory_limit)
+    if runner is not None and reusable(config):
+        if not runner.alive:
+            _warm_parent(config, choices)
+        outcome = runner.call(_run_reused, (config, choices, limits), **isolation)  # type: ignore[arg-type]
+        if isinstance(outcome.note, dict):
+            record["scenario"] = outcome.note
+    else:
+        try:
+            scenario = _cached_scenario(choices, config)
+            record["scenario"] = _scenario_summary(scenario, config)
+            motion_step = _motion_check_step(config, scenario)
+            steer = _cached_steer(choices, config)
+        except (ConfigError, ValueError, FileNotFoundError) as exc:
+            return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
+        reason = scenario.invalid_reason()
+        if reason is not None:
+            return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
+        try:
+            _prepare_parent(config, choices, scenario, steer, motion_step)
+        except (ValueError, NotImplementedError) as exc:
+            return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
+        outcome = run_isolated(lambda: _run_in_child(config, choices, scenario, steer, limits, motion_step),
+                               **isolation)  # type: ignore[arg-type]
 
     planner_name = choices.get("planner", "planner")
-    outcome = run_isolated(
-        lambda: _run_in_child(config, choices, scenario, steer, limits, motion_step),
-        hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s, memory_limit=limits.memory_limit)
     if outcome.status == "crashed" and outcome.exitcode in _STOP_SIGNALS:
         # killed from outside (scancel, kill, a closing session), not by its own fault: no record, stop the job
         raise KeyboardInterrupt(f"the run's process was stopped by {signal.Signals(-outcome.exitcode).name}")
@@ -268,6 +283,56 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     record.update(child.record)
     isolation_time = max(0.0, outcome.wall_time_s - child.elapsed_s)
     return _finish(record, child.status, child.message, output_dir, started_at, clock, isolation_time)
+
+
+def reusable(config: Mapping[str, Any]) -> bool:
+    """Whether a run may share its process with other runs (:class:`~benchmr.isolation.Runner`): all its
+    components are benchmr's own. Those leave nothing behind that a later run could see (each run seeds OMPL and
+    its own generators; tests/test_run_reuse.py compares every planner's run in a used process with a fresh fork);
+    a plug-in from elsewhere gets a fresh fork for every run."""
+    for group in GROUPS:
+        target = (config.get(group) or {}).get("_target_")
+        if not (isinstance(target, str) and target.startswith("benchmr.")):
+            return False
+    return True
+
+
+def _warm_parent(config: dict[str, Any], choices: dict[str, str]) -> None:
+    """Compose the run's scenario here and warm the compiled kernels, before a runner is forked from this
+    process, so that it (and any runner started after a crash) starts warm. A problem is left for the runner,
+    which repeats these steps and reports it in the record."""
+    with contextlib.suppress(ConfigError, ValueError, FileNotFoundError, NotImplementedError):
+        scenario = _cached_scenario(choices, config)
+        if scenario.invalid_reason() is None:
+            steer = _cached_steer(choices, config)
+            _prepare_parent(config, choices, scenario, steer, _motion_check_step(config, scenario))
+
+
+def _run_reused(argument: tuple[dict[str, Any], dict[str, str], RunLimits]) -> ChildResult:
+    """A whole run in a runner's child: compose the scenario (cached in this process while its config stays the
+    same), check it, warm what is new, then :func:`_run_in_child`. The scenario's summary is sent to the parent
+    first, so that a run that crashes or times out still records it."""
+    config, choices, limits = argument
+    clock = time.perf_counter()
+    try:
+        scenario = _cached_scenario(choices, config)
+        summary = _scenario_summary(scenario, config)
+        motion_step = _motion_check_step(config, scenario)
+        steer = _cached_steer(choices, config)
+    except (ConfigError, ValueError, FileNotFoundError) as exc:
+        return ChildResult({}, "error", str(exc), time.perf_counter() - clock)
+    send_note(summary)
+    reason = scenario.invalid_reason()
+    if reason is not None:
+        return ChildResult({"scenario": summary}, "invalid_scenario", reason, time.perf_counter() - clock)
+    try:
+        _prepare_parent(config, choices, scenario, steer, motion_step)
+    except (ValueError, NotImplementedError) as exc:
+        return ChildResult({"scenario": summary}, "error", str(exc), time.perf_counter() - clock)
+    result = _run_in_child(config, choices, scenario, steer, limits, motion_step)
+    result.record["scenario"] = summary
+    result.elapsed_s = time.perf_counter() - clock
+    return result
 
 
 #: exit codes of a child stopped from outside (SIGTERM, SIGINT, SIGHUP): the run is interrupted, not crashed

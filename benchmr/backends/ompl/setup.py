@@ -34,25 +34,37 @@ LOG_LEVELS = ("debug", "info", "warn", "error", "none")
 def seed_ompl(seed: int, log_level: str = "warn") -> int:
     """Seed OMPL's global random generator with ``seed + 1`` and set OMPL's console log level.
 
-    Call it once at the start of the run's child process, before any other OMPL object exists. OMPL cannot use
-    the seed 0 (it silently picks a time-based seed instead), hence the offset: benchmr seeds start at 0.
-    Returns the seed OMPL reports. Raises ``RuntimeError`` if OMPL's generator had already started in this
-    process (then the seed would have no effect), ``ValueError`` for a negative seed or an unknown level.
+    Call it at the start of each run, in the run's process, before the run creates any OMPL object. OMPL cannot
+    use the seed 0 (it silently picks a time-based seed instead), hence the offset: benchmr seeds start at 0.
+    OMPL's ``RNG::setSeed`` re-seeds the generator that seeds every later ``RNG`` even after generation started
+    (it then only logs "Random number generation already started", silenced here), so a process that ran other
+    runs plans exactly as a fresh one (tests/test_run_reuse.py checks it for every OMPL planner); ``getSeed``
+    keeps reporting the process's first seed. Returns the seed. Raises ``RuntimeError`` if OMPL's generator had
+    started in this process before its first seeding (seeds would have no effect), ``ValueError`` for a negative
+    seed or an unknown level.
     """
+    global _first_seed
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed_ompl: the seed must be an integer >= 0, got {seed!r}")
     if log_level not in LOG_LEVELS:
         raise ValueError(f"seed_ompl: unknown log_level {log_level!r}; expected one of {', '.join(LOG_LEVELS)}")
-    ou.setLogLevel(getattr(ou, f"LOG_{log_level.upper()}"))
     ompl_seed = int(seed) + 1
+    ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(ompl_seed)
-    if ou.RNG.getSeed() != ompl_seed:
+    ou.setLogLevel(getattr(ou, f"LOG_{log_level.upper()}"))
+    if _first_seed is None:
+        _first_seed = ompl_seed
+    if ou.RNG.getSeed() != _first_seed:
         raise RuntimeError(
             f"seed_ompl: OMPL's random generator had already started in this process (seed "
             f"{ou.RNG.getSeed()}), so seed {seed} cannot take effect; create OMPL objects only in the run's "
             "child process, after seed_ompl"
         )
     return ompl_seed
+
+
+#: the seed this process first gave OMPL (what ``RNG::getSeed`` reports from then on)
+_first_seed: int | None = None
 
 
 @dataclass(eq=False)
