@@ -25,11 +25,11 @@ from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
 
 from benchmr.collision.base import CollisionChecker
 from benchmr.collision.grid import GridFootprintChecker, GridPointChecker
 from benchmr.environments.base import Bounds, Environment
+from benchmr.environments.distance import distance_field
 from benchmr.geometry import Pose, parse_pose
 
 if TYPE_CHECKING:
@@ -146,11 +146,7 @@ class GridEnvironment(Environment):
     @cached_property
     def distance_field_cells(self) -> np.ndarray:
         """``(H, W)`` distance (cells) from each cell centre to the nearest occupied cell centre; read-only."""
-        if not self.occupied.any():
-            field = np.full(self.occupied.shape, np.inf)
-        else:
-            field = distance_transform_edt(~self.occupied)
-        field = np.ascontiguousarray(field, dtype=float)
+        field = distance_field(self.occupied)
         field.setflags(write=False)
         return field
 
