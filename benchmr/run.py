@@ -240,12 +240,11 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
         limits = run_limits(config)  # the resolved plain config: ~10x faster to read than the DictConfig
     except ConfigError as exc:
         return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
-    isolation = dict(hard_limit_s=limits.hard_limit_s, post_limit_s=limits.post_limit_s,
-                     memory_limit=limits.memory_limit)
     if runner is not None and reusable(config):
         if not runner.alive:
             _warm_parent(config, choices)
-        outcome = runner.call(_run_reused, (config, choices, limits), **isolation)  # type: ignore[arg-type]
+        outcome = runner.call(_run_reused, (config, choices, limits), limits.hard_limit_s, limits.post_limit_s,
+                              limits.memory_limit)
         if isinstance(outcome.note, dict):
             record["scenario"] = outcome.note
     else:
@@ -264,7 +263,7 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
         except (ValueError, NotImplementedError) as exc:
             return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
         outcome = run_isolated(lambda: _run_in_child(config, choices, scenario, steer, limits, motion_step),
-                               **isolation)  # type: ignore[arg-type]
+                               limits.hard_limit_s, limits.post_limit_s, limits.memory_limit)
 
     planner_name = choices.get("planner", "planner")
     if outcome.status == "crashed" and outcome.exitcode in _STOP_SIGNALS:
