@@ -299,8 +299,8 @@ def reusable(config: Mapping[str, Any]) -> bool:
 def _warm_parent(config: dict[str, Any], choices: dict[str, str]) -> None:
     """Compose the run's scenario here and warm the compiled kernels, before a runner is forked from this
     process, so that it (and any runner started after a crash) starts warm. A problem is left for the runner,
-    which repeats these steps and reports it in the record."""
-    with contextlib.suppress(ConfigError, ValueError, FileNotFoundError, NotImplementedError):
+    which repeats these steps and reports it in the record (any exception: the runner's record says which)."""
+    with contextlib.suppress(Exception):
         scenario = _cached_scenario(choices, config)
         if scenario.invalid_reason() is None:
             steer = _cached_steer(choices, config)

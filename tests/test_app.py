@@ -46,6 +46,14 @@ def test_single_run_with_an_error_exits_2_and_keeps_its_record(tmp_path: Path) -
     assert json.loads((tmp_path / "run" / "record.json").read_text())["status"] == "error"
 
 
+def test_a_bad_reuse_process_value_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    result = benchmr("env=random_outdoor", "robot=point", "planner=rrt", "control.reuse_process=maybe",
+                     "hydra.run.dir=run", cwd=tmp_path)
+    assert result.returncode == 2
+    assert "control.reuse_process: expected true or false, got 'maybe'" in result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "run" / "record.json").exists()
+
+
 def test_error_records_are_retried_others_kept(compose_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     from benchmr.app import run_job
 
