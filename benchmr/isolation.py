@@ -12,8 +12,9 @@ evaluation), so that slow post-processing never turns into a planner ``timeout``
 
 :class:`Runner` keeps one such child for many calls, under the same limits, for work that leaves no state behind:
 a fork per call costs its page-table copy, copy-on-write faults on every page either process then writes, and
-the teardown of the child's address space (measured: ~10 ms of a ~200 MB process, per call). The runner is
-replaced after any call that did not end ``ok``, that left a process or a thread running, or when it grew.
+the teardown of the child's address space (measured in a sweep's ~200 MB worker: 14–20 ms of wall time a run).
+The runner is replaced after any call that did not end ``ok``, that left a process or a thread running, or when
+it grew.
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ class Isolated(Generic[T]):
         value: the target's return value when ``status == "ok"``.
         message: what went wrong, for the record.
         exitcode: the child's exit code (negative: the signal that ended it), when known.
-        wall_time_s: wall-clock time from the fork to the result or the kill (s).
+        wall_time_s: wall-clock time from the fork (a :class:`Runner`: the request) to the result or the kill (s).
         planned_s: time from the fork to :func:`mark_planned` (s), ``None`` if the target never called it.
         stage: ``"plan"`` or ``"post"``: which limit applied when the attempt ended.
         note: what the child last sent with :func:`send_note`, if anything.

@@ -35,7 +35,11 @@ def plan(ompl_name: str, seed: int) -> tuple[str, np.ndarray, str]:
 
     def target() -> tuple[str, np.ndarray, str]:
         seed_ompl(seed, "none")
-        problem = Problem(task, steer, task.collision_checker, PathLength(), 1.0, 0.1, seed)
+        # OMPL's PRM grows its roadmap from the valid-state sampler for its first 0.4 s (2 × ROADMAP_BUILD_TIME),
+        # then alternates with expanding it by random bounce motions drawn from the space's own sampler: within
+        # 0.3 s every milestone is a Halton pose, however loaded the machine (with 1 s, a slow run's best path
+        # could pass through an expansion milestone)
+        problem = Problem(task, steer, task.collision_checker, PathLength(), 0.3, 0.1, seed)
         result = OmplPlanner(ompl_name, sampler="halton").solve(problem)
         return result.status, result.waypoints, result.message
 
