@@ -72,8 +72,8 @@ def test_an_ompl_planner_plans_in_a_used_process_as_in_a_fresh_one(name: str) ->
     np.testing.assert_array_equal(used.value, fresh.value)
 
 
-QUICK = ("env=random_indoor", "robot=car", "steer=reeds_shepp", "env.corridor_radius=3", "time_limit=2",
-         "control.runs=4", "control.quiet=true")
+QUICK = ("env=random_indoor", "robot=car", "steer=reeds_shepp", "env.corridor_radius=3", "control.runs=4",
+         "control.quiet=true")
 
 
 def _comparable(record: dict[str, Any]) -> tuple[Any, ...]:
@@ -85,15 +85,16 @@ def _comparable(record: dict[str, Any]) -> tuple[Any, ...]:
 def test_a_job_in_one_process_writes_the_records_of_a_fork_per_run(compose_run: Composer, tmp_path: Path,
                                                                   planner: str) -> None:
     records = {}
-    for reuse in (True, False):
-        cfg, choices = compose_run(*QUICK, f"planner={planner}", f"control.reuse_process={str(reuse).lower()}")
+    for reuse in (True, False):  # a generous limit: each planner ends on its own (first path; ARA*: ε = 1)
+        cfg, choices = compose_run(*QUICK, f"planner={planner}", "time_limit=10",
+                                   f"control.reuse_process={str(reuse).lower()}")
         records[reuse] = run_job(cfg, choices, tmp_path / str(reuse))
     assert all(r["status"] == "solved" for r in records[False])
     assert [_comparable(r) for r in records[True]] == [_comparable(r) for r in records[False]]
 
 
 def test_only_benchmrs_own_components_share_a_process(compose_run: Composer) -> None:
-    cfg, _ = compose_run(*QUICK, "planner=rrt", "smoother=grips")
+    cfg, _ = compose_run(*QUICK, "planner=rrt", "smoother=grips", "time_limit=1")
     plain = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(plain, dict) and reusable(plain)
     plain["planner"] = {"_target_": "fakes.RaisingPlanner"}
@@ -110,7 +111,7 @@ def test_a_misbehaving_run_in_a_shared_process_ends_as_its_record_and_the_next_r
         compose_run: Composer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, planner: str, status: str,
         words: str) -> None:
     monkeypatch.setattr(benchmr.run, "reusable", lambda config: True)  # the fakes are not benchmr's own
-    good, choices = compose_run(*QUICK, "planner=rrt", "time_limit=0.5", "isolation.grace=0.5")
+    good, choices = compose_run(*QUICK, "planner=rrt", "time_limit=2", "isolation.grace=0.5")
     bad, _ = compose_run(*QUICK, "planner=rrt", "time_limit=0.2", "isolation.grace=0.5")
     with open_dict(bad):
         bad.planner = OmegaConf.create({"_target_": planner})
