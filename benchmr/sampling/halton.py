@@ -37,6 +37,12 @@ def halton_points(first: int, count: int, bases: np.ndarray) -> np.ndarray:
     return points
 
 
+def warm_up() -> None:
+    """Compile (or load from numba's cache) :func:`halton_points` in this process, once."""
+    if not halton_points.signatures:
+        halton_points(1, 1, np.array(PRIMES[:3], dtype=np.int64))
+
+
 def seed_offset(seed: int) -> int:
     """The index offset of ``seed``: 0 for seed 0 (OMPL's sequence), a seeded integer below 2^20 otherwise."""
     if seed == 0:

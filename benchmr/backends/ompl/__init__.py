@@ -19,6 +19,9 @@ class OmplBackend(Backend):
 
     def prepare_parent(self) -> None:
         from benchmr.backends.ompl import setup  # noqa: F401 - loads ompl.base, ompl.geometric, ompl.util
+        from benchmr.sampling.halton import warm_up
+
+        warm_up()  # PRM's Halton sampler (planner.sampler=halton): compiled here, not in a run's child
 
     def prepare_child(self, seed: int) -> None:
         from benchmr.backends.ompl.setup import seed_ompl

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from benchmr.backends.ompl import OMPL
 from benchmr.backends.ompl.planners import OmplPlanner
 from benchmr.backends.ompl.setup import seed_ompl
 from benchmr.core.motion import MotionChecker
@@ -32,6 +33,7 @@ def plan(ompl_name: str, seed: int) -> tuple[str, np.ndarray, str]:
     steer = ReedsSheppSteer(4.0)
     # compile (or load) the kernels here, as a run's parent does: on a fresh checkout they would eat the limit
     MotionChecker(steer, task.collision_checker, 0.1, 0.0).warm_up(np.asarray(task.start, dtype=float))
+    OMPL.prepare_parent()  # the Halton kernel
 
     def target() -> tuple[str, np.ndarray, str]:
         seed_ompl(seed, "none")
