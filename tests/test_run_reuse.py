@@ -123,3 +123,30 @@ def test_a_misbehaving_run_in_a_shared_process_ends_as_its_record_and_the_next_r
     assert record["scenario"]["start"] == before["scenario"]["start"]  # recorded however the run ended
     assert before["status"] == after["status"] == "solved"
     assert before["paths"] == after["paths"]
+
+
+def test_a_shared_process_stopped_from_outside_stops_the_job_without_a_record(
+        compose_run: Composer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """scancel or kill SIGTERMs every process of a job: the run was interrupted, not crashed (as with a fork)."""
+    import os
+    import signal
+    import threading
+    import time
+
+    monkeypatch.setattr(benchmr.run, "reusable", lambda config: True)
+    cfg, choices = compose_run(*QUICK, "planner=rrt", "time_limit=30")
+    with open_dict(cfg):
+        cfg.planner = OmegaConf.create({"_target_": "fakes.HangingPlanner"})
+    with Runner() as runner:
+        def stop() -> None:
+            for _ in range(100):
+                if runner._pid is not None:
+                    time.sleep(0.5)
+                    os.kill(runner._pid, signal.SIGTERM)
+                    return
+                time.sleep(0.05)
+
+        threading.Thread(target=stop, daemon=True).start()
+        with pytest.raises(KeyboardInterrupt, match="SIGTERM"):
+            run(cfg, choices, tmp_path, runner=runner)
+    assert not (tmp_path / "record.json").exists()
