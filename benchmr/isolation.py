@@ -377,38 +377,27 @@ class Runner:
                 _send(self._requests, b"c", request)
                 break
             except OSError:
-                self._end(kill=True)
+                self._end()
                 if attempt:
                     raise
         messages, ended = _wait(self._results, started, hard_limit_s, post)
         elapsed = time.perf_counter() - started
-        pid = self._pid
-        exitcode = None
-        stack = ""
-        if ended != "result":
-            assert self._crash_log is not None
-            self._end(kill=True, keep_log=True)
-            exitcode = self._last_exitcode
-            stack = _read_log(self._crash_log)
-            self._crash_log.close()
-            self._crash_log = None
+        exitcode, stack = self._end() if ended != "result" else (None, "")
         outcome, reusable = _interpret(messages, ended, exitcode, stack, elapsed, hard_limit_s, post, memory_limit)
-        if ended == "result" and not reusable and self._pid == pid:
-            self._end(kill=True)
+        if ended == "result" and not reusable:
+            self._end()
         return outcome
 
     def close(self) -> None:
         """End the child (and everything it started)."""
         if self._pid is not None:
-            self._end(kill=True)
+            self._end()
 
     def __enter__(self) -> Runner:
         return self
 
     def __exit__(self, *exc_info: object) -> None:
         self.close()
-
-    _last_exitcode: int | None = None
 
     def _start(self, memory_limit: int | None) -> None:
         with contextlib.suppress(OSError, AttributeError):
@@ -432,20 +421,23 @@ class Runner:
         self._requests, self._results, self._crash_log = requests_out, results_in, crash_log
         self.started += 1
 
-    def _end(self, kill: bool, keep_log: bool = False) -> None:
-        pid = self._pid
-        self._pid = None
+    def _end(self) -> tuple[int | None, str]:
+        """Kill the child with its process group; return its exit code and what its crash log holds."""
+        pid, crash_log = self._pid, self._crash_log
+        self._pid, self._crash_log = None, None
         for descriptor in (self._requests, self._results):
             with contextlib.suppress(OSError):
                 os.close(descriptor)
         self._requests = self._results = -1
-        if self._crash_log is not None and not keep_log:
-            self._crash_log.close()
-            self._crash_log = None
+        exitcode = None
         if pid is not None:
-            if kill:
-                _kill_group(pid)
-            self._last_exitcode = _exitcode(_reap(pid))
+            _kill_group(pid)
+            exitcode = _exitcode(_reap(pid))
+        stack = ""
+        if crash_log is not None:
+            stack = _read_log(crash_log)
+            crash_log.close()
+        return exitcode, stack
 
 
 def _serve(requests: int, descriptor: int, crash_log: BinaryIO, memory_limit: int | None, max_calls: int,

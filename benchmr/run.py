@@ -248,21 +248,13 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
         if isinstance(outcome.note, dict):
             record["scenario"] = outcome.note
     else:
-        try:
-            scenario = _cached_scenario(choices, config)
-            record["scenario"] = _scenario_summary(scenario, config)
-            motion_step = _motion_check_step(config, scenario)
-            steer = _cached_steer(choices, config)
-        except (ConfigError, ValueError, FileNotFoundError) as exc:
-            return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
-        reason = scenario.invalid_reason()
-        if reason is not None:
-            return _finish(record, "invalid_scenario", reason, output_dir, started_at, clock, None)
-        try:
-            _prepare_parent(config, choices, scenario, steer, motion_step)
-        except (ValueError, NotImplementedError) as exc:
-            return _finish(record, "error", str(exc), output_dir, started_at, clock, None)
-        outcome = run_isolated(lambda: _run_in_child(config, choices, scenario, steer, limits, motion_step),
+        prepared = _prepare_run(config, choices)
+        record["scenario"] = prepared.summary
+        if isinstance(prepared, RefusedRun):
+            return _finish(record, prepared.status, prepared.message, output_dir, started_at, clock, None)
+        ready = prepared
+        outcome = run_isolated(lambda: _run_in_child(config, choices, ready.scenario, ready.steer, limits,
+                                                     ready.motion_step),
                                limits.hard_limit_s, limits.post_limit_s, limits.memory_limit)
 
     planner_name = choices.get("planner", "planner")
@@ -296,40 +288,65 @@ def reusable(config: Mapping[str, Any]) -> bool:
     return True
 
 
-def _warm_parent(config: dict[str, Any], choices: dict[str, str]) -> None:
-    """Compose the run's scenario here and warm the compiled kernels, before a runner is forked from this
-    process, so that it (and any runner started after a crash) starts warm. A problem is left for the runner,
-    which repeats these steps and reports it in the record (any exception: the runner's record says which)."""
-    with contextlib.suppress(Exception):
-        scenario = _cached_scenario(choices, config)
-        if scenario.invalid_reason() is None:
-            steer = _cached_steer(choices, config)
-            _prepare_parent(config, choices, scenario, steer, _motion_check_step(config, scenario))
+@dataclass
+class PreparedRun:
+    """What a run's process composes before it plans, with the compiled kernels warmed."""
+
+    summary: dict[str, Any]  # the record's ``scenario``
+    scenario: Scenario
+    steer: SteerFunction
+    motion_step: float  # m
 
 
-def _run_reused(argument: tuple[dict[str, Any], dict[str, str], RunLimits]) -> ChildResult:
-    """A whole run in a runner's child: compose the scenario (cached in this process while its config stays the
-    same), check it, warm what is new, then :func:`_run_in_child`. The scenario's summary is sent to the parent
-    first, so that a run that crashes or times out still records it."""
-    config, choices, limits = argument
-    clock = time.perf_counter()
+@dataclass
+class RefusedRun:
+    """Why a run ends before planning: ``status`` ``error`` or ``invalid_scenario``."""
+
+    summary: dict[str, Any]  # the record's ``scenario`` ({} when it could not be composed)
+    status: str
+    message: str
+
+
+def _prepare_run(config: dict[str, Any], choices: dict[str, str]) -> PreparedRun | RefusedRun:
+    """Compose the scenario (cached in this process while its config stays the same) and the steer function,
+    check the start and goal, and warm the kernels (:func:`_prepare_parent`)."""
     try:
         scenario = _cached_scenario(choices, config)
         summary = _scenario_summary(scenario, config)
         motion_step = _motion_check_step(config, scenario)
         steer = _cached_steer(choices, config)
     except (ConfigError, ValueError, FileNotFoundError) as exc:
-        return ChildResult({}, "error", str(exc), time.perf_counter() - clock)
-    send_note(summary)
+        return RefusedRun({}, "error", str(exc))
     reason = scenario.invalid_reason()
     if reason is not None:
-        return ChildResult({"scenario": summary}, "invalid_scenario", reason, time.perf_counter() - clock)
+        return RefusedRun(summary, "invalid_scenario", reason)
     try:
         _prepare_parent(config, choices, scenario, steer, motion_step)
     except (ValueError, NotImplementedError) as exc:
-        return ChildResult({"scenario": summary}, "error", str(exc), time.perf_counter() - clock)
-    result = _run_in_child(config, choices, scenario, steer, limits, motion_step)
-    result.record["scenario"] = summary
+        return RefusedRun(summary, "error", str(exc))
+    return PreparedRun(summary, scenario, steer, motion_step)
+
+
+def _warm_parent(config: dict[str, Any], choices: dict[str, str]) -> None:
+    """:func:`_prepare_run` here, before a runner is forked from this process, so that it (and any runner started
+    after a crash) starts warm. A problem is left for the runner, which repeats these steps and reports it in the
+    record (any exception: the runner's record says which)."""
+    with contextlib.suppress(Exception):
+        _prepare_run(config, choices)
+
+
+def _run_reused(argument: tuple[dict[str, Any], dict[str, str], RunLimits]) -> ChildResult:
+    """A whole run in a runner's child: :func:`_prepare_run`, then :func:`_run_in_child`. The scenario's summary
+    is sent to the parent before planning, so that a run that crashes or times out still records it."""
+    config, choices, limits = argument
+    clock = time.perf_counter()
+    prepared = _prepare_run(config, choices)
+    if isinstance(prepared, RefusedRun):
+        return ChildResult({"scenario": prepared.summary}, prepared.status, prepared.message,
+                           time.perf_counter() - clock)
+    send_note(prepared.summary)
+    result = _run_in_child(config, choices, prepared.scenario, prepared.steer, limits, prepared.motion_step)
+    result.record["scenario"] = prepared.summary
     result.elapsed_s = time.perf_counter() - clock
     return result
 

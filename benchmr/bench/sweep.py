@@ -8,8 +8,9 @@ alone), then the same command again (the resume of the finished sweep), and prin
 
 - the sweep's wall time against the ideal: the runs' planning times summed, over the workers, for the whole
   command and for the sweeper's own part (from its start, after Python and Hydra started, as it prints it);
-- the median per-run overhead, ``provenance.wall_time − planning_time`` (everything a run costs beyond planning);
-- the time from the command to the first run's start.
+- the median per-run overhead, ``provenance.wall_time − planning_time`` (everything a run costs beyond planning),
+  and the largest ones (each worker's first run starts numba and loads the compiled kernels);
+- the time from the command to the first run's start, and from the last run's end to the command's.
 """
 
 from __future__ import annotations
@@ -61,5 +62,9 @@ def bench_sweep(overrides: list[str], workers: int | None) -> None:
         print(f"the sweeper's own time (from its start): {own:.1f} s, {ideal / own:.0%} of ideal")
     print(f"per-run overhead (wall_time - planning_time): median {statistics.median(overhead) * 1e3:.1f} ms, "
           f"mean {statistics.fmean(overhead) * 1e3:.1f} ms")
-    print(f"first run started {min(starts) - epoch:.2f} s after the command")
+    slowest = sorted(overhead)[-workers:]
+    print(f"largest per-run overheads (each worker's first run): {', '.join(f'{o:.2f}' for o in slowest)} s")
+    ends = [start + r["provenance"]["wall_time"] for start, r in zip(starts, records, strict=True)]
+    print(f"first run started {min(starts) - epoch:.2f} s after the command; the command ended "
+          f"{epoch + wall - max(ends):.2f} s after the last run")
     print(f"resume of the finished sweep: {resume:.2f} s (exit {again.returncode})")
