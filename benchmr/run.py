@@ -91,6 +91,8 @@ class PathVariant:
     counters: Counters | None
     smoothing_time: float | None = None
     message: str = ""
+    #: the record's time fields (``collision_time``, ``steer_time``) that were not measured: null, never 0.0
+    unmeasured: tuple[str, ...] = ()
 
     @property
     def waypoints(self) -> np.ndarray:
@@ -563,7 +565,7 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
     if violation is not None:
         raise ExpectedError(f"planner {choices.get('planner', components.planner.name)!r} returned an invalid "
                             f"result: {violation}")
-    raw = _variant(plan.path, scenario, steer, _plan_counters(plan))
+    raw = _variant(plan.path, scenario, steer, *_plan_counters(plan))
     smoothed = None
     if len(plan.waypoints) >= 2 and components.smoother.name != "none":
         problem.reset_counters()
@@ -633,18 +635,23 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     return record, status, message
 
 
-def _plan_counters(plan: PlanResult) -> Counters | None:
+def _plan_counters(plan: PlanResult) -> tuple[Counters | None, tuple[str, ...]]:
+    """The planner's counters, and the record's time fields it did not measure (None times stay null)."""
     if plan.collision_checks is None:
-        return None
+        return None, ()
     measured = plan.steer_calls is not None
+    unmeasured = tuple(key for key, value in (("collision_time", plan.collision_time_s),
+                                              ("steer_time", plan.steer_time_s)) if value is None)
     return Counters(plan.collision_checks, plan.collision_time_s or 0.0, plan.steer_calls or 0,
-                    plan.steer_time_s or 0.0, measured)
+                    plan.steer_time_s or 0.0, measured), unmeasured
 
 
-def _variant(path: PlannedPath, scenario: Scenario, steer: SteerFunction, counters: Counters | None) -> PathVariant:
+def _variant(path: PlannedPath, scenario: Scenario, steer: SteerFunction, counters: Counters | None,
+             unmeasured: tuple[str, ...] = ()) -> PathVariant:
     environment = scenario.environment
     dense = path.densify(steer, environment.dense_check_step, scenario.robot.circumscribed_radius)
-    return PathVariant(path=path, trajectory=path.evaluation_states(steer), dense=dense, counters=counters)
+    return PathVariant(path=path, trajectory=path.evaluation_states(steer), dense=dense, counters=counters,
+                       unmeasured=unmeasured)
 
 
 def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dict[str, Any]:
@@ -658,6 +665,7 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
         block.update(collision_checks=counters.collision_checks, collision_time=counters.collision_time_s)
         if counters.steer_measured:
             block.update(steer_calls=counters.steer_calls, steer_time=counters.steer_time_s)
+        block.update(dict.fromkeys(variant.unmeasured))
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 

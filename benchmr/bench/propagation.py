@@ -26,7 +26,7 @@ from benchmr.components import build
 from benchmr.dynamics.equations import bound
 from benchmr.dynamics.integrate import rk4_step, step_count
 from benchmr.dynamics.steer import PropagationSteer
-from benchmr.planners.propagation import specialized
+from benchmr.planners.propagation import COUNT_SLOTS, specialized
 from benchmr.run import compose_scenario
 
 MODELS = ("kinematic_car", "kinematic_single_track")
@@ -91,19 +91,20 @@ def bench_propagation(overrides: Sequence[str], count: int) -> None:
         started = time.perf_counter()
         _integrate_steps(kernel.kind, kernel.params, kernel.integration_step, states, controls, PROPAGATION_STEP)
         compiled = len(states) / (time.perf_counter() - started)
+        counts = np.zeros(COUNT_SLOTS, dtype=np.int64)
         core.checked_steps(kernel.kind, kernel.params, kernel.integration_step, states[:2], controls[:2],
-                           PROPAGATION_STEP, collision.args, step, radius)
+                           PROPAGATION_STEP, collision.args, step, radius, counts)
         started = time.perf_counter()
         tested = core.checked_steps(kernel.kind, kernel.params, kernel.integration_step, states, controls,
-                                    PROPAGATION_STEP, collision.args, step, radius)
+                                    PROPAGATION_STEP, collision.args, step, radius, counts)
         checked = len(states) / (time.perf_counter() - started)
         calls = min(len(states), 20_000)
         core.propagate_while_valid(kernel.kind, kernel.params, kernel.integration_step, states[0], controls[0], 1,
-                                   PROPAGATION_STEP, collision.args, step, radius)
+                                   PROPAGATION_STEP, collision.args, step, radius, counts)
         started = time.perf_counter()
         for i in range(calls):
             core.propagate_while_valid(kernel.kind, kernel.params, kernel.integration_step, states[i], controls[i], 1,
-                                       PROPAGATION_STEP, collision.args, step, radius)
+                                       PROPAGATION_STEP, collision.args, step, radius, counts)
         from_python = calls / (time.perf_counter() - started)
         print(f"{name} ({model.state_dim} states, L = {model.wheelbase:g} m, RK4 step {model.integration_step:g} s), "
               f"{choices['robot']} in {choices['env']}, {len(states)} free start poses, step {PROPAGATION_STEP} s:")

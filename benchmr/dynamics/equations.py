@@ -48,8 +48,32 @@ def _saturated(rate: float, value: float, low: float, high: float) -> float:
 
 
 @njit(cache=True)
+def ramp(value: float, rate: float, low: float, high: float, t: float) -> float:
+    """The exact solution after ``t`` s of the saturated actuator ``value' = rate`` (0 once ``value`` reaches the
+    bound it moves towards): ``value + rate·t`` stopped at ``high`` (rate > 0) or ``low`` (rate < 0). A value
+    already beyond that bound stays where it is (it moves inwards only)."""
+    if rate > 0.0:
+        return min(value + rate * t, max(value, high))
+    if rate < 0.0:
+        return max(value + rate * t, min(value, low))
+    return value
+
+
+@njit(cache=True)
+def saturation_time(value: float, rate: float, low: float, high: float) -> float:
+    """When (s from now) :func:`ramp` reaches its bound and stops; ``inf`` when it never does (or already has)."""
+    if rate > 0.0 and value < high:
+        return (high - value) / rate
+    if rate < 0.0 and value > low:
+        return (low - value) / rate
+    return math.inf
+
+
+@njit(cache=True)
 def single_track_derivative(state: np.ndarray, control: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Kinematic single track; params = [L, v_min, v_max, δ_min, δ_max]."""
+    """Kinematic single track; params = [L, v_min, v_max, δ_min, δ_max]. The actuators (v, δ) saturate: a rate
+    pushing outwards at a bound is 0. (The integrator solves v and δ exactly, :func:`ramp`, rather than
+    integrating these two rates, so that no RK4 stage sees v or δ beyond its bound.)"""
     out = np.empty(5)
     v = state[3]
     out[0] = v * math.cos(state[2])

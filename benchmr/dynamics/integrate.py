@@ -2,7 +2,10 @@
 
 A model is its ``kind`` (:mod:`benchmr.dynamics.equations`): ``derivative(kind, state, control, params)``, the
 state's time derivative, and ``bound(kind, state, params)``, applied after every step (wraps the heading into
-[-π, π) and keeps bounded state components inside their bounds). SI units: m, rad, s.
+[-π, π) and keeps bounded state components inside their bounds). The two shipped models keep their bounds inside
+every step, not only between steps: the car's controls are constant and within bounds, and the single track's
+saturated speed and steering angle are solved exactly at every RK4 stage (:func:`_single_track_rk4`), so the
+integrated poses obey the curvature and speed bounds up to RK4's error. SI units: m, rad, s.
 """
 
 from __future__ import annotations
@@ -12,20 +15,13 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.dynamics.equations import CAR, SINGLE_TRACK, bound, derivative, wrap
+from benchmr.dynamics.equations import CAR, SINGLE_TRACK, bound, derivative, ramp, saturation_time, wrap
 
 
 @njit(cache=True)
-def _single_track_rates(yaw: float, v: float, delta: float, control: np.ndarray,
-                        params: np.ndarray) -> tuple[float, float, float, float, float]:
-    """:func:`~benchmr.dynamics.equations.single_track_derivative` on scalars (no array)."""
-    rate_v = control[0]
-    if (v >= params[2] and rate_v > 0.0) or (v <= params[1] and rate_v < 0.0):
-        rate_v = 0.0
-    rate_delta = control[1]
-    if (delta >= params[4] and rate_delta > 0.0) or (delta <= params[3] and rate_delta < 0.0):
-        rate_delta = 0.0
-    return v * math.cos(yaw), v * math.sin(yaw), v * math.tan(delta) / params[0], rate_v, rate_delta
+def _single_track_rates(yaw: float, v: float, delta: float, wheelbase: float) -> tuple[float, float, float]:
+    """(ẋ, ẏ, θ̇) of the kinematic single track at heading ``yaw``, speed ``v`` and steering angle ``delta``."""
+    return v * math.cos(yaw), v * math.sin(yaw), v * math.tan(delta) / wheelbase
 
 
 @njit(cache=True)
@@ -47,18 +43,43 @@ def _car_rk4(state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarr
 
 @njit(cache=True)
 def _single_track_rk4(state: np.ndarray, control: np.ndarray, dt: float, params: np.ndarray) -> np.ndarray:
-    """The RK4 step of the kinematic single-track model on scalars."""
-    x, y, yaw, v, delta = state[0], state[1], state[2], state[3], state[4]
-    a = _single_track_rates(yaw, v, delta, control, params)
-    b = _single_track_rates(yaw + 0.5 * dt * a[2], v + 0.5 * dt * a[3], delta + 0.5 * dt * a[4], control, params)
-    c = _single_track_rates(yaw + 0.5 * dt * b[2], v + 0.5 * dt * b[3], delta + 0.5 * dt * b[4], control, params)
-    d = _single_track_rates(yaw + dt * c[2], v + dt * c[3], delta + dt * c[4], control, params)
+    """The step of the kinematic single-track model on scalars, with its bounds inside the step.
+
+    v and δ are the saturated actuators' exact solutions (:func:`~benchmr.dynamics.equations.ramp`: linear in time
+    until a bound, then constant), evaluated at every RK4 stage time, so no stage drives faster than the speed
+    bound or steers beyond the steering bound. (x, y, θ) are integrated with RK4 over those inputs, in pieces split
+    where v or δ reaches its bound (at most three pieces), so that the inputs are smooth inside each piece and RK4
+    keeps its order."""
+    x, y, yaw, v0, delta0 = state[0], state[1], state[2], state[3], state[4]
+    wheelbase, v_low, v_high, delta_low, delta_high = params[0], params[1], params[2], params[3], params[4]
+    accel, rate = control[0], control[1]
+    first = min(saturation_time(v0, accel, v_low, v_high), saturation_time(delta0, rate, delta_low, delta_high))
+    last = max(saturation_time(v0, accel, v_low, v_high), saturation_time(delta0, rate, delta_low, delta_high))
+    breaks = (first if first < dt else dt, last if last < dt else dt, dt)
+    begin = 0.0
+    for end in breaks:
+        h = end - begin
+        if h <= 0.0:
+            continue
+        middle = begin + 0.5 * h
+        v_a = ramp(v0, accel, v_low, v_high, begin)
+        v_m = ramp(v0, accel, v_low, v_high, middle)
+        v_e = ramp(v0, accel, v_low, v_high, end)
+        d_a = ramp(delta0, rate, delta_low, delta_high, begin)
+        d_m = ramp(delta0, rate, delta_low, delta_high, middle)
+        d_e = ramp(delta0, rate, delta_low, delta_high, end)
+        a = _single_track_rates(yaw, v_a, d_a, wheelbase)
+        b = _single_track_rates(yaw + 0.5 * h * a[2], v_m, d_m, wheelbase)
+        c = _single_track_rates(yaw + 0.5 * h * b[2], v_m, d_m, wheelbase)
+        d = _single_track_rates(yaw + h * c[2], v_e, d_e, wheelbase)
+        x += (h / 6.0) * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0])
+        y += (h / 6.0) * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1])
+        yaw += (h / 6.0) * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2])
+        begin = end
     out = np.empty(5)
-    out[0] = x + (dt / 6.0) * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0])
-    out[1] = y + (dt / 6.0) * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1])
-    out[2] = yaw + (dt / 6.0) * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2])
-    out[3] = v + (dt / 6.0) * (a[3] + 2.0 * b[3] + 2.0 * c[3] + d[3])
-    out[4] = delta + (dt / 6.0) * (a[4] + 2.0 * b[4] + 2.0 * c[4] + d[4])
+    out[0], out[1], out[2] = x, y, yaw
+    out[3] = ramp(v0, accel, v_low, v_high, dt)
+    out[4] = ramp(delta0, rate, delta_low, delta_high, dt)
     return out
 
 

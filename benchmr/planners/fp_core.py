@@ -18,13 +18,16 @@ from numba import njit
 from benchmr.collision.grid import _point_pose_free as POSE_FREE  # kernel
 from benchmr.dynamics.equations import bound, wrap
 from benchmr.dynamics.integrate import rk4_step, step_count
+from benchmr.planners import cycles
 from benchmr.planners.propagation import (
     BEST_NODE,
     CLOSEST_NODE,
+    COLLISION_TICKS,
     ITERATIONS,
     NODES,
     PROPAGATIONS,
     SAMPLES,
+    STEER_TICKS,
     TESTED,
     WITNESSES,
     goal_gap,
@@ -60,35 +63,42 @@ def segment_free(collision_args: tuple, a: np.ndarray, b: np.ndarray, check_step
 def propagate_while_valid(kind: int, params: np.ndarray, integration_step: float,
                           state: np.ndarray, control: np.ndarray, steps: int, propagation_step: float,
                           collision_args: tuple, check_step: float,
-                          rotation_radius: float) -> tuple[np.ndarray, int, int, float]:
+                          rotation_radius: float, counts: np.ndarray) -> tuple[np.ndarray, int, int, float]:
     """Apply ``control`` from ``state`` for up to ``steps`` propagation steps, testing collision densely.
 
     Returns ``(end state, valid steps, poses tested, arc length m)``: the state after the last propagation step
     whose every tested pose is free, how many such steps there were (0: the first one collides), and the path
-    length driven up to it (the sum of the integrated states' position changes).
+    length driven up to it (the sum of the integrated states' position changes). Each propagation step is first
+    integrated, then tested; the time-stamp counter's ticks of each part are added to ``counts[STEER_TICKS]``
+    (integration) and ``counts[COLLISION_TICKS]`` (collision tests), three readings per propagation step.
     """
     sub = step_count(propagation_step, integration_step)
     dt = propagation_step / sub
     current = state.copy()
-    valid_state = state.copy()
+    piece = np.empty((sub + 1, state.shape[0]))
     tested = 0
     length = 0.0
-    valid_length = 0.0
     for k in range(steps):
-        for _ in range(sub):
-            following = rk4_step(kind, current, control, dt, params)
+        began = cycles.ticks()
+        piece[0] = current
+        for i in range(sub):
+            following = rk4_step(kind, piece[i], control, dt, params)
             bound(kind, following, params)
-            free, count = segment_free(collision_args, current, following, check_step,
-                                        rotation_radius)
+            piece[i + 1] = following
+        integrated = cycles.ticks()
+        counts[STEER_TICKS] += integrated - began
+        driven = 0.0
+        for i in range(sub):
+            free, count = segment_free(collision_args, piece[i], piece[i + 1], check_step, rotation_radius)
             tested += count
             if not free:
-                return valid_state, k, tested, valid_length
-            length += math.hypot(following[0] - current[0], following[1] - current[1])
-            current = following
-        valid_state = current.copy()
-        valid_length = length
-    return valid_state, steps, tested, valid_length
-
+                counts[COLLISION_TICKS] += cycles.ticks() - integrated
+                return current, k, tested, length
+            driven += math.hypot(piece[i + 1, 0] - piece[i, 0], piece[i + 1, 1] - piece[i, 1])
+        counts[COLLISION_TICKS] += cycles.ticks() - integrated
+        current = piece[sub].copy()
+        length += driven
+    return current, steps, tested, length
 
 
 @njit(cache=True)
@@ -122,7 +132,7 @@ def sst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: 
         duration = sample_steps(min_steps, max_steps)
         end, valid, tested, length = propagate_while_valid(
             kind, params, integration_step, states[chosen], control, duration, propagation_step,
-            collision_args, check_step, rotation_radius)
+            collision_args, check_step, rotation_radius, counts)
         counts[TESTED] += tested
         counts[PROPAGATIONS] += 1
         if valid < min_steps:
@@ -173,13 +183,15 @@ def sst_batch(iterations: int, kind: int, params: np.ndarray, integration_step: 
 
 @njit(cache=True)
 def checked_steps(kind: int, params: np.ndarray, integration_step: float, states: np.ndarray, controls: np.ndarray,
-                  propagation_step: float, collision_args: tuple, check_step: float, rotation_radius: float) -> int:
+                  propagation_step: float, collision_args: tuple, check_step: float, rotation_radius: float,
+                  counts: np.ndarray) -> int:
     """One collision-checked propagation step from each state under its control (for ``benchmr-bench
-    propagation``); returns the poses tested."""
+    propagation``); returns the poses tested (ticks into ``counts`` as :func:`propagate_while_valid`)."""
     tested = 0
     for i in range(states.shape[0]):
         _, _, count, _ = propagate_while_valid(kind, params, integration_step, states[i], controls[i], 1,
-                                               propagation_step, collision_args, check_step, rotation_radius)
+                                               propagation_step, collision_args, check_step, rotation_radius,
+                                               counts)
         tested += count
     return tested
 
@@ -232,16 +244,18 @@ def pdst_batch(iterations: int, kind: int, params: np.ndarray, integration_step:
         at = np.random.randint(0, steps[chosen] + 1) if chosen > 0 else 0
         origin = starts[chosen].copy()
         if at > 0:
+            began = cycles.ticks()
             sub = step_count(propagation_step, integration_step)
             dt = propagation_step / sub
             for _ in range(at * sub):
                 origin = rk4_step(kind, origin, controls[chosen], dt, params)
                 bound(kind, origin, params)
+            counts[STEER_TICKS] += cycles.ticks() - began
         control = sample_control(control_low, control_high)
         duration = sample_steps(min_steps, max_steps)
         end, valid, tested, _ = propagate_while_valid(kind, params, integration_step, origin, control, duration,
                                                       propagation_step, collision_args, check_step,
-                                                      rotation_radius)
+                                                      rotation_radius, counts)
         counts[TESTED] += tested
         counts[PROPAGATIONS] += 1
         if valid >= min_steps:

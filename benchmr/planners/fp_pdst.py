@@ -24,11 +24,13 @@ from typing import Any
 import numpy as np
 
 from benchmr.dynamics.steer import propagation_model
+from benchmr.planners import cycles
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.planners.propagation import (
     BATCH_ITERATIONS,
     BEST_NODE,
     CLOSEST_NODE,
+    COUNT_SLOTS,
     ITERATIONS,
     NODES,
     PROPAGATION,
@@ -38,9 +40,11 @@ from benchmr.planners.propagation import (
     PropagationSettings,
     check_durations,
     check_search_limits,
+    measured_times,
     seed_random,
     specialized,
     trajectory_of,
+    warm_problems,
 )
 from benchmr.sampling import check_sampler
 from benchmr.steering.base import SteerFunction
@@ -63,7 +67,7 @@ class PdstTree:
         self.cell_of = np.zeros(capacity, dtype=np.int64)
         self.cells = np.zeros((2 * capacity + 1, 4))
         self.children = np.full(2 * capacity + 1, -1, dtype=np.int64)
-        self.counts = np.zeros(7, dtype=np.int64)
+        self.counts = np.zeros(COUNT_SLOTS, dtype=np.int64)
         self.best = np.array([math.inf, math.inf])
         self.starts[0] = self.ends[0] = root
         self.cells[0] = bounds
@@ -169,6 +173,7 @@ class FpPdst(Planner):
         batch(PdstTree(root, model.control_dim, box, capacity=4), 1)  # compile (or load) before the clock
         seed_random(problem.seed)
         tree = PdstTree(root, model.control_dim, box)
+        cycles.calibrate()  # once per process (the parent's rate is inherited)
         started = time.perf_counter()
         while int(tree.counts[BEST_NODE]) < 0:
             count = BATCH_ITERATIONS
@@ -189,7 +194,8 @@ class FpPdst(Planner):
                    f"{int(tree.counts[WITNESSES])} cells")
         common: dict[str, Any] = dict(planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                                       collision_checks=int(tree.counts[TESTED]),
-                                      steer_calls=int(tree.counts[PROPAGATIONS]), parameters=self.parameters())
+                                      steer_calls=int(tree.counts[PROPAGATIONS]), parameters=self.parameters(),
+                                      **measured_times(tree.counts))
         starts, controls, steps = tree.segments(node)
         if len(steps) == 0:
             return PlanResult(status="failed", message=message + "; no propagation left the start", **common)
@@ -198,3 +204,12 @@ class FpPdst(Planner):
         path, rows = trajectory_of(model, settings, starts, controls, steps)
         length = float(np.sum(np.hypot(*np.diff(path.poses[:, :2], axis=0).T)))
         return PlanResult(status=status, path=path, cost=length, controls=rows, message=message, **common)
+
+
+def _warm_up() -> None:
+    """One iteration on each warm-up problem (compiles or loads :func:`~benchmr.planners.fp_core.pdst_batch`)."""
+    for problem in warm_problems():
+        FpPdst(max_iterations=1).solve(problem)
+
+
+PROPAGATION.serves(_warm_up)

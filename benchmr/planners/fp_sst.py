@@ -31,11 +31,13 @@ import numpy as np
 
 from benchmr.dynamics.steer import propagation_model
 from benchmr.objectives.path_length import PathLength
+from benchmr.planners import cycles
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.planners.propagation import (
     BATCH_ITERATIONS,
     BEST_NODE,
     CLOSEST_NODE,
+    COUNT_SLOTS,
     ITERATIONS,
     NODES,
     PROPAGATION,
@@ -50,10 +52,12 @@ from benchmr.planners.propagation import (
     grid_cell,
     grid_insert,
     make_grid,
+    measured_times,
     seed_random,
     specialized,
     state_bounds,
     trajectory_of,
+    warm_problems,
 )
 from benchmr.sampling import check_sampler
 from benchmr.sampling.halton import seed_offset
@@ -84,7 +88,7 @@ class SstTree:
         self.children = np.zeros(capacity, dtype=np.int64)
         self.witness_states = np.zeros((capacity, dim))
         self.witness_node = np.full(capacity, -1, dtype=np.int64)
-        self.counts = np.zeros(8, dtype=np.int64)
+        self.counts = np.zeros(COUNT_SLOTS, dtype=np.int64)
         self.best = np.array([math.inf, math.inf])
         self.drawn = np.zeros((RECORDED_SAMPLES, dim))
         self.states[0] = root
@@ -214,6 +218,7 @@ class FpSst(Planner):
                    warm.witness_states, warm.witness_node, warm.witness_used, warm.grid, warm.node_head,
                    warm.node_next, warm.witness_head, warm.witness_next, warm.counts, warm.best, warm.drawn)
         seed_random(problem.seed)
+        cycles.calibrate()  # once per process (the parent's rate is inherited)
         progress: list[tuple[float, float]] = []
         started = time.perf_counter()
         while True:
@@ -234,12 +239,11 @@ class FpSst(Planner):
                 break
         planning_time = time.perf_counter() - started
         self.last_tree = tree
-        return self._result(model, settings, tree, planning_time, progress, collision_time=None,
-                            offset=offset if halton else None, seed=problem.seed)
+        return self._result(model, settings, tree, planning_time, progress, offset=offset if halton else None,
+                            seed=problem.seed)
 
     def _result(self, model: Any, settings: PropagationSettings, tree: SstTree, planning_time: float,
-                progress: list[tuple[float, float]], collision_time: float | None, offset: int | None,
-                seed: int) -> PlanResult:
+                progress: list[tuple[float, float]], offset: int | None, seed: int) -> PlanResult:
         best_node = int(tree.counts[BEST_NODE])
         status: PlanStatus = "exact" if best_node >= 0 else "approximate"
         node = best_node if best_node >= 0 else int(tree.counts[CLOSEST_NODE])
@@ -251,17 +255,27 @@ class FpSst(Planner):
         if offset is not None:
             message += f"; sampler halton, index offset {offset} (from seed {seed})"
             parameters["halton_offset"] = offset
+        times = measured_times(tree.counts)
         if len(chain) < 2:
             return PlanResult(status="failed", planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                               collision_checks=int(tree.counts[TESTED]), steer_calls=int(tree.counts[PROPAGATIONS]),
-                              message=message + "; no propagation left the start", parameters=parameters)
+                              message=message + "; no propagation left the start", parameters=parameters, **times)
         if status == "approximate":
             message += f"; approximate solution, {float(tree.best[1]):.4g} from the goal (‖Δp‖ + 0.5·|Δθ|)"
         path, controls = trajectory_of(model, settings, tree.states[chain[:-1]], tree.controls[chain[1:]],
                                        tree.steps[chain[1:]])
         return PlanResult(status=status, path=path, planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                           cost=float(tree.cost[node]), collision_checks=int(tree.counts[TESTED]),
-                          collision_time_s=collision_time, steer_calls=int(tree.counts[PROPAGATIONS]),
+                          steer_calls=int(tree.counts[PROPAGATIONS]), **times,
                           progress=progress if status == "exact" else [], message=message,
                           parameters=parameters, controls=controls,
                           nearest_metric="state metric: ‖Δp‖ + 0.5·|Δθ| + Σ|Δ others|")
+
+
+def _warm_up() -> None:
+    """One iteration on each warm-up problem (compiles or loads :func:`~benchmr.planners.fp_core.sst_batch`)."""
+    for problem in warm_problems():
+        FpSst(max_iterations=1).solve(problem)
+
+
+PROPAGATION.serves(_warm_up)

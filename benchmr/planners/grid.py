@@ -10,8 +10,10 @@ goal), so that every metric applies. A footprint robot is checked as its circums
 heading and every turn in place is free (conservative). With a point robot on a Moving AI map, A*'s length is
 the scenario file's optimal length.
 
-Counts: ``nodes`` are expansions, ``collision_checks`` segment and vertex tests on the raster; the collision
-time is not measured apart (``None``).
+Counts: ``nodes`` are expansions, ``collision_checks`` segment and vertex tests on the raster; ``collision_time``
+the time in those tests, measured with the time-stamp counter inside the compiled search
+(:mod:`benchmr.planners.cycles`) and with ``time.perf_counter`` for the start's and goal's tests (the raster's
+preparation is not part of it). No steer function is called (``steer_calls`` and ``steer_time`` are null).
 """
 
 from __future__ import annotations
@@ -24,8 +26,10 @@ import numpy as np
 
 from benchmr.core.path import Trajectory
 from benchmr.environments.grid import GridEnvironment
+from benchmr.lattice.warm import NATIVE_SEARCH, warm_problem
+from benchmr.planners import cycles
 from benchmr.planners.base import Planner, PlanResult, Problem
-from benchmr.planners.lattice import NATIVE_SEARCH, objective_refusal
+from benchmr.planners.lattice import objective_refusal
 from benchmr.search.anyangle import grid_search, segment_free
 from benchmr.search.raster import anchored_raster
 
@@ -56,6 +60,7 @@ class GridSearchPlanner(Planner):
         refused = objective_refusal(self, problem, "the path length on its raster")
         if refused is not None:
             return refused
+        rate = cycles.calibrate()  # once per process (the parent's rate is inherited)
         started = time.perf_counter()
         scenario = problem.scenario
         environment = scenario.environment
@@ -69,24 +74,31 @@ class GridSearchPlanner(Planner):
         ny, nx = raster.shape
         start = np.array([(scenario.start.x - raster.origin_x) / cell, (scenario.start.y - raster.origin_y) / cell])
         goal = np.array([(scenario.goal.x - raster.origin_x) / cell, (scenario.goal.y - raster.origin_y) / cell])
-        counters = np.zeros(2, dtype=np.int64)
+        counters = np.zeros(3, dtype=np.int64)  # [expansions, checks, ticks in the compiled checks]
         ends = []
+        ends_time = 0.0
         for label, point in (("start", start), ("goal", goal)):
             column, row = (int(v) for v in np.clip(np.round(point), 0, [nx - 1, ny - 1]))
             counters[1] += 2
-            if not (segment_free(free, point[0], point[1], point[0], point[1], radius)
-                    and segment_free(free, point[0], point[1], float(column), float(row), radius)):
+            began = time.perf_counter()
+            ok = (segment_free(free, point[0], point[1], point[0], point[1], radius)
+                  and segment_free(free, point[0], point[1], float(column), float(row), radius))
+            ends_time += time.perf_counter() - began
+            if not ok:
                 return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=0,
-                                  collision_checks=int(counters[1]), parameters=self.parameters(),
+                                  collision_checks=int(counters[1]), collision_time_s=ends_time,
+                                  parameters=self.parameters(),
                                   message=f"the robot's circumscribed disc (radius {radius * cell:.2f} m: grid "
                                           f"planners check a footprint as that disc) at the {label} or on its way "
                                           f"to its cell's centre meets a blocked cell of the {cell:g} m raster")
             ends.append(row * nx + column)
         g, parent = grid_search(free, ends[0], ends[1], radius, self.any_angle, counters)
         nodes, checks = int(counters[0]), int(counters[1])
+        collision_time = ends_time + float(counters[2]) / rate
         if not math.isfinite(g[ends[1]]):
             return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=nodes,
-                              collision_checks=checks, message="no path on the raster", parameters=self.parameters())
+                              collision_checks=checks, collision_time_s=collision_time, message="no path on the raster",
+                              parameters=self.parameters())
         chain = [ends[1]]
         while chain[-1] != ends[0]:
             chain.append(int(parent[chain[-1]]))
@@ -98,6 +110,7 @@ class GridSearchPlanner(Planner):
         elapsed = time.perf_counter() - started
         return PlanResult(status="exact" if scenario.reaches_goal(poses[-1]) else "approximate",
                           path=Trajectory(poses), planning_time_s=elapsed, nodes=nodes, collision_checks=checks,
+                          collision_time_s=collision_time,
                           cost=float(problem.objective.path_cost(poses)), progress=[],
                           message=f"raster length {g[ends[1]] * cell:.3f} m between the cell centres",
                           parameters=self.parameters())
@@ -117,3 +130,13 @@ def travel_poses(points: np.ndarray, start_yaw: float, goal_yaw: float) -> np.nd
     poses = np.array(rows, dtype=float)
     same = np.concatenate([[False], np.all(np.abs(np.diff(poses, axis=0)) < 1e-12, axis=1)])
     return poses[~same]
+
+
+def _warm_up() -> None:
+    """Run A* and Theta* once on :func:`~benchmr.lattice.warm.warm_problem` (loads their compiled search)."""
+    problem = warm_problem()
+    for planner in (GridSearchPlanner(), GridSearchPlanner(any_angle=True)):
+        planner.solve(problem)
+
+
+NATIVE_SEARCH.serves(_warm_up)

@@ -10,10 +10,12 @@ goal states are the lattice states within the goal tolerance, or the nearest one
 place, initial ε 3, search for the whole time limit).
 
 Counts: ``nodes`` are expansions; ``collision_checks`` are swept-footprint lookups (one per cell and primitive,
-cached); the collision time is not measured apart (``None``). The lattice's preparation (raster, swept cells,
-heuristic) is part of the planning time. ``progress`` holds each solution's time and the run objective's cost,
-as a running best; the returned path is the best one by the objective (each solution's lattice cost and ε are
-in the message).
+cached); ``collision_time`` is the time spent in those lookups, measured inside the compiled search with the
+time-stamp counter (:mod:`benchmr.planners.cycles`). The lattice's preparation (raster, swept cells, heuristic)
+is part of the planning time, not of the collision time. No steer function is called (``steer_calls`` and
+``steer_time`` are null: the primitives are precomputed). ``progress`` holds each solution's time and the run
+objective's cost, as a running best; the returned path is the best one by the objective (each solution's lattice
+cost and ε are in the message).
 """
 
 from __future__ import annotations
@@ -26,34 +28,19 @@ from typing import Any
 
 import numpy as np
 
-from benchmr.backends.base import Backend
 from benchmr.core.path import Trajectory
 from benchmr.lattice.heuristics import HEURISTICS, goal_cells, heuristic, octile_dijkstra
 from benchmr.lattice.lattice import Lattice
 from benchmr.lattice.primitives import PrimitiveSet, generate_primitives, load_primitives
+from benchmr.lattice.warm import NATIVE_SEARCH, warm_problem
 from benchmr.objectives.path_length import PathLength
+from benchmr.planners import cycles
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.search import lattice as search
 from benchmr.search.heap import heap_grown, heap_push
 
 #: expansions per compiled slice between two looks at the clock
 SLICE = 4096
-
-
-class _Warm(Backend):
-    """benchmr's native code (as :data:`benchmr.backends.base.NATIVE`), whose compiled searches the parent
-    loads once before forking, so that no run's child pays numba's load or compile time."""
-
-    name = "native"
-
-    def prepare_parent(self) -> None:
-        from benchmr.lattice.warm import warm_up
-
-        warm_up()
-
-
-#: the backend of the lattice and grid planners
-NATIVE_SEARCH = _Warm()
 
 
 def objective_refusal(planner: Planner, problem: Problem, minimises: str) -> PlanResult | None:
@@ -77,7 +64,8 @@ class _Search:
     h: np.ndarray
     started: float
     deadline: float
-    counters: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=np.int64))
+    #: [expansions, collision checks, collision ticks] (:mod:`benchmr.search.lattice`)
+    counters: np.ndarray = field(default_factory=lambda: np.zeros(3, dtype=np.int64))
     solutions: list[tuple[float, float, float, np.ndarray, np.ndarray]] = field(default_factory=list)
 
 
@@ -147,6 +135,7 @@ class LatticePlanner(Planner):
         refused = objective_refusal(self, problem, "SBPL's driving time over the lattice")
         if refused is not None:
             return refused
+        cycles.calibrate()  # once per process (the parent's rate is inherited)
         started = time.perf_counter()
         #: the last solve's solutions: (elapsed s, lattice cost ms, ε or bound), in the order found
         self.solutions: list[tuple[float, float, float]] = []
@@ -179,7 +168,7 @@ class LatticePlanner(Planner):
 
     def _failed(self, started: float, message: str) -> PlanResult:
         return PlanResult(status="failed", planning_time_s=time.perf_counter() - started, nodes=0,
-                          collision_checks=0, message=message, parameters=self.parameters())
+                          collision_checks=0, collision_time_s=0.0, message=message, parameters=self.parameters())
 
     def _chain(self, state: _Search, parent_primitive: np.ndarray, end: int,
                forward: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -214,9 +203,11 @@ class LatticePlanner(Planner):
     def _result(self, problem: Problem, state: _Search, message: str) -> PlanResult:
         elapsed = time.perf_counter() - state.started
         nodes, checks = int(state.counters[0]), int(state.counters[1])
+        collision_time = float(state.counters[2]) / cycles.calibrate()
         if not state.solutions:
             return PlanResult(status="failed", planning_time_s=elapsed, nodes=nodes, collision_checks=checks,
-                              message=message or "no solution", parameters=self.parameters())
+                              collision_time_s=collision_time, message=message or "no solution",
+                              parameters=self.parameters())
         scenario = problem.scenario
         start = np.array([scenario.start.x, scenario.start.y, scenario.start.yaw])
         progress: list[tuple[float, float]] = []
@@ -238,7 +229,8 @@ class LatticePlanner(Planner):
                           for when, lattice_cost, eps, _, _ in state.solutions)
         text = f"{len(state.solutions)} solution(s) ({trail})" + (f"; {message}" if message else "")
         return PlanResult(status=status, path=Trajectory(poses, directions), planning_time_s=elapsed, nodes=nodes,
-                          cost=cost, collision_checks=checks, progress=progress, message=text,
+                          cost=cost, collision_checks=checks, collision_time_s=collision_time, progress=progress,
+                          message=text,
                           parameters=self.parameters())
 
 
@@ -439,3 +431,13 @@ class MHAStar(LatticePlanner):
                 return f"within {self.w1 * self.w2:g} × the optimal lattice cost"
             if time.perf_counter() >= state.deadline:
                 return "time limit reached"
+
+
+def _warm_up() -> None:
+    """Run every lattice planner once on :func:`~benchmr.lattice.warm.warm_problem` (loads its compiled searches)."""
+    problem = warm_problem()
+    for planner in (ARAStar(primitives="unicycle_0.25.mprim"), ADStar(), ANAStar(), MHAStar()):
+        planner.solve(problem)
+
+
+NATIVE_SEARCH.serves(_warm_up)

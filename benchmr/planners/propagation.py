@@ -27,19 +27,24 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from benchmr.backends.base import Backend
+from benchmr.backends.base import WarmedBackend
 from benchmr.core.path import Trajectory
 from benchmr.core.problem import Problem
 from benchmr.dynamics.equations import bound, wrap
 from benchmr.dynamics.integrate import rk4_step, state_distance, step_count
 from benchmr.dynamics.models import Model, ModelKernel
+from benchmr.planners import cycles
 from benchmr.sampling.halton import PRIMES, radical_inverse
 
 #: planner iterations between two looks at the clock (each iteration takes microseconds)
 BATCH_ITERATIONS = 256
 #: ``counts[...]`` slots shared between Python and the compiled loops (SAMPLES: state samples drawn, goal-bias
-#: draws left out)
-NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS, SAMPLES = range(8)
+#: draws left out; STEER_TICKS, COLLISION_TICKS: time-stamp counter ticks spent integrating and testing collision,
+#: :mod:`benchmr.planners.cycles`)
+NODES, WITNESSES, TESTED, PROPAGATIONS, BEST_NODE, CLOSEST_NODE, ITERATIONS, SAMPLES, STEER_TICKS, COLLISION_TICKS \
+    = range(10)
+#: the length of a ``counts`` array
+COUNT_SLOTS = 10
 #: the first state samples of a solve kept for checks of the sampler
 RECORDED_SAMPLES = 64
 
@@ -253,6 +258,14 @@ def state_bounds(problem: Problem, model: Model) -> tuple[np.ndarray, np.ndarray
     return np.array(low), np.array(high)
 
 
+def measured_times(counts: np.ndarray) -> dict[str, float]:
+    """``collision_time_s`` and ``steer_time_s`` (integration) of a ``counts`` array, from its time-stamp counter
+    ticks (:data:`COLLISION_TICKS`, :data:`STEER_TICKS`) at the calibrated rate."""
+    rate = cycles.calibrate()
+    return {"collision_time_s": float(counts[COLLISION_TICKS]) / rate,
+            "steer_time_s": float(counts[STEER_TICKS]) / rate}
+
+
 def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarray, controls: np.ndarray,
                   steps: np.ndarray) -> tuple[Trajectory, np.ndarray]:
     """The integrated trajectory of a control sequence from ``starts[0]``, and the controls with durations.
@@ -284,7 +297,8 @@ def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarra
 
 _SPECIALIZED: dict[int, ModuleType] = {}
 #: the sources the copies are compiled from: a change in any of them makes new copies
-_SOURCES = ("planners/fp_core.py", "planners/propagation.py", "dynamics", "collision", "geometry.py", "sampling")
+_SOURCES = ("planners/fp_core.py", "planners/propagation.py", "planners/cycles.py", "dynamics", "collision",
+            "geometry.py", "sampling")
 _KERNEL_LINE = re.compile(r"^from \S+ import \S+ as POSE_FREE  # kernel$")
 
 
@@ -338,63 +352,63 @@ def specialized(pose_free: Any) -> ModuleType:
     return module
 
 
+def warm_scenarios() -> list[Any]:
+    """The tiny scenarios the propagation loops are warmed on, one per shipped collision kernel: the grid's point
+    and footprint tests and the polygon world's (built once per process)."""
+    global _SCENARIOS
+    if _SCENARIOS is None:
+        from benchmr.check import trivial_scenario
+        from benchmr.environments.polygon import PolygonEnvironment
+        from benchmr.geometry import Pose
+        from benchmr.robots import point_robot, polygon_robot
+        from benchmr.scenario import GoalTolerance, Scenario
+
+        square = [[[8.0, 8.0], [9.0, 8.0], [9.0, 9.0], [8.0, 9.0]]]
+        world = PolygonEnvironment(square, bounds=[0.0, 0.0, 20.0, 20.0], start=[3.0, 3.0, 0.0],
+                                   goal=[15.0, 14.0, 0.0])
+        car = polygon_robot("car", [[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]])
+        _SCENARIOS = [trivial_scenario(point_robot()), trivial_scenario(car),
+                      Scenario(world, car, Pose(3.0, 3.0, 0.0), Pose(15.0, 14.0, 0.0), GoalTolerance(0.1, 0.1))]
+    return _SCENARIOS
+
+
+_SCENARIOS: list[Any] | None = None
+
+
+def warm_problems() -> list[Problem]:
+    """One problem per warm-up scenario (:func:`warm_scenarios`) and model (the car and the single track)."""
+    from benchmr.dynamics.steer import KinematicCarSteer, KinematicSingleTrackSteer
+    from benchmr.objectives.path_length import PathLength
+
+    return [Problem(scenario, steer, scenario.collision_checker, PathLength(), 1.0, 0.1, 0)
+            for scenario in warm_scenarios() for steer in (KinematicCarSteer(), KinematicSingleTrackSteer())]
+
+
 def warm_up_kernels() -> None:
-    """Compile (first time on a machine) or load the propagation loops for every shipped collision kernel — the
-    grid's point and footprint tests and the polygon world's — and both models, in the parent process, so that
-    no run's child compiles them under its hard time limit. Idempotent and cheap after the first call of a
-    process (the specialised modules are kept)."""
+    """Calibrate the compiled clock (:mod:`benchmr.planners.cycles`) and compile (first time on a machine) or load
+    the propagation step for every shipped collision kernel and both models, in the parent process, so that no
+    run's child compiles them under its hard time limit (and children inherit the clock's rate). Idempotent and
+    cheap after the first call of a process (the specialised modules are kept)."""
     global _WARM
     if _WARM:
         return
-    from benchmr.check import trivial_scenario
-    from benchmr.environments.polygon import PolygonEnvironment
-    from benchmr.geometry import Pose
-    from benchmr.robots import point_robot, polygon_robot
-    from benchmr.scenario import GoalTolerance, Scenario
-
-    square = [[[8.0, 8.0], [9.0, 8.0], [9.0, 9.0], [8.0, 9.0]]]
-    world = PolygonEnvironment(square, bounds=[0.0, 0.0, 20.0, 20.0], start=[3.0, 3.0, 0.0], goal=[15.0, 14.0, 0.0])
-    car = polygon_robot("car", [[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]])
-    scenarios = [trivial_scenario(point_robot()), trivial_scenario(car),
-                 Scenario(world, car, Pose(3.0, 3.0, 0.0), Pose(15.0, 14.0, 0.0), GoalTolerance(0.1, 0.1))]
+    cycles.calibrate()
     states = {3: np.array([[3.0, 3.0, 0.0]]), 5: np.array([[3.0, 3.0, 0.0, 0.0, 0.0]])}
-    for scenario in scenarios:
+    for scenario in warm_scenarios():
         kernel = scenario.collision_checker.kernel()
         core = specialized(kernel.pose_free)
         for dim, kind, params in ((3, 0, np.array([1.1])), (5, 1, np.array([1.1, -1.5, 1.5, -1.5, 1.5]))):
             state = states[dim]
             control = np.array([[1.0, 0.1]])
-            core.propagate_while_valid(kind, params, 0.01, state[0], control[0], 1, 0.1, kernel.args, 0.1, 0.0)
-            core.checked_steps(kind, params, 0.01, state, control, 0.1, kernel.args, 0.1, 0.0)
-    _warm_planners(scenarios)
+            counts = np.zeros(COUNT_SLOTS, dtype=np.int64)
+            core.propagate_while_valid(kind, params, 0.01, state[0], control[0], 1, 0.1, kernel.args, 0.1, 0.0,
+                                       counts)
+            core.checked_steps(kind, params, 0.01, state, control, 0.1, kernel.args, 0.1, 0.0, counts)
     _WARM = True
 
 
 _WARM = False
 
-
-def _warm_planners(scenarios: list[Any]) -> None:
-    """One iteration of fp_sst and fp_pdst on each scenario with each model (compiles their loops)."""
-    from benchmr.dynamics.steer import KinematicCarSteer, KinematicSingleTrackSteer
-    from benchmr.objectives.path_length import PathLength
-    from benchmr.planners.fp_pdst import FpPdst
-    from benchmr.planners.fp_sst import FpSst
-
-    for scenario in scenarios:
-        for steer in (KinematicCarSteer(), KinematicSingleTrackSteer()):
-            problem = Problem(scenario, steer, scenario.collision_checker, PathLength(), 1.0, 0.1, 0)
-            FpSst(max_iterations=1).solve(problem)
-            FpPdst(max_iterations=1).solve(problem)
-
-
-class PropagationBackend(Backend):
-    """benchmr's own compiled code, with the propagation loops compiled (or loaded) in the parent."""
-
-    name = "native"
-
-    def prepare_parent(self) -> None:
-        warm_up_kernels()
-
-
-#: the backend of fp_sst and fp_pdst
-PROPAGATION = PropagationBackend()
+#: the backend of fp_sst and fp_pdst: the propagation step's kernels, then each planner's own warm-up (registered
+#: by its module, :meth:`~benchmr.backends.base.WarmedBackend.serves`)
+PROPAGATION = WarmedBackend(warm_up_kernels)

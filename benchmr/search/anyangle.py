@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from benchmr.planners import cycles
 from benchmr.search.heap import heap_grown, heap_pop, heap_push
 
 _SQRT2 = math.sqrt(2.0)
@@ -55,9 +56,11 @@ def _vertex_ok(free: np.ndarray, cell: int, radius: float, usable: np.ndarray, c
     nx = free.shape[1]
     row = cell // nx
     column = cell - row * nx
+    began = cycles.ticks()
     counters[1] += 1
     ok = segment_free(free, float(column), float(row), float(column), float(row), radius)
     usable[cell] = 1 if ok else 2
+    counters[2] += cycles.ticks() - began
     return ok
 
 
@@ -66,7 +69,7 @@ def grid_search(free: np.ndarray, start: int, goal: int, radius: float, any_angl
                 counters: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A* (``any_angle`` False, octile heuristic) or Theta* (True, Euclidean heuristic) from cell ``start`` to
     ``goal`` (flat indices ``row·nx + column``). Returns (g in cells, parents); ``counters`` gets
-    [expansions, segment checks]."""
+    [expansions, segment checks, time-stamp counter ticks in those checks] (:mod:`benchmr.planners.cycles`)."""
     ny, nx = free.shape
     cells = ny * nx
     g = np.full(cells, np.inf)
@@ -104,13 +107,19 @@ def grid_search(free: np.ndarray, start: int, goal: int, radius: float, any_angl
             candidate = np.inf
             via = -1
             if any_angle and ps != s:
+                began = cycles.ticks()
                 counters[1] += 1
-                if segment_free(free, float(p_column), float(p_row), float(t_column), float(t_row), radius):
+                sight = segment_free(free, float(p_column), float(p_row), float(t_column), float(t_row), radius)
+                counters[2] += cycles.ticks() - began
+                if sight:
                     candidate = g[ps] + math.hypot(t_column - p_column, t_row - p_row)
                     via = ps
             if via < 0:
+                began = cycles.ticks()
                 counters[1] += 1
-                if not segment_free(free, float(column), float(row), float(t_column), float(t_row), radius):
+                passable = segment_free(free, float(column), float(row), float(t_column), float(t_row), radius)
+                counters[2] += cycles.ticks() - began
+                if not passable:
                     continue
                 candidate = g[s] + (_SQRT2 if m >= 4 else 1.0)
                 via = s

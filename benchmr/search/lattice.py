@@ -2,9 +2,10 @@
 
 Every search works on the same flat arrays: ``g`` (cost from the search's root, ms) and ``parent_primitive``
 (the primitive that reached a state, which also gives its parent; −1 at a root), a validity cache per (cell,
-primitive) and counters. A primitive is applicable when every cell of its swept set is free; each first
-evaluation of a (cell, primitive) pair counts as one collision check (a swept-footprint lookup), later ones
-read the cache.
+primitive) and counters ``[expansions, collision checks, collision ticks]``. A primitive is applicable when every
+cell of its swept set is free; each first evaluation of a (cell, primitive) pair counts as one collision check (a
+swept-footprint lookup), timed with the time-stamp counter (:mod:`benchmr.planners.cycles`), later ones read the
+cache (not counted, not timed).
 
 The searches run in bounded slices (``budget`` expansions per call) so that the Python caller can stop them at
 its deadline and record each solution's time; all their state lives in the arrays they are given and return.
@@ -18,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from benchmr.planners import cycles
 from benchmr.search.heap import heap_grown, heap_pop, heap_push
 
 # status codes returned by the slices
@@ -35,6 +37,7 @@ def _applicable(ix: int, iy: int, primitive: int, free: np.ndarray, swept_start:
     known = cache[key]
     if known != 0:
         return known == 1
+    began = cycles.ticks()
     counters[1] += 1
     ok = True
     for k in range(swept_start[primitive], swept_start[primitive + 1]):
@@ -44,6 +47,7 @@ def _applicable(ix: int, iy: int, primitive: int, free: np.ndarray, swept_start:
             ok = False
             break
     cache[key] = 1 if ok else 2
+    counters[2] += cycles.ticks() - began
     return ok
 
 
@@ -62,7 +66,7 @@ def ara_improve(eps: float, budget: int, forward: bool, g: np.ndarray,
     start heading); else predecessors by the primitives ending at it (indexed by end heading). ``target`` marks
     the states that end the search (goal states forward, the start backward) and ``best`` is the best of them
     reached so far (−1: none). ``h`` is per cell (``cell = state // headings``). ``counters``: [expansions,
-    collision checks]. Returns (status, heap size, keys, items, incons count, incons, best).
+    collision checks, collision ticks]. Returns (status, heap size, keys, items, incons count, incons, best).
     """
     ny, nx = free.shape
     headings = by_ptr.size - 1
@@ -357,7 +361,7 @@ def dijkstra_lattice(free: np.ndarray, start: int, dx: np.ndarray, dy: np.ndarra
     g = np.full(ny * nx * headings, np.inf)
     done = np.zeros(g.size, dtype=np.bool_)
     cache = np.zeros(ny * nx * cost.size, dtype=np.uint8)
-    counters = np.zeros(2, dtype=np.int64)
+    counters = np.zeros(3, dtype=np.int64)
     keys = np.empty(1024)
     items = np.empty(1024, dtype=np.int64)
     g[start] = 0.0

@@ -38,8 +38,10 @@ from benchmr.dynamics.models import Model
 from benchmr.dynamics.steer import propagation_model
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem
 from benchmr.planners.propagation import (
+    COUNT_SLOTS,
     PropagationSettings,
     check_durations,
+    measured_times,
     specialized,
     trajectory_of,
     warm_up_kernels,
@@ -180,10 +182,12 @@ class OmplControlPlanner(Planner):
         data = ob.PlannerData(information)
         planner.getPlannerData(data)
         counters = problem.counters()
+        inside = measured_times(propagator.counts)
         common: dict[str, Any] = dict(
             planning_time_s=planning_time, nodes=int(data.numVertices()),
-            collision_checks=counters.collision_checks + propagator.tested, collision_time_s=None,
-            steer_calls=propagator.calls, steer_time_s=propagator.time_s,
+            collision_checks=counters.collision_checks + propagator.tested,
+            collision_time_s=counters.collision_time_s + inside["collision_time_s"],
+            steer_calls=propagator.calls, steer_time_s=max(0.0, propagator.time_s - inside["collision_time_s"]),
             parameters={**_read_back(planner.printSettings()), "propagation_step_size": self.propagation_step_size,
                         "min_control_duration": self.min_control_duration,
                         "max_control_duration": self.max_control_duration, "sampler": self.sampler},
@@ -209,7 +213,9 @@ class OmplControlPlanner(Planner):
 class _Propagator:
     """OMPL's state propagator: one propagation step of the compiled model, collision-tested densely.
 
-    The compiled step (:mod:`benchmr.planners.fp_core`, specialized for the collision kernel) is cached on disk."""
+    The compiled step (:mod:`benchmr.planners.fp_core`, specialized for the collision kernel) is cached on disk.
+    ``time_s`` is the wall time of all calls; ``counts`` holds the compiled step's ticks of integration and of
+    collision tests (:func:`~benchmr.planners.propagation.measured_times`)."""
 
     def __init__(self, model: Model, settings: PropagationSettings, problem: Problem, read: Any, write: Any) -> None:
         self.kernel = model.kernel()
@@ -229,6 +235,7 @@ class _Propagator:
         self.calls = 0
         self.tested = 0
         self.time_s = 0.0
+        self.counts = np.zeros(COUNT_SLOTS, dtype=np.int64)
 
     def __call__(self, start: Any, control: Any, duration: float, result: Any) -> None:
         begun = time.perf_counter()
@@ -237,7 +244,7 @@ class _Propagator:
         u = np.array([control[i] for i in range(self.control_dim)])
         end, valid, tested, _ = self.propagate_while_valid(
             kernel.kind, kernel.params, kernel.integration_step, state, u, 1, float(duration), self.args,
-            self.settings.check_step, self.settings.rotation_radius)
+            self.settings.check_step, self.settings.rotation_radius, self.counts)
         if valid == 0:
             end = state.copy()
             end[0] = self.outside
