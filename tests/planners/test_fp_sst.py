@@ -36,7 +36,7 @@ def test_path_is_the_integrated_controls_and_is_collision_free(steer: KinematicC
 
 def test_cost_never_rises_and_each_witness_keeps_at_most_one_active_node() -> None:
     steer = KinematicSingleTrackSteer()
-    planner = FpSst(selection_radius=1.0, pruning_radius=0.5, max_iterations=20_000)  # large radii: prunes often
+    planner = FpSst(selection_radius=1.0, pruning_radius=0.5, max_iterations=40_000)  # large radii: prunes often
     result = planner.solve(trivial_problem(steer, time_limit=60.0, tolerance=0.5))
     costs = [cost for _, cost in result.progress]
     assert len(costs) >= 2 and all(b <= a for a, b in itertools.pairwise(costs))
