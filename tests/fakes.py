@@ -165,3 +165,14 @@ class SleepingPlanner(Planner):
     def solve(self, problem: Problem) -> PlanResult:
         time.sleep(self.duration_s)
         return PlanResult("failed", planning_time_s=self.duration_s)
+
+
+class UntimedPlanner(ArcPlanner):
+    """Counts its collision checks and steer calls but measures neither time (both ``None``)."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import dataclasses
+
+        result = super().solve(problem)
+        return dataclasses.replace(result, collision_checks=200, collision_time_s=None, steer_calls=10,
+                                   steer_time_s=None)
