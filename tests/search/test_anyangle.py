@@ -39,7 +39,7 @@ def test_astar_equals_the_exact_grid_astar_and_thetastar_is_not_longer(seed: int
     occupied[0, 0] = occupied[-1, -1] = False
     free = free_of(occupied)
     reference, _ = grid_astar(occupied, (0, 0), (29, 29))
-    counters = np.zeros(2, dtype=np.int64)
+    counters = np.zeros(3, dtype=np.int64)  # [expansions, checks, ticks]
     g, _ = grid_search(free, 0, 30 * 30 - 1, 0.0, False, counters)
     g_theta, _ = grid_search(free, 0, 30 * 30 - 1, 0.0, True, counters)
     if math.isinf(reference):
