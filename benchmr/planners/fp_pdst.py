@@ -192,10 +192,11 @@ class FpPdst(Planner):
         node = best if best >= 0 else int(tree.counts[CLOSEST_NODE])
         message = (f"{int(tree.counts[ITERATIONS])} iterations, {int(tree.counts[NODES])} samples, "
                    f"{int(tree.counts[WITNESSES])} cells")
+        collision_time, steer_time = measured_times(tree.counts)
         common: dict[str, Any] = dict(planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                                       collision_checks=int(tree.counts[TESTED]),
                                       steer_calls=int(tree.counts[PROPAGATIONS]), parameters=self.parameters(),
-                                      **measured_times(tree.counts))
+                                      collision_time_s=collision_time, steer_time_s=steer_time)
         starts, controls, steps = tree.segments(node)
         if len(steps) == 0:
             return PlanResult(status="failed", message=message + "; no propagation left the start", **common)

@@ -255,18 +255,20 @@ class FpSst(Planner):
         if offset is not None:
             message += f"; sampler halton, index offset {offset} (from seed {seed})"
             parameters["halton_offset"] = offset
-        times = measured_times(tree.counts)
+        collision_time, steer_time = measured_times(tree.counts)
         if len(chain) < 2:
             return PlanResult(status="failed", planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                               collision_checks=int(tree.counts[TESTED]), steer_calls=int(tree.counts[PROPAGATIONS]),
-                              message=message + "; no propagation left the start", parameters=parameters, **times)
+                              message=message + "; no propagation left the start", parameters=parameters,
+                              collision_time_s=collision_time, steer_time_s=steer_time)
         if status == "approximate":
             message += f"; approximate solution, {float(tree.best[1]):.4g} from the goal (‖Δp‖ + 0.5·|Δθ|)"
         path, controls = trajectory_of(model, settings, tree.states[chain[:-1]], tree.controls[chain[1:]],
                                        tree.steps[chain[1:]])
         return PlanResult(status=status, path=path, planning_time_s=planning_time, nodes=int(tree.counts[NODES]),
                           cost=float(tree.cost[node]), collision_checks=int(tree.counts[TESTED]),
-                          steer_calls=int(tree.counts[PROPAGATIONS]), **times,
+                          steer_calls=int(tree.counts[PROPAGATIONS]), collision_time_s=collision_time,
+                          steer_time_s=steer_time,
                           progress=progress if status == "exact" else [], message=message,
                           parameters=parameters, controls=controls,
                           nearest_metric="state metric: ‖Δp‖ + 0.5·|Δθ| + Σ|Δ others|")

@@ -258,12 +258,11 @@ def state_bounds(problem: Problem, model: Model) -> tuple[np.ndarray, np.ndarray
     return np.array(low), np.array(high)
 
 
-def measured_times(counts: np.ndarray) -> dict[str, float]:
-    """``collision_time_s`` and ``steer_time_s`` (integration) of a ``counts`` array, from its time-stamp counter
-    ticks (:data:`COLLISION_TICKS`, :data:`STEER_TICKS`) at the calibrated rate."""
+def measured_times(counts: np.ndarray) -> tuple[float, float]:
+    """``(collision time s, steer time s)`` (the steer time is the integration's) of a ``counts`` array, from its
+    time-stamp counter ticks (:data:`COLLISION_TICKS`, :data:`STEER_TICKS`) at the calibrated rate."""
     rate = cycles.calibrate()
-    return {"collision_time_s": float(counts[COLLISION_TICKS]) / rate,
-            "steer_time_s": float(counts[STEER_TICKS]) / rate}
+    return float(counts[COLLISION_TICKS]) / rate, float(counts[STEER_TICKS]) / rate
 
 
 def trajectory_of(model: Model, settings: PropagationSettings, starts: np.ndarray, controls: np.ndarray,

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 from conftest import Composer
 
-from benchmr.dynamics.models import KinematicCarModel, KinematicSingleTrackModel, Model
 from benchmr.components import build
+from benchmr.dynamics.models import KinematicCarModel, KinematicSingleTrackModel, Model
 from benchmr.records import read_record
 from benchmr.run import compose_scenario, run
 

@@ -182,12 +182,12 @@ class OmplControlPlanner(Planner):
         data = ob.PlannerData(information)
         planner.getPlannerData(data)
         counters = problem.counters()
-        inside = measured_times(propagator.counts)
+        inside, _ = measured_times(propagator.counts)  # the collision tests inside the propagator
         common: dict[str, Any] = dict(
             planning_time_s=planning_time, nodes=int(data.numVertices()),
             collision_checks=counters.collision_checks + propagator.tested,
-            collision_time_s=counters.collision_time_s + inside["collision_time_s"],
-            steer_calls=propagator.calls, steer_time_s=max(0.0, propagator.time_s - inside["collision_time_s"]),
+            collision_time_s=counters.collision_time_s + inside,
+            steer_calls=propagator.calls, steer_time_s=max(0.0, propagator.time_s - inside),
             parameters={**_read_back(planner.printSettings()), "propagation_step_size": self.propagation_step_size,
                         "min_control_duration": self.min_control_duration,
                         "max_control_duration": self.max_control_duration, "sampler": self.sampler},
