@@ -136,7 +136,7 @@ METRICS: tuple[Metric, ...] = (
            "poses tested for collision while producing this path (sampled states and every pose of every motion check)",
            "effort", None, source="run", decimals=0),
     Metric("collision_time", "number", "s", "collision checking time (s)",
-           "time spent in those checks",
+           "time spent in those checks; null where not measured",
            "effort", None, source="run", decimals=3),
     Metric("steer_calls", "int", "count", "steer calls",
            "steer-function curves computed (one per motion checked, one per distance asked); null where not measured",

@@ -8,6 +8,11 @@ state and, between consecutive integrated states, at straight-line samples so th
 more than ``motion_check_step`` between two tested poses (the rotation-aware rule of :mod:`benchmr.core.motion`).
 A propagation stops at its first propagation step that collides and keeps the valid steps before it, as OMPL's
 ``propagateWhileValid`` does.
+
+Effort: each propagation step is integrated first, then tested; the time-stamp counter's ticks of the two parts
+(:mod:`benchmr.planners.cycles`, three readings a step) give the planners' ``steer_time`` (integration) and
+``collision_time`` (:func:`measured_times`). Warm-ups: :data:`PROPAGATION` loads the propagation step's kernels,
+then each planner's own loop, registered by the planner's module (this module imports no planner).
 """
 
 from __future__ import annotations

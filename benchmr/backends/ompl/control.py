@@ -16,6 +16,10 @@ nearest-neighbour search uses, projected on (x, y) for EST and KPIECE1.
 The path is the integrated trajectory of OMPL's control sequence, re-integrated by the same compiled kernel from
 OMPL's states (never re-steered), with the controls and durations in ``PlanResult.controls``.
 
+Effort: ``collision_time`` is OMPL's state validity checks (the counted checker) plus the propagator's collision
+tests (time-stamp counter inside the compiled step); ``steer_time`` is the time in the propagator (its Python call
+included) minus those tests.
+
 Sampling: ``sampler`` takes only ``uniform`` (:data:`SAMPLER_REFUSALS` says why for each planner, as measured with
 the wheel: a Python ``ValidStateSampler`` installed with ``setValidStateSamplerAllocator`` is the only sampler the
 wheel lets Python replace, ompl-wheel-notes §7).
