@@ -2,8 +2,10 @@
 
 * **kinematic car**: state (x m, y m, θ rad), controls (v m/s, δ rad): ẋ = v cos θ, ẏ = v sin θ, θ̇ = v tan δ / L.
 * **kinematic single track** (CommonRoad KS): state (x, y, θ, v m/s, δ rad), controls (a m/s², δ̇ rad/s):
-  the same kinematics, with v̇ = a and δ̇ integrated from the controls; v and δ stay inside their bounds (an
-  actuator at its limit stops: the derivative pushing outwards is 0, and each step ends clamped).
+  the same kinematics, with v̇ = a and δ̇ integrated from the controls; v and δ stay inside their bounds at every
+  instant (an actuator at its limit stops: the derivative pushing outwards is 0). The integrator solves v and δ
+  exactly at every RK4 stage and splits a step where one reaches its bound, so no stage drives faster or steers
+  harder than the bounds allow (:func:`benchmr.dynamics.integrate.rk4_step`).
 
 Bench-MR's defaults: every control (and the single-track's v and δ) in [-1.5, 1.5], wheelbase L = 1.1 m (the
 car robot's), OMPL's ODE integration step 0.01 s. Each model is integrated with RK4 at that fixed step
