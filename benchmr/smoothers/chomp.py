@@ -4,8 +4,10 @@ settings: 100 nodes, alpha 0.05, epsilon 4, gamma 0.8, error tolerance 1e-6, 1,5
 "minimize velocity").
 
 The planner's path, sampled along its steer function, is resampled to ``nodes`` + 2 positions p_i evenly spaced by
-arc length; the two ends stay fixed. Each pose's heading is the path's direction there, θ_i = atan2(p_{i+1} −
-p_{i−1}) (the ends keep the start and goal headings), so a trajectory ξ is its positions alone.
+arc length; the two ends stay fixed. Each inner pose's heading follows the path (:func:`with_headings`: the
+bisector of the segments into and out of p_i, forward or backward as continuity from the start heading says, so a
+car backing out of a slot keeps its nose in and a cusp keeps the body's heading), so a trajectory ξ is its
+positions alone.
 
 The body. As in the IJRR paper, the robot is a set of spheres: :func:`body_circles` covers the footprint by
 ``circles`` circles along its long axis, each the circumscribed circle of the footprint's part in one slice, so
@@ -16,23 +18,26 @@ The cost, exactly as computed (its gradient is the analytic gradient of this sum
 
     F(ξ) = ½ Σ_i ‖p_{i+1} − p_i‖²  +  gamma · Σ_{inner i} Σ_k c(d(x_ik) − r_k) · ‖x_{i+1,k} − x_{i−1,k}‖ / 2,
 
-with d the environment's clearance (m; on a lattice, see :class:`ClearanceLattice`) and CHOMP's c(d) = −d + ε/2 for d < 0, (d − ε)²/(2ε) for 0 ≤ d ≤ ε, 0
-beyond: each circle costs by its distance field at its centre minus its radius, weighted by its own workspace
-speed (the paper's ∫∫ c(x(ξ, u)) ‖ẋ‖ du dt over body points u). d is the lattice's bicubic interpolant and ∇d
-its exact derivative, so ∇F is exact (a bilinear field's kinks at the lattice lines stopped the descent early).
-Each iteration takes the covariant gradient step ξ ← ξ − alpha · A⁻¹ ∇F, A the
-finite-difference velocity metric (tridiagonal 2, −1). A step that does not lower F is halved (at most 20 times;
-then CHOMP stops), so F decreases over the iterations; CHOMP also stops once F changes by less than
-``error_tolerance``.
+with CHOMP's c(d) = −d + ε/2 for d < 0, (d − ε)²/(2ε) for 0 ≤ d ≤ ε and 0 beyond: each circle costs by the
+distance field at its centre minus its radius, weighted by its own workspace speed (the paper's
+∫∫ c(x(ξ, u)) ‖ẋ‖ du dt over body points u). d is the clearance (m) on a lattice (:class:`ClearanceLattice`),
+interpolated bicubically, and ∇d its exact derivative (a bilinear field's kinks at the lattice lines stopped the
+descent early). Each iteration takes the covariant gradient step ξ ← ξ − alpha · A⁻¹ ∇F, A the finite-difference
+velocity metric (tridiagonal 2, −1). A step that does not lower F is halved (at most 20 times; then CHOMP stops),
+so F decreases over the iterations; CHOMP also stops once F changes by less than ``error_tolerance``. Cost and
+gradient are one compiled kernel.
 
 The result is the positions with their headings, returned as poses (a trajectory). CHOMP does not know the
-turning radius, and its circles see the distance field only at their centres: the message reports whether the
-poses, joined by straight segments at the dense re-check step (rotation-aware), are collision free, and the run
-re-checks the smoothed path like every other.
+turning radius, and its circles see the distance field only at their centres, so its optimum may still collide:
+every ``check_every`` iterations the iterate is checked (poses joined by straight segments at the dense re-check
+step, rotation-aware), and when the optimum collides the last iterate found free is returned (the cost falls, so
+it is the cheapest free one checked; MoveIt's CHOMP likewise returns its best collision-free iterate). The message
+says which, and the run re-checks the smoothed path like every other.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable
@@ -87,7 +92,7 @@ def body_circles(footprint: np.ndarray | None, count: int) -> BodyCircles:
     low, high = (x_min, x_max) if along_x else (y_min, y_max)
     cuts = np.linspace(low, high, count + 1)
     centres, radii = [], []
-    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+    for a, b in itertools.pairwise(cuts):
         box = (a, y_min, b, y_max) if along_x else (x_min, a, x_max, b)
         part = shapely.clip_by_rect(polygon, *box)
         if part.is_empty:
@@ -102,10 +107,10 @@ def body_circles(footprint: np.ndarray | None, count: int) -> BodyCircles:
 class ClearanceLattice:
     """An environment's clearance on a regular lattice, interpolated bicubically (m): the field CHOMP optimizes on.
 
-    On a grid the samples are the grid's distance field at the cell centres (the samples that
-    :meth:`GridEnvironment.clearance` interpolates bilinearly); elsewhere the exact clearance sampled every ``step`` over the bounds (an
-    exact query per point, thousands per iteration, costs far more than this lookup). Points beyond the lattice
-    take its border values; no obstacle at all reads as 1e9 m.
+    On a grid the samples are the grid's distance field at the cell centres (those that
+    :meth:`GridEnvironment.clearance` interpolates bilinearly); elsewhere the exact clearance sampled every
+    ``step`` over the bounds (an exact query per point, thousands per iteration, costs far more than this lookup).
+    Points beyond the lattice take its border values; no obstacle at all reads as 1e9 m.
 
     Attributes:
         values: ``(rows, columns)`` clearance (m) at ``origin + step · (column, row)``.
@@ -126,8 +131,8 @@ class ClearanceLattice:
             return cls(_finite(environment.distance_field), (size / 2, size / 2), size)
         b = environment.bounds
         step = max(step, math.sqrt(b.width * b.height / MAX_SAMPLES))
-        columns = int(math.ceil(b.width / step)) + 1
-        rows = int(math.ceil(b.height / step)) + 1
+        columns = math.ceil(b.width / step) + 1
+        rows = math.ceil(b.height / step) + 1
         xs, ys = np.meshgrid(b.x_min + step * np.arange(columns), b.y_min + step * np.arange(rows))
         values = environment.clearance(np.column_stack([xs.ravel(), ys.ravel()]))
         return cls(_finite(np.asarray(values, dtype=float).reshape(rows, columns)), (b.x_min, b.y_min), step)
@@ -284,9 +289,8 @@ class ChompCost:
         cost = self.total(xi)
         self.costs = [cost]
         self.last_free = None
-        checking = is_free is not None and check_every > 0
         for iteration in range(1, self.p.max_iterations + 1):
-            if checking and (iteration - 1) % check_every == 0 and is_free(xi):  # type: ignore[misc]
+            if is_free is not None and check_every > 0 and (iteration - 1) % check_every == 0 and is_free(xi):
                 self.last_free = (iteration - 1, xi)
             step = self.p.alpha * (inverse @ self.gradient(xi))
             for _ in range(MAX_HALVINGS):
