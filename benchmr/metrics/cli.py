@@ -3,11 +3,18 @@
 It reads a JSON file (the path's states, optionally a grid, start, goal, goal tolerance and robot), builds a
 :class:`~benchmr.scenario.Scenario` when a grid is given, and prints :func:`benchmr.metrics.evaluate`'s metrics
 (the path metrics of :mod:`benchmr.metrics.definitions`) as JSON.
+
+With a grid, the clearances are those of the path, not only of its states: consecutive states are joined by
+straight segments (as for ``collision_free``), the mean is over those segments sampled every
+``dense_check_step`` (a tenth of a cell), and the minimum and maximum also cover one point in every cell that a
+segment crosses; a point in an occupied cell (or off the map) has clearance 0. So a path through an obstacle
+never reports a positive minimum clearance, however sparse its states.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import sys
@@ -19,10 +26,11 @@ from typing import Any
 
 import numpy as np
 
+from benchmr.collision.grid import GridPointChecker
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
 from benchmr.metrics.definitions import select
-from benchmr.metrics.formulas import evaluate
+from benchmr.metrics.formulas import densify_straight, evaluate
 from benchmr.robots import Robot, point_robot, polygon_robot
 from benchmr.scenario import GoalTolerance, Scenario
 
@@ -48,7 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             '{"states": [[x, y, yaw], ...]}, optionally with "grid": {"width", "height", "cell_size", '
             '"occupied": rows of 0/1 from y = 0}, "start" and "goal" poses [x, y, yaw], '
             '"goal_tolerance": {"position": m, "heading": rad} and "robot": "point" or "car". '
-            "With a grid the clearance and collision_free are reported too (and exact if a goal is given)."
+            "With a grid the clearances (along the straight segments joining the states, 0 inside obstacles) and "
+            "collision_free are reported too (and exact if a goal is given)."
         ),
     )
     parser.epilog = "output keys:\n" + "\n".join(
@@ -104,7 +113,42 @@ def _metrics_of_file(file: Path) -> dict[str, object]:
     metrics = evaluate(states, scenario)
     if goal is None:
         metrics["exact"] = None
+    if len(states) > 0:
+        metrics.update(_path_clearances(states, environment))
     return metrics
+
+
+def _path_clearances(states: np.ndarray, grid: GridEnvironment) -> dict[str, float | None]:
+    """``mean_clearance``, ``min_clearance`` and ``max_clearance`` (m) along the straight segments joining
+    ``states`` (see the module docstring); 0 in occupied cells and off the map."""
+    sampled = densify_straight(states, grid.dense_check_step)[:, :2]
+    crossed = _cell_points(states[:, :2], grid.cell_size)
+    points = np.concatenate([sampled, crossed])
+    values = np.asarray(grid.clearance(np.ascontiguousarray(points)), dtype=float)
+    poses = np.column_stack([points, np.zeros(len(points))])
+    values[~GridPointChecker(grid).are_free(poses)] = 0.0
+    mean = float(np.mean(values[: len(sampled)]))
+    low, high = float(np.min(values)), float(np.max(values))
+    return {key: value if math.isfinite(value) else None
+            for key, value in (("mean_clearance", mean), ("min_clearance", low), ("max_clearance", high))}
+
+
+def _cell_points(xy: np.ndarray, cell_size: float) -> np.ndarray:
+    """One point in every cell that the straight segments joining ``(N, 2)`` points (m) pass through: the midpoint
+    of each piece of a segment between consecutive crossings of the grid's lines."""
+    pieces = [np.zeros((0, 2))]
+    for start, end in itertools.pairwise(xy):
+        delta = end - start
+        cuts = [np.array([0.0, 1.0])]
+        for axis in range(2):
+            if delta[axis] != 0.0:
+                low, high = sorted((start[axis] / cell_size, end[axis] / cell_size))
+                lines = np.arange(math.floor(low) + 1, math.ceil(high)) * cell_size
+                cuts.append((lines - start[axis]) / delta[axis])
+        t = np.unique(np.clip(np.concatenate(cuts), 0.0, 1.0))
+        middles = (t[:-1] + t[1:]) / 2
+        pieces.append(start + middles[:, None] * delta)
+    return np.concatenate(pieces)
 
 
 def _read_json(file: Path) -> Any:

@@ -9,11 +9,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from benchmr import metrics
 from benchmr.metrics import names
 from benchmr.metrics.cli import main
+from benchmr.metrics.formulas import densify_straight
 
 KEYS = list(names(source="path"))
 
@@ -101,12 +103,14 @@ def test_cli_grid_clearance_checked_by_hand(tmp_path: Path, capsys: pytest.Captu
     code, result, err = run_cli(capsys, file)
     assert code == 0, err
     assert result is not None
-    # clearances: (0.5, 0.5) is a cell centre: √5; (1.0, 0.5) lies halfway between centres √5 and √2;
-    # (2.5, 0.5) is the centre below the obstacle: 1; (4.5, 0.5): √5
-    values = [math.sqrt(5), (math.sqrt(5) + math.sqrt(2)) / 2, 1.0, math.sqrt(5)]
+    # along y = 0.5 the clearance runs linearly between the cell centres: √5 at x = 0.5, √2 at 1.5, 1 at 2.5 (below
+    # the obstacle), √2 at 3.5, √5 at 4.5; the mean is over the path sampled every 0.1 m (a tenth of a cell)
+    centres = [0.5, 1.5, 2.5, 3.5, 4.5]
+    along = [math.sqrt(5), math.sqrt(2), 1.0, math.sqrt(2), math.sqrt(5)]
+    samples = np.interp(np.linspace(0.5, 4.5, 41), centres, along)
     assert result["min_clearance"] == pytest.approx(1.0)
     assert result["max_clearance"] == pytest.approx(math.sqrt(5))
-    assert result["mean_clearance"] == pytest.approx(sum(values) / 4)
+    assert result["mean_clearance"] == pytest.approx(float(np.mean(samples)), rel=1e-9)
     assert result["collision_free"] is True
     assert result["exact"] is True
     assert result["path_length"] == pytest.approx(4.0)
@@ -120,7 +124,48 @@ def test_cli_collision_between_two_free_states(tmp_path: Path, capsys: pytest.Ca
     assert result is not None
     assert result["collision_free"] is False
     assert result["exact"] is None  # no goal given
-    assert result["min_clearance"] == pytest.approx(2.0)
+    assert result["min_clearance"] == 0.0  # the segment's points inside the obstacle cell (both states: 2.0)
+
+
+#: a wall: column x = 5 of a 10 x 6 grid, all rows but the top one
+WALL = {"width": 10, "height": 6, "occupied": [[int(x == 5) for x in range(10)] for _ in range(5)] + [[0] * 10]}
+
+
+@pytest.mark.parametrize("y", [0.5, 1.5, 2.37, 4.99])
+def test_a_two_pose_path_through_a_wall_reports_no_positive_clearance(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], y: float) -> None:
+    code, result, err = run_cli(capsys, write(tmp_path, {"states": [[1.0, y, 0.0], [9.0, y, 0.0]], "grid": WALL}))
+    assert code == 0, err
+    assert result is not None and result["collision_free"] is False
+    assert result["min_clearance"] == 0.0
+    assert 0.0 < result["mean_clearance"] < result["max_clearance"]
+
+
+def test_a_segment_clipping_a_cell_corner_reports_zero_clearance(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # along y = x − 0.007 the segment cuts the corner (2, 2) of SMALL_GRID's occupied cell [2, 3) x [1, 2) for 7 mm
+    # (x from 2 to 2.007); its samples 0.07 m apart (a tenth of a cell or less) land at x = 1.966 and 2.035, outside
+    states = [[1.2, 1.193, 0.0], [2.8, 2.793, 0.0]]
+    dense = densify_straight(np.array(states), 0.1)
+    assert not np.any((dense[:, 0] > 2) & (dense[:, 0] < 3) & (dense[:, 1] > 1) & (dense[:, 1] < 2))
+    code, result, err = run_cli(capsys, write(tmp_path, {"states": states, "grid": SMALL_GRID}))
+    assert code == 0, err
+    assert result is not None and result["min_clearance"] == 0.0
+
+
+def test_a_free_path_s_clearance_is_not_changed_by_splitting_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sparse = {"states": [[0.5, 0.5, 0.0], [4.5, 0.5, 0.0]], "grid": SMALL_GRID}
+    split = {"states": [[0.5, 0.5, 0.0], [2.5, 0.5, 0.0], [4.5, 0.5, 0.0]], "grid": SMALL_GRID}
+    results = []
+    for content in (sparse, split):
+        code, result, err = run_cli(capsys, write(tmp_path, content))
+        assert code == 0 and result is not None, err
+        results.append(result)
+    # the obstacle's cell centre is 1 m above (2.5, 0.5): the sparse path's states alone (√5 each) miss it
+    for key in ("min_clearance", "max_clearance", "mean_clearance"):
+        assert results[0][key] == pytest.approx(results[1][key], rel=1e-9), key
+    assert results[0]["min_clearance"] == pytest.approx(1.0)
 
 
 def test_cli_exact_with_goal_tolerance(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
