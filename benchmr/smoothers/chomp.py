@@ -40,6 +40,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -125,7 +126,14 @@ class ClearanceLattice:
     @classmethod
     def of(cls, environment: Environment, step: float) -> ClearanceLattice:
         """The lattice of ``environment``: its grid, or its clearance sampled every ``step`` m (at most
-        :data:`MAX_SAMPLES` samples)."""
+        :data:`MAX_SAMPLES` samples); kept while the environment lives (a run process reuses its scenario)."""
+        known = _LATTICES.setdefault(environment, {})
+        if step not in known:
+            known[step] = cls._sampled(environment, step)
+        return known[step]
+
+    @classmethod
+    def _sampled(cls, environment: Environment, step: float) -> ClearanceLattice:
         if isinstance(environment, GridEnvironment):
             size = environment.cell_size
             return cls(_finite(environment.distance_field), (size / 2, size / 2), size)
@@ -141,6 +149,10 @@ class ClearanceLattice:
         """The interpolated clearance (m) at ``(M, 2)`` points."""
         points = np.ascontiguousarray(np.asarray(xy, dtype=float).reshape(-1, 2))
         return _lookups(self.values, self.origin[0], self.origin[1], self.step, points)
+
+
+#: each environment's lattices by step (m), dropped with the environment
+_LATTICES: weakref.WeakKeyDictionary[Environment, dict[float, ClearanceLattice]] = weakref.WeakKeyDictionary()
 
 
 def _finite(values: np.ndarray) -> np.ndarray:
@@ -283,9 +295,7 @@ class ChompCost:
         over the iterations, so it is the cheapest free iterate tested (MoveIt's CHOMP likewise returns its best
         collision-free iterate).
         """
-        count = len(xi) - 2
-        metric = 2 * np.eye(count) - np.eye(count, k=1) - np.eye(count, k=-1)
-        inverse = np.linalg.inv(metric)
+        inverse = metric_inverse(len(xi) - 2)
         cost = self.total(xi)
         self.costs = [cost]
         self.last_free = None
@@ -485,6 +495,14 @@ def _cost(xi: np.ndarray, start_yaw: float, goal_yaw: float, centres: np.ndarray
         gradient[i, 0] += 2 * xi[i, 0] - xi[i - 1, 0] - xi[i + 1, 0]
         gradient[i, 1] += 2 * xi[i, 1] - xi[i - 1, 1] - xi[i + 1, 1]
     return total
+
+
+def metric_inverse(count: int) -> np.ndarray:
+    """A⁻¹ of the ``count`` × ``count`` finite-difference metric A (2 on the diagonal, −1 beside it), in closed
+    form: (A⁻¹)_ij = min(i, j) · (count + 1 − max(i, j)) / (count + 1) for 1-based i, j."""
+    index = np.arange(1, count + 1)
+    low, high = np.minimum.outer(index, index), np.maximum.outer(index, index)
+    return low * (count + 1 - high) / (count + 1)
 
 
 def resample_by_arc_length(xy: np.ndarray, count: int) -> np.ndarray:
