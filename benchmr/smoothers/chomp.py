@@ -58,7 +58,7 @@ from benchmr.smoothers.base import Smoother, SmoothResult
 
 #: halvings of a step that raised the cost before CHOMP stops
 MAX_HALVINGS = 20
-#: the most samples of a world's clearance that :class:`SampledClearance` takes
+#: the most samples of a world's clearance that :class:`ClearanceLattice` takes
 MAX_SAMPLES = 1_000_000
 
 
@@ -76,7 +76,8 @@ class BodyCircles:
 
 
 def body_circles(footprint: np.ndarray | None, count: int) -> BodyCircles:
-    """``count`` circles covering ``footprint`` (``(M, 2)`` body-frame polygon, m; ``None``: a point).
+    """``count`` circles (fewer where a slice holds no part of the footprint) covering ``footprint`` (``(M, 2)``
+    body-frame polygon, m; ``None``: a point).
 
     The footprint's bounding box is cut into ``count`` equal slices across its longer side; each slice's circle is
     the circumscribed circle of the bounding box of the footprint's part in that slice (centre: the box's centre,
