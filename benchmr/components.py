@@ -37,6 +37,8 @@ from typing import Any, cast
 
 from omegaconf import DictConfig, OmegaConf
 
+from benchmr.data_files import DataPathError
+
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 #: the folders of configs that benchmr ships: component groups (``conf``) and experiment files (``sweeps``)
@@ -441,6 +443,10 @@ def build(node: DictConfig | Mapping[str, Any], group: str, choice: str | None =
         component = _construct({"_target_": _Checked(target), **arguments})
     except ConfigError:
         raise
+    except DataPathError as exc:  # one line naming the file (and key) that set the path, nothing of the file's
+        key = f"{group}.{exc.key}" if exc.key else group
+        where = _origin(group, choice, (exc.key,), exc.value) if exc.key else _source(group, choice)
+        raise ConfigError(f"{where}: {key}: {exc}") from None
     except Exception as exc:
         raise ConfigError(f"{_source(group, choice)}: {type(exc).__name__}: {exc}") from exc
     if not isinstance(component, interface(group)):

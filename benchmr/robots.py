@@ -75,7 +75,7 @@ def polygon_robot(
     if isinstance(footprint, str):
         from benchmr.svg import load_svg_polygons
 
-        polygons = load_svg_polygons(resolve_data_file(footprint, "polygon_mazes"))
+        polygons = load_svg_polygons(resolve_data_file(footprint, "polygon_mazes", "footprint"))
         if not polygons:
             raise ValueError(f"{footprint}: the SVG holds no polygon to use as a robot footprint")
         vertices = np.asarray(polygons[0], dtype=float)
@@ -109,4 +109,4 @@ def _counter_clockwise(vertices: np.ndarray) -> np.ndarray:
 
 def robot_path(path: str | Path) -> Path:
     """Resolve a robot footprint file given by shipped name or path."""
-    return resolve_data_file(str(path), "polygon_mazes")
+    return resolve_data_file(str(path), "polygon_mazes", "footprint")

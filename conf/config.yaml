@@ -38,6 +38,9 @@ control:
   part: null               # set by the sweeper: "i/n" runs every n-th seed of the job from the i-th (both cores busy)
   reuse_process: true      # runs of benchmr's own components share one process per job, reseeded per run (no
                            # fork per run); false: a fresh fork for every run (plug-ins always get one)
+  data_dirs: []            # folders data files (maps, images, SVGs, primitives) may lie in besides the working
+                           # directory and benchmr's shipped data: command line only (a config file that sets it
+                           # is refused), e.g. control.data_dirs=[/data/maps]
 show:                      # benchmr-show: where to write the scenario picture (null: scenario.png in the output folder)
   output: null
 report:                    # what the report stage draws at the end of a sweep (null: every figure that applies)
@@ -55,7 +58,8 @@ hydra:                     # sweeps run on benchmr's workers, one per core (hydr
       Records land in outputs/; benchmr-report SWEEP_DIR redraws a sweep's figures (see README.md).
     footer: |
       Run-control keys (not part of a run's identity): control.seeds, control.runs, control.skip_existing,
-      control.quiet, control.reuse_process, report.figures, show.output, hydra.launcher.n_jobs.
+      control.quiet, control.reuse_process, control.data_dirs, report.figures, show.output,
+      hydra.launcher.n_jobs.
   hydra_logging:
     root:
       level: WARNING       # benchmr prints its own plan and progress lines instead of one line per job
@@ -69,5 +73,5 @@ hydra:                     # sweeps run on benchmr's workers, one per core (hydr
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep, control.seeds, control.runs, control.skip_existing, control.quiet, control.part, control.reuse_process, report.figures, show.output,
+        exclude_keys: [sweep, control.seeds, control.runs, control.skip_existing, control.quiet, control.part, control.reuse_process, control.data_dirs, report.figures, show.output,
                        hydra.launcher.n_jobs]

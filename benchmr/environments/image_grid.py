@@ -228,7 +228,7 @@ class ImageGrid(GridEnvironment):
     ) -> None:
         if not (math.isfinite(cell_size) and cell_size > 0):
             raise ValueError(f"env.cell_size must be a positive length (m), got {cell_size!r}")
-        path = resolve_data_file(source, DATA_FOLDER)
+        path = resolve_data_file(source, DATA_FOLDER, "source")
         occupied = image_occupancy(path, occupancy_threshold, width, height)
         parameters = {
             "source": str(source),

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmr.data_files import resolve_data_file
+from benchmr.data_files import checked_data_file, resolve_data_file
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
 
@@ -121,7 +121,6 @@ def read_map(path: str | Path) -> MovingAiMap:
         bad_row, bad_col = (int(v) for v in np.argwhere(~known)[0])
         raise ValueError(
             f"{path}: line {bad_row + 5}, column {bad_col + 1}: unknown terrain character "
-            f"{str(terrain[bad_row, bad_col])!r} "
             f"(expected one of {' '.join(TERRAIN_PASSABLE)})"
         )
     passable_chars = [char for char, passable in TERRAIN_PASSABLE.items() if passable]
@@ -138,14 +137,14 @@ def _read_map_header(path: Path, lines: list[str]) -> tuple[int, int]:
         arity = 1 if key == "map" else 2
         if len(words) != arity or words[0] != key:
             wanted = key if key == "map" else f"{key} <value>"
-            raise ValueError(f"{path}: line {number}: expected '{wanted}', got {lines[number - 1]!r}")
+            raise ValueError(f"{path}: line {number}: expected '{wanted}'")
     if fields[0][1] != "octile":
-        raise ValueError(f"{path}: line 1: expected 'type octile', got map type {fields[0][1]!r}")
+        raise ValueError(f"{path}: line 1: expected 'type octile' (benchmr reads octile maps only)")
     sizes = []
     for number, key in ((2, "height"), (3, "width")):
         value = fields[number - 1][1]
         if not value.isdigit() or int(value) <= 0:
-            raise ValueError(f"{path}: line {number}: {key} must be a positive integer, got {value!r}")
+            raise ValueError(f"{path}: line {number}: {key} must be a positive integer")
         sizes.append(int(value))
     return sizes[0], sizes[1]
 
@@ -157,8 +156,7 @@ def read_scenarios(path: str | Path) -> list[MovingAiScenario]:
         raise FileNotFoundError(f"{path}: no such Moving AI scenario file")
     lines = path.read_text(encoding="ascii", errors="replace").splitlines()
     if not lines or lines[0].split() not in (["version", "1"], ["version", "1.0"]):
-        first = lines[0] if lines else ""
-        raise ValueError(f"{path}: line 1: expected 'version 1', got {first!r}")
+        raise ValueError(f"{path}: line 1: expected 'version 1'")
     scenarios: list[MovingAiScenario] = []
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -173,10 +171,10 @@ def read_scenarios(path: str | Path) -> list[MovingAiScenario]:
         try:
             integers = [int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7)]
             optimal = float(fields[8])
-        except ValueError as error:
-            raise ValueError(f"{path}: line {number}: a field is not a number: {error}") from None
+        except ValueError:
+            raise ValueError(f"{path}: line {number}: expected numbers in every field but the map name") from None
         if not (math.isfinite(optimal) and optimal >= 0):
-            raise ValueError(f"{path}: line {number}: optimal_length must be finite and >= 0, got {fields[8]}")
+            raise ValueError(f"{path}: line {number}: optimal_length must be finite and >= 0")
         bucket, width, height, start_x, start_y, goal_x, goal_y = integers
         scenarios.append(
             MovingAiScenario(
@@ -203,7 +201,7 @@ def check_scenarios_match(scenarios: list[MovingAiScenario], grid: MovingAiMap, 
     for scenario in scenarios:
         line = scenario.line
         if Path(scenario.map_name).name != grid.path.name:
-            raise ValueError(f"{source}: line {line}: the row is for map {scenario.map_name!r}, not {grid.path.name!r}")
+            raise ValueError(f"{source}: line {line}: the row is for another map, not {grid.path.name!r}")
         if (scenario.width, scenario.height) != (grid.width, grid.height):
             raise ValueError(
                 f"{source}: line {line}: the row gives a {scenario.width} x {scenario.height} map, but "
@@ -248,10 +246,10 @@ def scenarios_path(map_path: Path, scenarios: str | None) -> Path | None:
     """The scenario file to use: ``scenarios`` (path or shipped name), else ``<map>.scen`` beside the map or
     shipped; ``None`` when no such default exists."""
     if scenarios is not None:
-        return resolve_data_file(scenarios, DATA_FOLDER)
+        return resolve_data_file(scenarios, DATA_FOLDER, "scenarios")
     beside = map_path.with_name(map_path.name + ".scen")
     if beside.is_file():
-        return beside
+        return checked_data_file(beside, "scenarios", str(beside))
     try:
         return resolve_data_file(map_path.name + ".scen", DATA_FOLDER)
     except FileNotFoundError:
@@ -294,7 +292,7 @@ class MovingAiGrid(GridEnvironment):
                 raise ValueError(f"env.{key} must be an integer (a row index or a bucket number), got {value!r}")
         if (start is None) != (goal is None):
             raise ValueError("env.start and env.goal: give both explicit poses or neither")
-        map_path = resolve_data_file(map, DATA_FOLDER)
+        map_path = resolve_data_file(map, DATA_FOLDER, "map")
         grid = read_map(map_path)
         offset = 1 if border else 0
         occupied = grid.occupancy()
@@ -323,8 +321,7 @@ class MovingAiGrid(GridEnvironment):
                     raise ValueError(f"{scen_path}: line {row.line}: the {label} cell ({x}, {y}) is off the map")
                 if not grid.passable[y, x]:
                     raise ValueError(
-                        f"{scen_path}: line {row.line}: the {label} cell ({x}, {y}) is "
-                        f"{str(grid.terrain[y, x])!r}, not passable"
+                        f"{scen_path}: line {row.line}: the {label} cell ({x}, {y}) is not passable"
                     )
             start_pose = Pose(*cell_centre(row.start_x, row.start_y, grid.height, cell_size, offset), start_yaw)
             goal_pose = Pose(*cell_centre(row.goal_x, row.goal_y, grid.height, cell_size, offset), goal_yaw)

@@ -76,7 +76,7 @@ class SvgWorld(PolygonEnvironment):
         index_cell_size: float | None = None,
         name: str | None = None,
     ) -> None:
-        path = resolve_data_file(source, "polygon_mazes")
+        path = resolve_data_file(source, "polygon_mazes", "source")
         name = name if name is not None else Path(str(source)).stem
         where = f"env {name!r}"
         if isinstance(scaling, bool) or not isinstance(scaling, int | float) or not scaling > 0:

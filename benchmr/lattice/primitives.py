@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmr.data_files import DATA_DIR
+from benchmr.data_files import DATA_DIR, checked_data_file
 
 #: the folder of shipped ``.mprim`` files
 MPRIM_DIR = DATA_DIR / "sbpl_mprim"
@@ -112,8 +112,12 @@ def shipped_mprim(name: str) -> Path:
 
 
 def load_primitives(name_or_path: str | Path) -> PrimitiveSet:
-    """Read a shipped ``.mprim`` file by name, or any file by path."""
-    path = Path(name_or_path)
+    """Read a shipped ``.mprim`` file by name (file name or stem), or a file by path inside the folders benchmr
+    reads data from (:func:`benchmr.data_files.checked_data_file`: the key ``primitives`` in messages)."""
+    given = Path(name_or_path)
+    if given.name == str(name_or_path) and not given.is_file():
+        return read_mprim(shipped_mprim(str(name_or_path)))
+    path = checked_data_file(given, "primitives", str(name_or_path))
     if not path.is_file():
         path = shipped_mprim(str(name_or_path))
     return read_mprim(path)
@@ -129,8 +133,8 @@ class _Lines:
 
     def fail(self, what: str) -> MprimError:
         if self.position < len(self.lines):
-            number, line = self.lines[self.position]
-            return MprimError(f"{self.path}: line {number}: expected {what}, got {line!r}")
+            number, _ = self.lines[self.position]  # the line itself is not quoted: no byte of the file in messages
+            return MprimError(f"{self.path}: line {number}: expected {what}")
         return MprimError(f"{self.path}: truncated: expected {what} after the last line")
 
     def peek(self) -> str:
