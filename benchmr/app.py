@@ -110,7 +110,7 @@ def data_dirs_violation(cfg: DictConfig) -> str | None:
     :func:`main` read from ``sys.argv``), never one that a config file set."""
     value = OmegaConf.select(cfg, DATA_DIRS_KEY, default=None)
     folders = [] if value is None else [value] if isinstance(value, str) else value
-    if not OmegaConf.is_list(folders) and not isinstance(folders, list) \
+    if (not OmegaConf.is_list(folders) and not isinstance(folders, list)) \
             or not all(isinstance(folder, str) for folder in folders):
         return f"{DATA_DIRS_KEY}: expected a list of folders, got {value!r}"
     given = {Path(str(folder)).expanduser().resolve() for folder in folders}

@@ -6,7 +6,13 @@ parent's memory (fork), so what the parent built is not copied or pickled; only 
 through a pipe, and must therefore be plain data (numpy arrays, dicts, dataclasses of those).
 
 The child leads its own process group: whatever it starts (a planner's helper process) is killed with it, at the
-limit and after every attempt. Two limits apply: ``hard_limit_s`` from the fork until the target calls
+limit and after every attempt. The child is also a subreaper: a helper that leaves the group (``setsid``, a
+daemon's double fork) stays below it and is killed when the call ends: by the child itself before it answers, by
+this process at a limit, and after a crash by this process too, which is made a subreaper on its first call so
+that a dead child's orphans come to it (its children started since the child was, other than benchmr's own, are
+killed and reaped). The memory limit never exceeds the hard limit this process inherited (``ulimit -v``).
+
+Two limits apply: ``hard_limit_s`` from the fork until the target calls
 :func:`mark_planned` (the part the planner is responsible for), then ``post_limit_s`` for the rest (smoothing,
 evaluation), so that slow post-processing never turns into a planner ``timeout``.
 
@@ -43,6 +49,7 @@ IsolatedStatus = Literal["ok", "crashed", "timeout", "error"]
 
 _HEADER = struct.Struct("!cQ")  # message kind (b"p" planned, b"r" result) and payload length
 _PR_SET_PDEATHSIG = 1
+_PR_SET_CHILD_SUBREAPER = 36
 _channel: int | None = None  # the child's write end of the pipe (None in the parent)
 
 
@@ -118,9 +125,25 @@ def _enter_child(descriptor: int, crash_log: BinaryIO, memory_limit: int | None)
     # from it would make this child write the job's checkpoint as well.
     for number in (signal.SIGUSR1, signal.SIGUSR2):
         signal.signal(number, signal.SIG_IGN)
+    with contextlib.suppress(OSError, AttributeError):  # what it starts stays below it, even after setsid
+        _libc().prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0)
     if memory_limit is not None:
-        resource.setrlimit(resource.RLIMIT_AS, (memory_limit, memory_limit))
+        limit = capped_memory_limit(memory_limit)
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     faulthandler.enable(file=crash_log, all_threads=False)
+
+
+def inherited_memory_limit() -> int | None:
+    """The hard limit of address space (bytes) this process inherited (``ulimit -Hv``), None when unlimited: no
+    child can be given more."""
+    hard = resource.getrlimit(resource.RLIMIT_AS)[1]
+    return None if hard == resource.RLIM_INFINITY or hard < 0 else int(hard)
+
+
+def capped_memory_limit(limit: int) -> int:
+    """``limit`` (bytes), or the inherited hard limit where that is smaller (:func:`inherited_memory_limit`)."""
+    hard = inherited_memory_limit()
+    return limit if hard is None else min(limit, hard)
 
 
 def _outcome(target: Callable[[], object]) -> tuple[str, object]:
@@ -152,6 +175,8 @@ def _child(target: Callable[[], object], descriptor: int, crash_log: BinaryIO, m
         outcome = _outcome(target)
     except BaseException as exc:
         outcome = ("error", f"the child could not be set up: {type(exc).__name__}: {exc}")
+    with contextlib.suppress(Exception):
+        end_own_descendants()  # before the result: the parent kills this process's group once it has it
     _send_result(descriptor, outcome, reusable=False)
     # Leave at once: skip interpreter teardown (OMPL's nanobind objects may print leak reports or crash there).
     os._exit(0)
@@ -167,6 +192,7 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
     post = hard_limit_s if post_limit_s is None else post_limit_s
     with contextlib.suppress(OSError, AttributeError):
         _libc()
+    _adopt_orphans()
     with tempfile.TemporaryFile() as crash_log:
         receiver, sender = os.pipe()
         started = time.perf_counter()
@@ -180,10 +206,14 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
         os.close(sender)
         with contextlib.suppress(OSError):  # also here, so that no helper it starts escapes the group
             os.setpgid(pid, pid)
+        ended = "eof"
         try:
             messages, ended = _wait(receiver, started, hard_limit_s, post)
         finally:
             os.close(receiver)
+            born = None if ended == "result" else _start_time(pid)
+            if born is not None:
+                _kill_below(pid)  # a helper that left the group (setsid) is still below the child, a subreaper
             _kill_group(pid)
         elapsed = time.perf_counter() - started
         # A child that sent its result is reaped later (its exit unmaps a large address space: ms a run)
@@ -192,6 +222,8 @@ def run_isolated(target: Callable[[], T], hard_limit_s: float, post_limit_s: flo
             _reap_later(pid)
         else:
             exitcode = _exitcode(_reap(pid))
+            if born is not None:
+                _end_adopted(born)  # what a child that died orphaned came to this process (a subreaper)
         crash_log_text = "" if ended == "result" else _read_log(crash_log)
     return _interpret(messages, ended, exitcode, crash_log_text, elapsed, hard_limit_s, post, memory_limit)[0]
 
@@ -326,9 +358,6 @@ def _describe_exit(exitcode: int | None, memory_limit: int | None) -> str:
     return f"the planning process exited with code {exitcode} without a result"
 
 
-_PR_SET_CHILD_SUBREAPER = 36
-
-
 class Runner:
     """One forked child that runs calls one after the other, each under the limits of :func:`run_isolated`.
 
@@ -353,6 +382,7 @@ class Runner:
         self._requests = -1
         self._results = -1
         self._crash_log: BinaryIO | None = None
+        self._born: int | None = None  # the child's start time (clock ticks since boot)
 
     @property
     def alive(self) -> bool:
@@ -402,6 +432,7 @@ class Runner:
     def _start(self, memory_limit: int | None) -> None:
         with contextlib.suppress(OSError, AttributeError):
             _libc()
+        _adopt_orphans()
         requests_in, requests_out = os.pipe()
         results_in, results_out = os.pipe()
         crash_log = tempfile.TemporaryFile()  # noqa: SIM115 - kept open for the child's life, closed in _end
@@ -417,6 +448,8 @@ class Runner:
         os.close(results_out)
         with contextlib.suppress(OSError):
             os.setpgid(pid, pid)
+        _runner_pids.add(pid)
+        self._born = _start_time(pid)
         self._pid, self._memory_limit = pid, memory_limit
         self._requests, self._results, self._crash_log = requests_out, results_in, crash_log
         self.started += 1
@@ -431,8 +464,12 @@ class Runner:
         self._requests = self._results = -1
         exitcode = None
         if pid is not None:
+            _kill_below(pid)  # what a call started and left running is below the child (a subreaper)
             _kill_group(pid)
             exitcode = _exitcode(_reap(pid))
+            _runner_pids.discard(pid)
+            if self._born is not None:
+                _end_adopted(self._born)  # the orphans of a child that died before it could be killed
         stack = ""
         if crash_log is not None:
             stack = _read_log(crash_log)
@@ -444,8 +481,7 @@ def _serve(requests: int, descriptor: int, crash_log: BinaryIO, memory_limit: in
            growth_limit: int) -> None:
     """The runner's child: run each call it receives until its parent closes the pipe or a call leaves it unfit."""
     try:
-        _enter_child(descriptor, crash_log, memory_limit)
-        _libc().prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0)  # what its calls start stays its child
+        _enter_child(descriptor, crash_log, memory_limit)  # a subreaper: what its calls start stays its child
     except BaseException as exc:
         _send_result(descriptor, ("error", f"the runner could not be set up: {type(exc).__name__}: {exc}"), False)
         os._exit(0)
@@ -457,7 +493,11 @@ def _serve(requests: int, descriptor: int, crash_log: BinaryIO, memory_limit: in
             os._exit(0)
         calls += 1
         outcome = _outcome(functools.partial(_call, request))
-        reusable = (outcome[0] == "ok" and calls < max_calls and _alone()
+        alone = _alone()
+        if not alone:
+            with contextlib.suppress(Exception):
+                end_own_descendants()  # before the result: the parent kills this process's group once it has it
+        reusable = (outcome[0] == "ok" and calls < max_calls and alone
                     and _resident_bytes() - baseline <= growth_limit)
         _send_result(descriptor, outcome, reusable)
         if not reusable:
@@ -510,3 +550,115 @@ def _resident_bytes() -> int:
             return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
     except (OSError, ValueError, IndexError):
         return 0
+
+
+# ---- helpers that left the process group: found below a subreaper ----------------------------------------------
+
+#: the pids of live :class:`Runner` children (this process's own children, never taken for adopted orphans)
+_runner_pids: set[int] = set()
+_adopting = False
+
+
+def _adopt_orphans() -> None:
+    """Make this process a subreaper (once): the orphans of a run's child that died come to it, not to init."""
+    global _adopting
+    if not _adopting:
+        _adopting = True
+        with contextlib.suppress(OSError, AttributeError):
+            _libc().prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0)
+
+
+def _stat(pid: int | str) -> tuple[int, str, int] | None:
+    """(parent pid, state letter, start time in clock ticks since boot) of a process, None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as file:
+            fields = file.read().rpartition(b")")[2].split()
+        return int(fields[1]), fields[0].decode(), int(fields[19])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _start_time(pid: int) -> int | None:
+    status = _stat(pid)
+    return None if status is None else status[2]
+
+
+def _processes() -> dict[int, tuple[int, str, int]]:
+    """Every process's :func:`_stat`, from /proc (milliseconds: only after a call that did not end normally)."""
+    table = {}
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            status = _stat(name)
+            if status is not None:
+                table[int(name)] = status
+    return table
+
+
+def _subtree(table: dict[int, tuple[int, str, int]], roots: set[int]) -> set[int]:
+    """``roots`` and every process below them in ``table``."""
+    children: dict[int, list[int]] = {}
+    for pid, (parent, _, _) in table.items():
+        children.setdefault(parent, []).append(pid)
+    found, frontier = set(roots), list(roots)
+    while frontier:
+        for child in children.get(frontier.pop(), []):
+            if child not in found:
+                found.add(child)
+                frontier.append(child)
+    return found
+
+
+def _kill_all(table: dict[int, tuple[int, str, int]], pids: set[int]) -> bool:
+    """SIGKILL the live processes of ``pids``; whether there was one."""
+    alive = [pid for pid in pids if pid in table and table[pid][1] not in ("Z", "X")]
+    for pid in alive:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.kill(pid, signal.SIGKILL)
+    return bool(alive)
+
+
+def _kill_below(pid: int, rounds: int = 100) -> None:
+    """SIGKILL every live process below ``pid`` (a subreaper: what they orphan stays below it), ``pid`` spared,
+    until none is left (a process may fork while the first ones are killed)."""
+    for _ in range(rounds):
+        table = _processes()
+        if pid not in table or not _kill_all(table, _subtree(table, {pid}) - {pid}):
+            return
+        time.sleep(0.001)
+
+
+def end_own_descendants() -> bool:
+    """In a run's child (a subreaper): kill everything it started and reap it, so that nothing it started
+    outlives the call; returns whether there was anything (one ``waitpid`` when there is nothing)."""
+    try:
+        os.waitpid(-1, os.WNOHANG)
+    except ChildProcessError:
+        return False
+    _kill_below(os.getpid())
+    while True:
+        try:
+            os.waitpid(-1, 0)
+        except InterruptedError:
+            continue
+        except ChildProcessError:
+            return True
+
+
+def _end_adopted(born: int, rounds: int = 100) -> None:
+    """Kill and reap this process's children started at or after ``born`` (clock ticks since boot) that benchmr
+    did not start itself (runners, children not reaped yet), with everything below them: the orphans a run's
+    child left when it died (this process is a subreaper: they were handed up to it)."""
+    me = os.getpid()
+    for _ in range(rounds):
+        table = _processes()
+        own = _runner_pids | set(_unreaped)
+        adopted = {pid for pid, (parent, _, start) in table.items()
+                   if parent == me and start >= born and pid not in own}
+        if not adopted:
+            return
+        killed = _kill_all(table, _subtree(table, adopted))
+        for pid in adopted:
+            with contextlib.suppress(ChildProcessError, InterruptedError):
+                os.waitpid(pid, 0 if not killed else os.WNOHANG)
+        if killed:
+            time.sleep(0.001)

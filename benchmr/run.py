@@ -40,7 +40,15 @@ from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
 from benchmr.core.path import Trajectory, WaypointPath
 from benchmr.geometry import Pose
-from benchmr.isolation import ExpectedError, Runner, mark_planned, run_isolated, send_note
+from benchmr.isolation import (
+    ExpectedError,
+    Runner,
+    capped_memory_limit,
+    inherited_memory_limit,
+    mark_planned,
+    run_isolated,
+    send_note,
+)
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
@@ -421,14 +429,21 @@ def run_limits(cfg: DictConfig | Mapping[str, Any]) -> RunLimits:
     _number(cfg, "motion_check_step", "a positive length in metres, or null", allow_null=True)
     _number(cfg, "goal_tolerance.position", "a positive distance in metres")
     _number(cfg, "goal_tolerance.heading", "a positive angle in radians")
-    memory = None if memory_gib is None else int(memory_gib * 2**30)
+    memory = None if memory_gib is None else capped_memory_limit(int(memory_gib * 2**30))
     return RunLimits(time_limit=time_limit, seed=seed, hard_limit_s=time_limit * (1 + fraction) + grace,
                      post_limit_s=post, memory_limit=memory)
 
 
 def default_memory_limit_gib(workers: int | None = None) -> float:
     """A memory limit per run below the memory each worker has (GiB): 80 % of the machine's memory divided by
-    the workers running on it (``BENCHMR_SWEEP_WORKERS``, at most the cores), or of a Slurm job's memory."""
+    the workers running on it (``BENCHMR_SWEEP_WORKERS``, at most the cores), or of a Slurm job's memory; never
+    above the hard limit this process inherited (``ulimit -Hv``: a run could not be given more)."""
+    automatic = _automatic_memory_limit_gib(workers)
+    hard = inherited_memory_limit()
+    return automatic if hard is None else min(automatic, math.floor(10 * hard / 2**30) / 10)
+
+
+def _automatic_memory_limit_gib(workers: int | None) -> float:
     slurm = os.environ.get("SLURM_MEM_PER_NODE") or os.environ.get("SLURM_MEM_PER_CPU")
     if slurm and slurm.isdigit():  # MiB allocated to this cluster job (per CPU: this job runs on one)
         return round(0.8 * int(slurm) / 1024, 1)

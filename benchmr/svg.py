@@ -57,7 +57,7 @@ def load_svg_polygons(path: str | Path) -> list[np.ndarray]:
     except ET.ParseError as error:
         raise SvgError(f"{path}: not a readable XML file ({error})") from error
     if _local_name(root.tag) != "svg":
-        raise SvgError(f"{path}: the root element is not <svg> (expected an SVG file)")
+        raise SvgError(f"{path}: the root element is not an <svg>: expected <svg>")
     polygons: list[np.ndarray] = []
     _collect(root, np.eye(3), path, polygons)
     if not polygons:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
@@ -10,6 +12,7 @@ from hydra.core.global_hydra import GlobalHydra
 from omegaconf import DictConfig, open_dict
 
 from benchmr.components import CONF_DIR, GROUPS
+from benchmr.data_files import DATA_DIRS_VARIABLE
 
 Composer = Callable[..., tuple[DictConfig, dict[str, str]]]
 
@@ -29,3 +32,11 @@ def compose_run() -> Composer:
         return cfg, choices
 
     return _compose
+
+
+@pytest.fixture
+def data_dir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """``tmp_path``, named as a folder runs may read data files from (as ``control.data_dirs`` on the command
+    line does): files a test writes there load as a user's own data."""
+    monkeypatch.setenv(DATA_DIRS_VARIABLE, json.dumps([str(tmp_path.resolve())]))
+    return tmp_path

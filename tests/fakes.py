@@ -165,3 +165,28 @@ class SleepingPlanner(Planner):
     def solve(self, problem: Problem) -> PlanResult:
         time.sleep(self.duration_s)
         return PlanResult("failed", planning_time_s=self.duration_s)
+
+
+def daemonise(tag: str) -> None:
+    """Start ``sleep 612.<tag>`` as a daemon: in its own session (``setsid``), its shell gone, so that it belongs
+    to no process group of the run and its parent is whatever subreaper adopts it."""
+    import subprocess
+
+    subprocess.run(["setsid", "sh", "-c", f"sleep 612.{tag} >/dev/null 2>&1 &"], check=True)
+
+
+class DaemonisingPlanner(Planner):
+    """Daemonises a ``sleep`` (:func:`daemonise`), then returns (``then="return"``), ignores its time limit
+    (``"hang"``) or dies from a segmentation fault (``"crash"``)."""
+
+    def __init__(self, tag: str, then: str = "return") -> None:
+        self.tag = tag
+        self.then = then
+
+    def solve(self, problem: Problem) -> PlanResult:
+        daemonise(self.tag)
+        if self.then == "hang":
+            time.sleep(3600)
+        elif self.then == "crash":
+            ctypes.string_at(0)
+        return PlanResult("failed", planning_time_s=0.0)

@@ -132,7 +132,8 @@ def test_threshold_is_inclusive_and_rows_are_flipped(tmp_path: Path) -> None:
     assert image_occupancy(tmp_path / "t.png", occupancy_threshold=1.0).all()
 
 
-def test_environment_orientation_and_cell_size(tmp_path: Path, point: Robot) -> None:
+def test_environment_orientation_and_cell_size(data_dir: Path, point: Robot) -> None:
+    tmp_path = data_dir
     values = np.full((4, 6), 255, dtype=np.uint8)
     values[0, 5] = 0  # top-right pixel dark
     Image.fromarray(values, mode="L").save(tmp_path / "corner.png")

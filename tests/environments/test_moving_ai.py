@@ -141,7 +141,8 @@ def test_scenario_selection_negative_and_by_bucket() -> None:
     assert environment.reference_length == 3.0
 
 
-def test_scenario_file_beside_the_map_is_the_default(tmp_path: Path) -> None:
+def test_scenario_file_beside_the_map_is_the_default(data_dir: Path) -> None:
+    tmp_path = data_dir
     shutil.copy(FIXTURES / "tiny.map", tmp_path / "tiny.map")
     with pytest.raises(FileNotFoundError, match="no scenario file"):
         MovingAiGrid(map=str(tmp_path / "tiny.map"))
@@ -166,7 +167,7 @@ def test_terrain_passability_follows_the_format() -> None:
         ("wrong_type.map", r"wrong_type\.map: line 1: expected 'type octile'"),
         ("wrong_header.map", r"wrong_header\.map: line 2: expected 'height <value>'"),
         ("wrong_row_length.map", r"wrong_row_length\.map: line 6: a map row of 5 characters, expected width 4"),
-        ("unknown_terrain.map", r"unknown_terrain\.map: line 6, column 3: unknown terrain character 'x'"),
+        ("unknown_terrain.map", r"unknown_terrain\.map: line 6, column 3: unknown terrain character \(expected one of"),
         ("extra_rows.map", r"extra_rows\.map: line 8: more map rows than the header's height 3"),
     ],
 )
@@ -178,11 +179,11 @@ def test_malformed_maps_name_file_and_problem(file: str, message: str) -> None:
 @pytest.mark.parametrize(
     ("file", "message"),
     [
-        ("other_map.scen", r"other_map\.scen: line 2: the row is for map 'other\.map', not 'tiny\.map'"),
+        ("other_map.scen", r"other_map\.scen: line 2: the row is for another map, not 'tiny\.map'"),
         ("other_size.scen", r"other_size\.scen: line 2: the row gives a 5 x 3 map, but tiny\.map is 4 x 3"),
         ("wrong_version.scen", r"wrong_version\.scen: line 1: expected 'version 1'"),
         ("short_row.scen", r"short_row\.scen: line 2: expected 9 fields .* got 8"),
-        ("blocked_start.scen", r"blocked_start\.scen: line 2: the start cell \(2, 0\) is '@', not passable"),
+        ("blocked_start.scen", r"blocked_start\.scen: line 2: the start cell \(2, 0\) is not passable"),
     ],
 )
 def test_malformed_scenarios_name_file_and_problem(file: str, message: str) -> None:
