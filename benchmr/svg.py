@@ -82,7 +82,7 @@ def parse_transform(text: str, where: str = "transform") -> np.ndarray:
     while position < len(text):
         match = _TRANSFORM.match(text, position)
         if match is None:
-            raise SvgError(f"{where}: cannot read the transform {text!r} from character {position}")
+            raise SvgError(f"{where}: cannot read the transform attribute from character {position}")
         name, arguments = match.group(1), [float(v) for v in _NUMBER.findall(match.group(2))]
         matrix = matrix @ _transform_matrix(name, arguments, where)
         position = match.end()
@@ -115,11 +115,11 @@ def parse_path_data(d: str, where: str = "path") -> list[np.ndarray]:
         elif not command:
             raise SvgError(f"{where}: path data must start with a move command (M or m), got a number")
         elif command in "Zz":
-            raise SvgError(f"{where}: numbers after a close command (Z/z) in path data {d!r}")
+            raise SvgError(f"{where}: numbers after a close command (Z/z) in the path data")
         arity = 1 if command in "HhVv" else 2
         operands = tokens[index : index + arity]
         if len(operands) < arity or not all(isinstance(v, float) for v in operands):
-            raise SvgError(f"{where}: command {command!r} needs {arity} number(s) in path data {d!r}")
+            raise SvgError(f"{where}: command {command!r} needs {arity} number(s) in the path data")
         values = [float(v) for v in operands]
         index += arity
         relative = command.islower()
@@ -162,7 +162,7 @@ def _tokenize_path(d: str, where: str) -> list[str | float]:
         elif number is not None:
             tokens.append(float(number))
         elif other is not None:
-            raise SvgError(f"{where}: unexpected character {other!r} in path data")
+            raise SvgError(f"{where}: unexpected character in the path data (expected M, L, H, V, Z and numbers)")
     return tokens
 
 
@@ -262,7 +262,7 @@ def _length(element: ET.Element, key: str, where: str, default: float | None) ->
         return default
     match = _NUMBER.fullmatch(text.strip().removesuffix("px"))
     if match is None:
-        raise SvgError(f"{where}: attribute {key}={text!r} is not a number in user units")
+        raise SvgError(f"{where}: attribute {key!r} is not a number in user units")
     return float(text.strip().removesuffix("px"))
 
 

@@ -13,10 +13,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import Composer
 
 from benchmr.data_files import DATA_DIR, DataPathError, resolve_data_file
 from benchmr.run import run
-from conftest import Composer
 
 CANARY = "CANARY-7f3a9c-do-not-publish"
 QUICK = ("planner=rrt", "time_limit=0.1")
@@ -67,7 +67,8 @@ def test_a_bad_file_inside_is_reported_without_quoting_it(compose_run: Composer,
     """A file inside that benchmr cannot read: the message names the file and what was expected, not its bytes."""
     shutil.copy(paper.parent / "outside" / "secret.map", paper / "maps" / "bad.map")
     shutil.copy(paper.parent / "outside" / "secret.mprim", paper / "maps" / "bad.mprim")
-    for overrides in (("env=moving_ai", "env.map=maps/bad.map"), ("planner=arastar", "planner.primitives=maps/bad.mprim")):
+    for overrides in (("env=moving_ai", "env.map=maps/bad.map"),
+                      ("planner=arastar", "planner.primitives=maps/bad.mprim")):
         cfg, choices = compose_run(*QUICK, *overrides)
         record = run(cfg, choices, paper / "out")
         assert record["status"] == "error" and "bad." in record["message"]

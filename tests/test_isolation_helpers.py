@@ -13,12 +13,12 @@ import uuid
 from pathlib import Path
 
 import pytest
+from conftest import Composer
 from fakes import daemonise
 from omegaconf import OmegaConf, open_dict
 
 from benchmr.app import run_job
 from benchmr.isolation import Runner, run_isolated
-from conftest import Composer
 
 
 def _tag() -> str:
@@ -107,6 +107,8 @@ def test_the_memory_limit_never_exceeds_the_inherited_hard_limit(tmp_path: Path)
     from benchmr.run import default_memory_limit_gib
 
     automatic = default_memory_limit_gib()
+    if automatic < 4.0:
+        pytest.skip(f"the automatic limit ({automatic} GiB) leaves no room below it for a run (~3 GiB)")
     hard = int(min(automatic * 0.75, 6.0) * 2**30)  # below the automatic limit, above what a run needs
     assert hard < automatic * 2**30
     arguments = ["planner=rrt", "env=random_indoor", "time_limit=0.2", f"hydra.run.dir={tmp_path}/run"]
