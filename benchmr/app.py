@@ -26,7 +26,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
-from benchmr.data_files import command_line_data_dirs, set_data_dirs
+from benchmr.data_files import DATA_DIRS_KEY, command_line_data_dirs, read_data_dirs
 from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
@@ -100,11 +100,6 @@ def known_keys_violation(cfg: DictConfig) -> str | None:
     return None
 
 
-#: the run-control key that names folders a run may read data files from besides the working directory and the
-#: shipped data; only the command line may set it (a shared experiment file or component YAML must not widen it)
-DATA_DIRS_KEY = "control.data_dirs"
-
-
 def data_dirs_violation(cfg: DictConfig) -> str | None:
     """Why ``control.data_dirs`` is refused, or None: its value must be what the command line gave (what
     :func:`main` read from ``sys.argv``), never one that a config file set."""
@@ -119,27 +114,6 @@ def data_dirs_violation(cfg: DictConfig) -> str | None:
                 f"({DATA_DIRS_KEY}=[FOLDER,...]); a config file (an experiment file or a component YAML) set it to "
                 f"{OmegaConf.to_container(folders) if OmegaConf.is_list(folders) else folders!r}")
     return None
-
-
-def command_line_folders(arguments: list[str]) -> list[str] | None:
-    """The folders ``control.data_dirs=[...]`` names in ``arguments`` (the command line), None if it is not
-    there. Raises ConfigError for a value that is not a folder or a list of them (a sweep ``a,b`` included)."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
-
-    wanted = [a for a in arguments if a.lstrip("+~").partition("=")[0] == DATA_DIRS_KEY]
-    if not wanted:
-        return None
-    try:
-        override = OverridesParser.create().parse_overrides(wanted[-1:])[0]
-    except HydraException as exc:
-        raise ConfigError(f"{DATA_DIRS_KEY}: {str(exc).splitlines()[0]}") from None
-    value = None if override.is_sweep_override() else override.value()
-    folders = [value] if isinstance(value, str) else value
-    if not isinstance(folders, list) or not all(isinstance(folder, str) for folder in folders):
-        raise ConfigError(f"{DATA_DIRS_KEY}: expected a folder or a list of folders ({DATA_DIRS_KEY}=[A,B]), got "
-                          f"{wanted[-1].partition('=')[2]!r}")
-    return folders
 
 
 @cache
@@ -402,11 +376,10 @@ def main() -> None:
         overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]
         position = overrides[-1] + 2 if overrides else len(sys.argv)
         sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
-    try:
-        set_data_dirs(command_line_folders(arguments) or [])  # the only source of control.data_dirs
-    except ConfigError as exc:
-        print(f"benchmr: {exc}", file=sys.stderr)
-        raise SystemExit(2) from None
+    refused = read_data_dirs(arguments)  # the only source of control.data_dirs
+    if refused is not None:
+        print(f"benchmr: {refused}", file=sys.stderr)
+        raise SystemExit(2)
     signal.signal(signal.SIGTERM, _terminate)
     try:
         _hydra_main()

@@ -307,8 +307,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     from hydra.errors import HydraException
 
     from benchmr.components import CONF_DIR, GROUPS, ConfigError
+    from benchmr.data_files import read_data_dirs
 
     overrides = list(sys.argv[1:] if argv is None else argv)
+    refused = read_data_dirs(overrides)
+    if refused is not None:
+        print(f"benchmr-check: {refused}", file=sys.stderr)
+        return 2
     named = [o.split("=", 1)[0].lstrip("+") for o in overrides if "=" in o and "." not in o.split("=", 1)[0]]
     groups = [g for g in GROUPS if g in named] or list(GROUPS)
     try:

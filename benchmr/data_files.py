@@ -11,10 +11,14 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
+
+#: the run-control key that names folders a run may read data files from besides the working directory and the
+#: shipped data; only the command line may set it (a shared experiment file or component YAML must not widen it)
+DATA_DIRS_KEY = "control.data_dirs"
 
 #: the environment variable that carries ``control.data_dirs`` from the command line to a sweep's workers (a JSON
 #: list of absolute folders); benchmr's ``main`` sets it from ``sys.argv`` only
@@ -49,6 +53,29 @@ def set_data_dirs(folders: Iterable[str | Path]) -> None:
     """Record the folders the command line names (``control.data_dirs``) for this process and the processes it
     starts (a sweep's workers, cluster jobs): called by benchmr's ``main`` with what ``sys.argv`` holds."""
     os.environ[DATA_DIRS_VARIABLE] = json.dumps([str(Path(folder).expanduser().resolve()) for folder in folders])
+
+
+def read_data_dirs(arguments: Sequence[str]) -> str | None:
+    """Take ``control.data_dirs=[...]`` from the command line ``arguments`` (``sys.argv[1:]`` of benchmr's
+    commands) for this process and those it starts (:func:`set_data_dirs`; none given: none); return why its value
+    is refused (one line), else None. A sweep of folders (``a,b``) is refused: give a list, ``[a,b]``."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    wanted = [a for a in arguments if a.lstrip("+~").partition("=")[0] == DATA_DIRS_KEY]
+    folders: object = []
+    if wanted:
+        try:
+            override = OverridesParser.create().parse_overrides(wanted[-1:])[0]
+        except HydraException as exc:
+            return f"{DATA_DIRS_KEY}: {str(exc).splitlines()[0]}"
+        value = None if override.is_sweep_override() else override.value()
+        folders = [value] if isinstance(value, str) else value
+    if not isinstance(folders, list) or not all(isinstance(folder, str) for folder in folders):
+        return (f"{DATA_DIRS_KEY}: expected a folder or a list of folders ({DATA_DIRS_KEY}=[A,B]), got "
+                f"{wanted[-1].partition('=')[2]!r}")
+    set_data_dirs(folders)
+    return None
 
 
 def data_roots() -> tuple[Path, ...]:

@@ -125,4 +125,15 @@ def _hydra_main(cfg: DictConfig) -> None:
 
 def main() -> None:
     """Console entry point ``benchmr-show``."""
+    import sys
+
+    from benchmr.data_files import read_data_dirs
+
+    refused = read_data_dirs(sys.argv[1:])
+    if refused is not None:
+        raise SystemExit(f"benchmr-show: {refused}")
     _hydra_main()
+
+
+if __name__ == "__main__":
+    main()

@@ -121,3 +121,25 @@ def test_an_experiment_file_that_points_a_map_outside_is_named(paper: Path) -> N
     assert result.returncode == 2 and record["status"] == "error"
     assert record["message"].startswith("sweeps/leak.yaml: env.map: '../outside/secret.map'"), record["message"]
     assert CANARY not in json.dumps(record) and CANARY not in result.stdout + result.stderr
+
+
+def test_a_sweep_of_folders_is_refused_on_the_command_line(paper: Path) -> None:
+    result = _benchmr(paper, "-m", *QUICK, "control.data_dirs=/a,/b")
+    assert result.returncode == 2
+    assert result.stderr.strip() == ("benchmr: control.data_dirs: expected a folder or a list of folders "
+                                     "(control.data_dirs=[A,B]), got '/a,/b'")
+
+
+def test_benchmr_show_and_check_read_control_data_dirs_from_their_command_line(paper: Path) -> None:
+    outside = paper.parent / "outside"
+    shutil.copy(DATA_DIR / "moving_ai_scenarios" / "Berlin_0_256.map", outside / "berlin.map")
+    shutil.copy(DATA_DIR / "moving_ai_scenarios" / "Berlin_0_256.map.scen", outside / "berlin.map.scen")
+    (outside / "berlin.map.scen").write_text((outside / "berlin.map.scen").read_text()
+                                             .replace("Berlin_0_256.map", "berlin.map"))
+    environment = {k: v for k, v in os.environ.items() if k != "BENCHMR_DATA_DIRS"}
+    arguments = ["env=moving_ai", f"env.map={outside}/berlin.map", "show.output=shown.png"]
+    for command, ok in (([], False), ([f"control.data_dirs=[{outside}]"], True)):
+        shown = subprocess.run([sys.executable, "-m", "benchmr.show", *arguments, *command], capture_output=True,
+                               text=True, cwd=paper, env=environment, timeout=600)
+        assert (shown.returncode == 0) == ok, shown.stderr
+        assert ok or "outside the folders benchmr reads data from" in shown.stderr
