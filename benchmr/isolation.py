@@ -382,7 +382,6 @@ class Runner:
         self._requests = -1
         self._results = -1
         self._crash_log: BinaryIO | None = None
-        self._born: int | None = None  # the child's start time (clock ticks since boot)
 
     @property
     def alive(self) -> bool:
@@ -412,7 +411,7 @@ class Runner:
                     raise
         messages, ended = _wait(self._results, started, hard_limit_s, post)
         elapsed = time.perf_counter() - started
-        exitcode, stack = self._end() if ended != "result" else (None, "")
+        exitcode, stack = self._end(stray=True) if ended != "result" else (None, "")
         outcome, reusable = _interpret(messages, ended, exitcode, stack, elapsed, hard_limit_s, post, memory_limit)
         if ended == "result" and not reusable:
             self._end()
@@ -449,13 +448,15 @@ class Runner:
         with contextlib.suppress(OSError):
             os.setpgid(pid, pid)
         _runner_pids.add(pid)
-        self._born = _start_time(pid)
         self._pid, self._memory_limit = pid, memory_limit
         self._requests, self._results, self._crash_log = requests_out, results_in, crash_log
         self.started += 1
 
-    def _end(self) -> tuple[int | None, str]:
-        """Kill the child with its process group; return its exit code and what its crash log holds."""
+    def _end(self, stray: bool = False) -> tuple[int | None, str]:
+        """Kill the child with its process group; return its exit code and what its crash log holds. ``stray``:
+        a call did not end with a result (a limit, a crash), so what it started may still run, below the child
+        or, if the child died, handed up to this process: find and kill it (a scan of /proc). A child that
+        answered has killed what its call started itself."""
         pid, crash_log = self._pid, self._crash_log
         self._pid, self._crash_log = None, None
         for descriptor in (self._requests, self._results):
@@ -464,12 +465,14 @@ class Runner:
         self._requests = self._results = -1
         exitcode = None
         if pid is not None:
-            _kill_below(pid)  # what a call started and left running is below the child (a subreaper)
+            born = _start_time(pid) if stray else None  # readable until it is reaped
+            if born is not None:
+                _kill_below(pid)  # what the call started and left running is below the child (a subreaper)
             _kill_group(pid)
             exitcode = _exitcode(_reap(pid))
             _runner_pids.discard(pid)
-            if self._born is not None:
-                _end_adopted(self._born)  # the orphans of a child that died before it could be killed
+            if born is not None:
+                _end_adopted(born)  # the orphans of a child that died before it could be killed
         stack = ""
         if crash_log is not None:
             stack = _read_log(crash_log)
