@@ -26,13 +26,14 @@ import numpy as np
 from numba import njit
 
 from benchmr.dynamics.models import BENCHMR_BOUND, INTEGRATION_STEP, KinematicCarModel, KinematicSingleTrackModel, Model
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerFunction, SteerKernel
+from benchmr.steering.base import CompiledSteer, CurvePieces, NearestMetric, SteerFunction, SteerKernel
 from benchmr.steering.reeds_shepp import (
     NO_PATH,
     ZERO,
     _pose_on,
     reeds_shepp_distance,
     reeds_shepp_interpolate,
+    reeds_shepp_pieces,
     reeds_shepp_sample,
     reeds_shepp_word,
 )
@@ -103,6 +104,10 @@ class PropagationSteer(CompiledSteer):
 
     def kernel(self) -> SteerKernel:
         return self._kernel
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """The Reeds-Shepp word of radius ``curve_radius`` a geometric planner's motion a→b drives."""
+        return reeds_shepp_pieces(a, b, self.curve_radius)
 
     @property
     def nearest_metric(self) -> NearestMetric:

@@ -10,6 +10,10 @@ Two layers:
   (:class:`SteerKernel`); native planners and the planning core's motion check call those kernels from compiled
   code, never Python per state.
 
+A steer function of benchmr's own also says what its curve a→b *is* (:meth:`SteerFunction.pieces`): the word and
+its pieces (:class:`CurvaturePiece`, :class:`PosePiece`) that an independent tool integrates to rebuild the same
+curve, computed by the same kernels the motion check samples; the run record stores them per edge.
+
 Every steer function names the OMPL-free description of the metric an OMPL planner should sample and search
 nearest neighbours in (:class:`NearestMetric`); only the OMPL backend turns it into an OMPL state space.
 """
@@ -48,6 +52,69 @@ class NearestMetric(NamedTuple):
         radius = "" if self.turning_radius is None else f"r={self.turning_radius:g} m"
         parts = [p for p in (radius, "exact" if self.exact else "approximates the steer distance") if p]
         return f"{self.kind}({', '.join(parts)})"
+
+
+PieceType = Literal["L", "S", "R", "clothoid"]
+
+
+class CurvaturePiece(NamedTuple):
+    """A piece of a curve along which the curvature changes linearly with the distance driven.
+
+    With ``s`` the distance driven into the piece (0 ≤ s ≤ |length|) and ``d`` the sign of ``length``, the pose
+    follows ``x' = d·cos θ``, ``y' = d·sin θ``, ``θ' = d·κ(s)`` with ``κ(s) = curvature + sharpness·s``: a circular
+    arc (``L``/``R``: sharpness 0), a straight (``S``: curvature and sharpness 0) or a clothoid.
+
+    Attributes:
+        type: ``L`` (left arc), ``S`` (straight), ``R`` (right arc) or ``clothoid``.
+        length: the distance driven (m), negative when driven in reverse.
+        curvature: the signed steering curvature at the piece's start (1/m, + left): a reversing left arc turns
+            the heading clockwise.
+        sharpness: the curvature's change per metre driven (1/m²).
+    """
+
+    type: PieceType
+    length: float
+    curvature: float
+    sharpness: float = 0.0
+
+    def to_record(self) -> dict[str, Any]:
+        """The piece as the record stores it."""
+        return {"type": self.type, "length": float(self.length), "curvature": float(self.curvature),
+                "sharpness": float(self.sharpness)}
+
+
+class PosePiece(NamedTuple):
+    """A blend from the previous pose to ``end``: the position on a straight segment and the heading along its
+    shortest arc, both at constant rates, so the pose at fraction t of the piece is the blend at t (``linear``: the
+    whole curve; ``posq``: one segment between roll-out states, the curve's fractions shared among its pieces in
+    proportion to their straight lengths).
+
+    Attributes:
+        end: the pose ``(x m, y m, yaw rad)`` the piece ends at.
+    """
+
+    end: tuple[float, float, float]
+
+    def to_record(self) -> dict[str, Any]:
+        """The piece as the record stores it."""
+        return {"type": "pose", "end": [float(v) for v in self.end]}
+
+
+Piece = CurvaturePiece | PosePiece
+
+
+class CurvePieces(NamedTuple):
+    """What a steer function's curve a→b is: driven from ``a``, its pieces in order end at ``b`` (to rounding).
+
+    Attributes:
+        word: the steer function's name of the curve's word (e.g. Reeds-Shepp ``L+R-S-L-``), or None.
+        pieces: the pieces (see :class:`CurvaturePiece`, :class:`PosePiece`).
+        parameters: the values that define the curve family (turning radius m, κ 1/m, σ 1/m², gains, ...).
+    """
+
+    word: str | None
+    pieces: list[Piece]
+    parameters: dict[str, float]
 
 
 class SteerKernel(NamedTuple):
@@ -95,6 +162,12 @@ class SteerFunction(ABC):
     @abstractmethod
     def interpolate(self, a: np.ndarray, b: np.ndarray, fractions: np.ndarray) -> np.ndarray:
         """Poses at the given fractions in [0, 1] of the curve from ``a`` to ``b``; ``(len(fractions), 3)``."""
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """The curve a→b as pieces an independent tool can drive (see :class:`CurvePieces`), computed by the same
+        function the motion check samples; None when this steer function does not say (a plug-in's default) or
+        when there is no curve a→b."""
+        return None
 
     def curve(self, a: np.ndarray, b: np.ndarray, max_step: float, rotation_radius: float = 0.0) -> np.ndarray:
         """The curve a→b sampled so that consecutive poses differ by at most ``max_step`` (m).
@@ -173,17 +246,17 @@ class CompiledSteer(SteerFunction):
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
         kernel = self.kernel()
-        return float(kernel.distance(_pose(a), _pose(b), kernel.params))
+        return float(kernel.distance(as_pose(a), as_pose(b), kernel.params))
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, fractions: np.ndarray) -> np.ndarray:
         kernel = self.kernel()
         fractions = np.ascontiguousarray(np.asarray(fractions, dtype=float).reshape(-1))
-        return np.asarray(kernel.interpolate(_pose(a), _pose(b), fractions, kernel.params))
+        return np.asarray(kernel.interpolate(as_pose(a), as_pose(b), fractions, kernel.params))
 
     def curve(self, a: np.ndarray, b: np.ndarray, max_step: float, rotation_radius: float = 0.0) -> np.ndarray:
         """The kernel's own sampling (one curve computation), poses only."""
         kernel = self.kernel()
-        samples = kernel.sample(_pose(a), _pose(b), float(max_step), float(rotation_radius), kernel.params)
+        samples = kernel.sample(as_pose(a), as_pose(b), float(max_step), float(rotation_radius), kernel.params)
         return np.ascontiguousarray(samples[:, :3])
 
 
@@ -198,7 +271,8 @@ def positive_length(value: object, key: str, who: str) -> float:
     return length
 
 
-def _pose(value: np.ndarray) -> np.ndarray:
+def as_pose(value: np.ndarray) -> np.ndarray:
+    """``value`` as a contiguous float64 pose ``[x m, y m, yaw rad]``; ``ValueError`` for another shape."""
     pose = np.ascontiguousarray(value, dtype=np.float64).reshape(-1)
     if pose.shape != (3,):
         raise ValueError(f"a pose is [x, y, yaw] (m, m, rad), got shape {np.shape(value)}")

@@ -32,7 +32,7 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel
+from benchmr.steering.base import CompiledSteer, CurvaturePiece, CurvePieces, NearestMetric, SteerKernel, as_pose
 
 TWO_PI = 2.0 * math.pi
 #: deflections this close to 2π (rad) are rounding errors of a zero deflection
@@ -706,6 +706,25 @@ class ContinuousCurvatureSteer(CompiledSteer):
     def kernel(self) -> SteerKernel:
         return self._kernel
 
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """The shortest word a→b (the one the kernels sample, :func:`solved_path`) as clothoids, arcs and
+        straights; word letters per turn or straight with its direction (e.g. ``L+S+R+``)."""
+        start, end = as_pose(a), as_pose(b)
+        params = self._kernel.params
+        rows = solved_path(start, end, _words(params), params)
+        parameters = {"kappa": self.kappa, "sigma": self.sigma}
+        if len(rows) == 0:
+            return None if math.isinf(word_distance(start, end, _words(params), params)) else \
+                CurvePieces(None, [], parameters)
+        pieces: list[CurvaturePiece] = []
+        word = ""
+        for row in rows:
+            side, direction, length = float(row[R_SIDE]), float(row[R_DIR]), float(row[R_LEN])
+            letter = "S" if row[R_KIND] == STRAIGHT else ("L" if side > 0 else "R")
+            word += letter + ("+" if direction > 0 else "-")
+            pieces.extend(_element_pieces(row, side, direction, length, self.kappa, self.sigma, params))
+        return CurvePieces(word, pieces, parameters)
+
     @property
     def nearest_metric(self) -> NearestMetric:
         """Reeds-Shepp (or Dubins) of radius 1/κ: a lower bound of the CC length, not equal to it."""
@@ -717,3 +736,28 @@ class ContinuousCurvatureSteer(CompiledSteer):
         a = np.ascontiguousarray(a, dtype=float)
         b = np.ascontiguousarray(b, dtype=float)
         return np.asarray(word_states(a, b, float(max_step), 0.0, _words(self._kernel.params), self._kernel.params))
+
+
+def _element_pieces(row: np.ndarray, side: float, direction: float, length: float, kappa: float, sigma: float,
+                    params: np.ndarray) -> list[CurvaturePiece]:
+    """One solved element (a row of :func:`solved_path`) as the pieces :func:`element_state` drives."""
+    if row[R_KIND] == STRAIGHT:
+        return [CurvaturePiece("S", direction * length, 0.0)]
+    if row[R_KS] == 0.0 and row[R_KE] == 0.0 and row[R_VALUE] < params[P_DMIN]:  # elementary turn
+        sharp = float(row[R_ELEM])
+        if sharp == 0.0:
+            return [CurvaturePiece("S", direction * length, 0.0)]
+        half = 0.5 * length
+        return [CurvaturePiece("clothoid", direction * half, 0.0, side * sharp),
+                CurvaturePiece("clothoid", direction * half, side * sharp * half, -side * sharp)]
+    up = float(params[P_CLOTHOID]) if row[R_KS] == 0.0 else 0.0
+    down = float(params[P_CLOTHOID]) if row[R_KE] == 0.0 else 0.0
+    arc = length - up - down
+    pieces = []
+    if up > 0.0:
+        pieces.append(CurvaturePiece("clothoid", direction * up, 0.0, side * sigma))
+    if arc > 0.0:
+        pieces.append(CurvaturePiece("L" if side > 0 else "R", direction * arc, side * kappa))
+    if down > 0.0:
+        pieces.append(CurvaturePiece("clothoid", direction * down, side * kappa, -side * sigma))
+    return pieces

@@ -25,7 +25,15 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel, positive_length
+from benchmr.steering.base import (
+    CompiledSteer,
+    CurvaturePiece,
+    CurvePieces,
+    NearestMetric,
+    SteerKernel,
+    as_pose,
+    positive_length,
+)
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
@@ -407,6 +415,17 @@ class DubinsSteer(CompiledSteer):
 
     def kernel(self) -> SteerKernel:
         return self._kernel
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """OMPL's word a→b (the one the kernels sample) as three arcs and straights, lengths in metres."""
+        radius = self.turning_radius
+        word, *lengths = dubins_word(as_pose(a), as_pose(b), radius)
+        if not sum(lengths) < NO_PATH:
+            return None
+        name = WORDS[word]
+        pieces = [CurvaturePiece(letter, radius * length, float(TURNS[word, i]) / radius)  # type: ignore[arg-type]
+                  for i, (letter, length) in enumerate(zip(name, lengths, strict=True))]
+        return CurvePieces(name, pieces, {"turning_radius": radius})
 
     @property
     def nearest_metric(self) -> NearestMetric:

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel
+from benchmr.steering.base import CompiledSteer, CurvePieces, NearestMetric, PosePiece, SteerKernel, as_pose
 
 #: weight (m/rad) of the heading change in the SE(2) metric (OMPL's SE2StateSpace uses 0.5)
 HEADING_WEIGHT = 0.5
@@ -82,6 +82,12 @@ class LinearSteer(CompiledSteer):
 
     def kernel(self) -> SteerKernel:
         return self._kernel
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """One blend to ``b`` (the heading along the shortest arc)."""
+        end = as_pose(b)
+        return CurvePieces(None, [PosePiece((float(end[0]), float(end[1]), float(end[2])))],
+                           {"heading_weight": HEADING_WEIGHT})
 
     @property
     def nearest_metric(self) -> NearestMetric:

@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel
+from benchmr.steering.base import CompiledSteer, CurvePieces, NearestMetric, PosePiece, SteerKernel, as_pose
 
 # params layout
 K_ALPHA, K_BETA, K_RHO, K_V, V_MAX, RHO_END, DT, AXIS, MAX_STEPS = range(9)
@@ -212,6 +212,18 @@ class PosqSteer(CompiledSteer):
 
     def kernel(self) -> SteerKernel:
         return self._kernel
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        """The roll-out a→b as one blend per integration step, then the closing blend to ``b``; None when the
+        roll-out hits ``max_steps`` (no curve)."""
+        start, end = as_pose(a), as_pose(b)
+        params = self._kernel.params
+        if not np.isfinite(posq_distance(start, end, params)):
+            return None
+        points, _ = _polyline(start, end, params)
+        pieces = [PosePiece((float(x), float(y), float(yaw))) for x, y, yaw in points[1:, :3]]
+        names = ("k_alpha", "k_beta", "k_rho", "k_v", "v_max", "rho_end", "dt", "axis_length", "max_steps")
+        return CurvePieces(None, list(pieces), {name: float(value) for name, value in zip(names, params, strict=True)})
 
     @property
     def nearest_metric(self) -> NearestMetric:

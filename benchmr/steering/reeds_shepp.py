@@ -20,7 +20,15 @@ import math
 import numpy as np
 from numba import njit
 
-from benchmr.steering.base import CompiledSteer, NearestMetric, SteerKernel, positive_length
+from benchmr.steering.base import (
+    CompiledSteer,
+    CurvaturePiece,
+    CurvePieces,
+    NearestMetric,
+    SteerKernel,
+    as_pose,
+    positive_length,
+)
 from benchmr.steering.dubins import _ompl_yaw, _wrap
 
 TWO_PI = 2.0 * math.pi
@@ -364,6 +372,19 @@ def reeds_shepp_sample(a: np.ndarray, b: np.ndarray, max_step: float, rotation_r
     return out
 
 
+def reeds_shepp_pieces(a: np.ndarray, b: np.ndarray, radius: float) -> CurvePieces | None:
+    """OMPL's Reeds-Shepp word a→b for turning radius ``radius`` (m), the one the kernels sample, as its arcs and
+    straights (signed lengths in metres; a word's zero-length segments are kept); None when there is no word."""
+    word_type, *lengths, total = reeds_shepp_word(as_pose(a), as_pose(b), radius)
+    if not total < NO_PATH:
+        return None
+    name = WORD_NAMES[word_type]
+    pieces = [CurvaturePiece(letter, radius * lengths[i], float(TURNS[word_type, i]) / radius)  # type: ignore[arg-type]
+              for i, letter in enumerate(name)]
+    word = "".join(f"{piece.type}{'-' if piece.length < 0.0 else '+'}" for piece in pieces)
+    return CurvePieces(word, pieces, {"turning_radius": radius})
+
+
 class ReedsSheppSteer(CompiledSteer):
     """Reeds-Shepp curves (forward and reverse) of minimum turning radius ``turning_radius`` (m), equal to OMPL's
     ``ReedsSheppStateSpace(turning_radius)``; ``distance`` is the path length (m)."""
@@ -380,6 +401,9 @@ class ReedsSheppSteer(CompiledSteer):
 
     def kernel(self) -> SteerKernel:
         return self._kernel
+
+    def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
+        return reeds_shepp_pieces(a, b, self.turning_radius)
 
     @property
     def nearest_metric(self) -> NearestMetric:
