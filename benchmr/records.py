@@ -34,7 +34,9 @@ from benchmr.metrics.definitions import MetricMapping
 
 SCHEMA_VERSION = 3
 #: the keys of ``paths.raw`` and ``paths.smoothed``
-PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls")
+PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls", "edges")
+#: the keys of one entry of ``paths.*.edges`` (see :func:`benchmr.core.path.edge_records`)
+EDGE_FIELDS = ("steer", "start", "end", "distance", "word", "parameters", "pieces")
 #: path kinds (:mod:`benchmr.core.path`); null when there is no path
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
@@ -66,7 +68,14 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
               "empty, directions +1/-1 per pose); poses as [[x m, y m, yaw rad], ...]; controls: for a forward-"
               "propagated trajectory the control sequence that drives it, [[u_1, ..., u_m, duration s], ...] in "
               "the model's units (steer=kinematic_car: v m/s, δ rad; kinematic_single_track: a m/s², δ̇ rad/s), "
-              "else empty; kind null and empty lists when there is no path"),
+              "else empty; kind null and empty lists when there is no path; edges: for kind 'waypoints' the curve "
+              "of each edge between the exact (unrounded) waypoints, as the motion check sampled it: [{steer, "
+              "start, end (poses), distance (m, the steer function's), word (e.g. Reeds-Shepp 'L+R-S-L-', or "
+              "null), parameters (turning_radius m, kappa 1/m, sigma 1/m^2, ...), pieces}], a piece either {type "
+              "L|S|R|clothoid, length (m, negative in reverse), curvature (1/m at its start, + left), sharpness "
+              "(1/m^2)} or {type pose, end: [x, y, yaw]} (position straight, heading along its shortest arc); "
+              "edges null when the steer function does not describe its curves, for trajectories and when there is "
+              "no path: then trajectory is the authoritative path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
                    "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
     "config": ("object", "the resolved configuration that ran"),
@@ -170,6 +179,8 @@ def read_record(path: Path) -> dict[str, Any]:
     while version in UPGRADES:
         record = UPGRADES[version](record)
         version = record["schema_version"]
+    if version == SCHEMA_VERSION:
+        record = _add_edges(record)  # records of this version written before paths had edges (unchanged otherwise)
     if version != SCHEMA_VERSION:
         raise RecordError(f"{path}: schema_version {version!r}, but this benchmr reads version {SCHEMA_VERSION}")
     try:
@@ -183,14 +194,15 @@ Rows = list[list[float]] | np.ndarray
 
 
 def path_record(kind: str | None = None, waypoints: Rows | None = None, trajectory: Rows | None = None,
-                directions: list[float] | np.ndarray | None = None, controls: Rows | None = None) -> dict[str, Any]:
-    """One entry of ``paths`` (rows, see :func:`path_rows`, or arrays, see :func:`path_array`); no arguments:
-    no path."""
+                directions: list[float] | np.ndarray | None = None, controls: Rows | None = None,
+                edges: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """One entry of ``paths`` (rows, see :func:`path_rows`, or arrays, see :func:`path_array`; ``edges``: see
+    :func:`benchmr.core.path.edge_records`, None when not known); no arguments: no path."""
     def given(value: Any) -> Any:
         return [] if value is None else value
 
     return {"kind": kind, "waypoints": given(waypoints), "trajectory": given(trajectory),
-            "directions": given(directions), "controls": given(controls)}
+            "directions": given(directions), "controls": given(controls), "edges": edges}
 
 
 def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:
@@ -211,6 +223,15 @@ def _upgrade_2(record: dict[str, Any]) -> dict[str, Any]:
         if isinstance(path, dict):
             path["controls"] = []
     record["schema_version"] = 3
+    return record
+
+
+def _add_edges(record: dict[str, Any]) -> dict[str, Any]:
+    """Paths gained ``edges``; a record written before stored no curves (null: its trajectory is authoritative)."""
+    for variant in ("raw", "smoothed"):
+        path = record.get("paths", {}).get(variant)
+        if isinstance(path, dict):
+            path.setdefault("edges", None)
     return record
 
 
@@ -270,6 +291,10 @@ def validate_record(record: Mapping[str, Any]) -> None:
             raise RecordError(f"paths.{variant} should be an object with {', '.join(PATH_FIELDS)}")
         if path["kind"] not in (None, *PATH_KINDS):
             raise RecordError(f"paths.{variant}.kind {path['kind']!r} is not null or one of {PATH_KINDS}")
+        edges = path["edges"]
+        if edges is not None and not (isinstance(edges, list)
+                                      and all(isinstance(e, dict) and set(e) == set(EDGE_FIELDS) for e in edges)):
+            raise RecordError(f"paths.{variant}.edges should be null or a list of {{{', '.join(EDGE_FIELDS)}}}")
     for entry in record["progress"]:
         if not (isinstance(entry, dict) and set(entry) == {"time", "best_cost"}):
             raise RecordError(f"progress entries must be {{time, best_cost}}, got {entry!r}")

@@ -38,7 +38,7 @@ from benchmr.backends.base import Backend
 from benchmr.components import GROUPS, ConfigError, build, prepare
 from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
-from benchmr.core.path import Trajectory, WaypointPath
+from benchmr.core.path import Trajectory, WaypointPath, edge_records
 from benchmr.geometry import Pose
 from benchmr.isolation import ExpectedError, Runner, mark_planned, run_isolated, send_note
 from benchmr.objectives.base import Objective
@@ -572,7 +572,7 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
         smoothed = _variant(kind(result.waypoints), scenario, steer, result.counters)
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
-    record, status, message = _evaluated(plan, raw, smoothed, scenario)
+    record, status, message = _evaluated(plan, raw, smoothed, scenario, steer)
     return ChildResult(record=record, status=status, message=message, elapsed_s=time.perf_counter() - clock)
 
 
@@ -612,8 +612,8 @@ def plan_violation(plan: object) -> str | None:
     return None
 
 
-def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
-               scenario: Scenario) -> tuple[dict[str, Any], str, str]:
+def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None, scenario: Scenario,
+               steer: SteerFunction) -> tuple[dict[str, Any], str, str]:
     """The record's metrics, parameters, progress and paths, with the run's status and message."""
     record: dict[str, Any] = {"metrics": {"raw": _evaluate(raw, scenario, plan), "smoothed": None}}
     if smoothed is not None:
@@ -622,8 +622,8 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     if plan.nearest_metric is not None:
         record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
     record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
-    record["paths"] = {"raw": _path_record(raw, plan.controls),
-                       "smoothed": _path_record(smoothed) if smoothed else path_record()}
+    record["paths"] = {"raw": _path_record(raw, steer, plan.controls),
+                       "smoothed": _path_record(smoothed, steer) if smoothed else path_record()}
     status, message = _status(plan, record["metrics"]["raw"])
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
@@ -661,8 +661,9 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 
-def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> dict[str, Any]:
-    """One entry of the record's ``paths``; ``controls``: a forward-propagated path's [u1, u2, duration s] rows."""
+def _path_record(variant: PathVariant, steer: SteerFunction, controls: np.ndarray | None = None) -> dict[str, Any]:
+    """One entry of the record's ``paths``; ``controls``: a forward-propagated path's [u1, u2, duration s] rows; a
+    waypoint path's ``edges`` are its curves between the exact waypoints, as the motion check sampled them."""
     path = variant.path
     if len(path.poses) == 0:
         return path_record()
@@ -670,7 +671,8 @@ def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> di
         assert path.directions is not None
         rows = path_array(controls) if controls is not None and len(controls) else None
         return path_record("trajectory", None, path_array(variant.trajectory), path.directions, rows)
-    return path_record("waypoints", path_array(path.waypoints), path_array(variant.trajectory))
+    return path_record("waypoints", path_array(path.waypoints), path_array(variant.trajectory),
+                       edges=edge_records(steer, path.waypoints))
 
 
 def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:

@@ -7,13 +7,18 @@
   forward-propagated controls), evaluated as it is, never re-steered. Densified by straight segments between
   consecutive poses (heading turned along the shortest arc).
 
+A waypoint path's record also stores each edge's curve (:func:`edge_records`): the steer function's word and
+pieces between the exact waypoints, so that the stored path is the path that was checked.
+
 Units: metres and radians; a pose is a row ``(x, y, yaw)``.
 """
 
 from __future__ import annotations
 
+import itertools
+import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -88,5 +93,46 @@ class Trajectory:
 
 
 Path = WaypointPath | Trajectory
+
+def describes_its_curves(steer: SteerFunction) -> bool:
+    """Whether ``steer``'s :meth:`~SteerFunction.pieces` describe the curves it samples: defined, and by a class at
+    least as derived as those of the methods that define its curves (a plug-in subclass that changes its curves
+    but inherits ``pieces`` does not)."""
+    cls = type(steer)
+
+    def owner(name: str) -> type:
+        return next(k for k in cls.__mro__ if name in vars(k))
+
+    pieces = owner("pieces")
+    curve_methods = [name for name in ("kernel", "distance", "interpolate", "curve") if hasattr(cls, name)]
+    return pieces is not SteerFunction and all(issubclass(pieces, owner(name)) for name in curve_methods)
+
+
+def edge_records(steer: SteerFunction, waypoints: np.ndarray) -> list[dict[str, Any]] | None:
+    """Each edge's curve between consecutive ``waypoints`` (exact, not rounded) as the record stores it.
+
+    An edge is ``{steer, start, end, distance, word, parameters, pieces}``: the steer function's name, the exact
+    end poses, its distance (m; null when infinite), and :meth:`SteerFunction.pieces` (``word`` and ``pieces``
+    null for an edge without a curve). None when the steer function does not describe its curves (a plug-in's
+    default): then the record's trajectory is the authoritative path.
+    """
+    if not describes_its_curves(steer):
+        return None
+    waypoints = as_path(waypoints)
+    edges = []
+    for a, b in itertools.pairwise(waypoints):
+        curve = steer.pieces(a, b)
+        distance = float(steer.distance(a, b))
+        edges.append({
+            "steer": steer.name,
+            "start": [float(v) for v in a],
+            "end": [float(v) for v in b],
+            "distance": distance if math.isfinite(distance) else None,
+            "word": None if curve is None else curve.word,
+            "parameters": None if curve is None else {k: float(v) for k, v in curve.parameters.items()},
+            "pieces": None if curve is None else [piece.to_record() for piece in curve.pieces],
+        })
+    return edges
+
 
 _STRAIGHT = LinearSteer()
