@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Any, Literal, NamedTuple
 
 import numpy as np
@@ -113,7 +114,7 @@ class CurvePieces(NamedTuple):
     """
 
     word: str | None
-    pieces: list[Piece]
+    pieces: Sequence[Piece]
     parameters: dict[str, float]
 
 

@@ -223,7 +223,7 @@ class PosqSteer(CompiledSteer):
         points, _ = _polyline(start, end, params)
         pieces = [PosePiece((float(x), float(y), float(yaw))) for x, y, yaw in points[1:, :3]]
         names = ("k_alpha", "k_beta", "k_rho", "k_v", "v_max", "rho_end", "dt", "axis_length", "max_steps")
-        return CurvePieces(None, list(pieces), {name: float(value) for name, value in zip(names, params, strict=True)})
+        return CurvePieces(None, pieces, {name: float(value) for name, value in zip(names, params, strict=True)})
 
     @property
     def nearest_metric(self) -> NearestMetric:
