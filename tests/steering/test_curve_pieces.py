@@ -1,22 +1,21 @@
 """Faithful records: every steer function says what its curve a→b is (word and pieces), and an independent
 integration of those pieces rebuilds the curve the motion check sampled, also where two words tie in length.
 
-The rebuild here shares no code with benchmr's kernels: arcs and straights in closed form, clothoids by adaptive
-quadrature (scipy), pose blends by linear interpolation.
+The rebuild (``steering/rebuild_edges.py``) shares no code with benchmr's kernels: arcs and straights in closed
+form, clothoids by adaptive quadrature (scipy), pose blends by linear interpolation.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 from conftest import Composer
-from scipy.integrate import quad
+from steering.rebuild_edges import STEP, Rebuilt, pose_error, wrap
 
 from benchmr.components import CONF_DIR, build
 from benchmr.core.path import describes_its_curves, edge_records
@@ -30,7 +29,7 @@ from benchmr.steering.dubins import DubinsSteer
 from benchmr.steering.hc_reeds_shepp import HCReedsSheppSteer
 from benchmr.steering.linear import LinearSteer
 from benchmr.steering.posq import PosqSteer
-from benchmr.steering.reeds_shepp import ZERO, ReedsSheppSteer
+from benchmr.steering.reeds_shepp import ReedsSheppSteer
 
 #: every shipped steer option, with Bench-MR's parameters (a 4 m turning radius; κ = σ = 0.2)
 STEERS: dict[str, SteerFunction] = {
@@ -47,101 +46,6 @@ STEERS: dict[str, SteerFunction] = {
 #: how each samples its curve for the motion check: at equal fractions of the whole curve, or piece by piece
 PIECEWISE_SAMPLED = {"posq", "kinematic_car", "kinematic_single_track"}
 TOLERANCE = 1e-6  # m and rad
-STEP = 0.25  # m, the sampling step of the comparisons
-
-Pose = tuple[float, float, float]
-
-
-def _wrap(angle: Any) -> Any:
-    return (np.asarray(angle) + math.pi) % (2 * math.pi) - math.pi
-
-
-# --- the independent rebuild --------------------------------------------------------------------------------------
-
-
-def _drive(pose: Pose, piece: dict[str, Any], s: float) -> Pose:
-    """The pose after driving ``s`` m (0 ≤ s ≤ |length|) into a curvature piece from ``pose``."""
-    x0, y0, th0 = pose
-    d = -1.0 if piece["length"] < 0 else 1.0
-    k0, sharp = piece["curvature"], piece["sharpness"]
-
-    def heading(w: float) -> float:
-        return th0 + d * (k0 * w + 0.5 * sharp * w * w)
-
-    th = heading(s)
-    if sharp == 0.0 and k0 == 0.0:
-        return x0 + d * s * math.cos(th0), y0 + d * s * math.sin(th0), th
-    if sharp == 0.0:
-        return x0 + (math.sin(th) - math.sin(th0)) / k0, y0 - (math.cos(th) - math.cos(th0)) / k0, th
-    cx = quad(lambda w: math.cos(heading(w)), 0.0, s, epsabs=1e-12, epsrel=1e-12, limit=200)[0]
-    cy = quad(lambda w: math.sin(heading(w)), 0.0, s, epsabs=1e-12, epsrel=1e-12, limit=200)[0]
-    return x0 + d * cx, y0 + d * cy, th
-
-
-def _blend(p: Sequence[float], q: Sequence[float], t: float) -> Pose:
-    return p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * float(_wrap(q[2] - p[2]))
-
-
-class Rebuilt:
-    """One stored edge, rebuilt from its start pose and pieces alone."""
-
-    def __init__(self, edge: dict[str, Any]) -> None:
-        self.start: Pose = tuple(edge["start"])  # type: ignore[assignment]
-        self.pieces: list[dict[str, Any]] = edge["pieces"]
-        self.radius = float((edge["parameters"] or {}).get("turning_radius", 0.0))
-        self.blends = bool(self.pieces) and self.pieces[0]["type"] == "pose"
-        if self.blends:
-            self.joints = [self.start, *(tuple(p["end"]) for p in self.pieces)]
-            self.spans = [math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in itertools.pairwise(self.joints)]
-        else:
-            self.spans = [abs(p["length"]) for p in self.pieces]
-            self.joints = [self.start]
-            for piece, span in zip(self.pieces, self.spans, strict=True):
-                self.joints.append(_drive(self.joints[-1], piece, span))
-
-    def at(self, piece: int, t: float) -> Pose:
-        """The pose at fraction ``t`` of piece ``piece``."""
-        if self.blends:
-            return _blend(self.joints[piece], self.joints[piece + 1], t)
-        return _drive(self.joints[piece], self.pieces[piece], t * self.spans[piece])
-
-    def at_fractions(self, fractions: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Poses at fractions of the whole curve (the pieces share it by their lengths; one blend: by t)."""
-        total = sum(self.spans)
-        if not self.pieces:
-            return np.array([self.start] * len(fractions))
-        if total == 0.0:
-            return np.array([self.at(0, f) for f in fractions])
-        out = []
-        for f in fractions:
-            s, j = f * total, 0
-            while j < len(self.spans) - 1 and s > self.spans[j]:
-                s -= self.spans[j]
-                j += 1
-            out.append(self.at(j, min(s / self.spans[j], 1.0) if self.spans[j] > 0 else 0.0))
-        return np.array(out)
-
-    def sampled_as_checked(self, piecewise: bool, count: int) -> np.ndarray:
-        """The poses the motion check samples: ``count`` equal steps of the curve, or each piece in steps of at
-        most STEP (skipping pieces no longer than OMPL's zero, in turning radii); a curve of length 0 has its
-        two ends."""
-        if not piecewise or (not self.blends and sum(self.spans) == 0.0):
-            return self.at_fractions(np.arange(count + 1) / count)
-        shortest = 0.0 if self.blends else ZERO * self.radius
-        poses = [self.start]
-        for j, span in enumerate(self.spans):
-            if span > shortest:
-                steps = max(1, math.ceil(span / STEP))
-                poses.extend(self.at(j, k / steps) for k in range(1, steps + 1))
-        return np.array(poses)
-
-
-def _pose_error(p: np.ndarray, q: np.ndarray) -> float:
-    """The largest position (m) or heading (rad) difference between two pose sequences."""
-    p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
-    assert p.shape == q.shape, (p.shape, q.shape)
-    return max(float(np.max(np.hypot(p[:, 0] - q[:, 0], p[:, 1] - q[:, 1]))),
-               float(np.max(np.abs(_wrap(p[:, 2] - q[:, 2])))))
 
 
 def _pairs(seed: int, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -176,15 +80,15 @@ def test_pieces_rebuild_the_curve_the_motion_check_samples(name: str) -> None:
         assert edge["start"] == a.tolist() and edge["end"] == b.tolist()
         rebuilt = Rebuilt(edge)
         np.testing.assert_allclose(rebuilt.joints[-1][:2], b[:2], atol=TOLERANCE)  # the pieces end at b
-        assert abs(_wrap(rebuilt.joints[-1][2] - b[2])) <= TOLERANCE
+        assert abs(wrap(rebuilt.joints[-1][2] - b[2])) <= TOLERANCE
         if not rebuilt.blends:
             assert sum(abs(p["length"]) for p in edge["pieces"]) == pytest.approx(edge["distance"], abs=1e-9)
         fractions = np.linspace(0.0, 1.0, 41)
         worst_interpolated = max(worst_interpolated,
-                                 _pose_error(rebuilt.at_fractions(fractions), steer.interpolate(a, b, fractions)))
+                                 pose_error(rebuilt.at_fractions(fractions), steer.interpolate(a, b, fractions)))
         sampled = steer.curve(a, b, STEP)  # the kernel's own sampling, as the motion check runs it
         expected = rebuilt.sampled_as_checked(name in PIECEWISE_SAMPLED, len(sampled) - 1)
-        worst_sampled = max(worst_sampled, _pose_error(expected, sampled))
+        worst_sampled = max(worst_sampled, pose_error(expected, sampled))
     assert worst_interpolated <= TOLERANCE and worst_sampled <= TOLERANCE, (worst_interpolated, worst_sampled)
 
 
@@ -201,10 +105,10 @@ def test_a_tie_between_two_words_stores_the_word_the_checker_used() -> None:
     [edge] = edges
     checked = steer.curve(a, b, STEP)
     rebuilt = Rebuilt(edge).sampled_as_checked(False, len(checked) - 1)
-    assert _pose_error(rebuilt, checked) <= TOLERANCE
+    assert pose_error(rebuilt, checked) <= TOLERANCE
     re_steered = steer.curve(a, rounded, STEP)
     assert len(re_steered) == len(checked)
-    assert _pose_error(re_steered, checked) > 1.0  # re-steering the rounded waypoint: another curve
+    assert pose_error(re_steered, checked) > 1.0  # re-steering the rounded waypoint: another curve
     assert edge["word"] == "L-S-L-R+" != steer.pieces(a, rounded).word  # type: ignore[union-attr]
 
 
@@ -267,7 +171,7 @@ def test_a_records_edges_rebuild_its_checked_curves_and_its_trajectory(compose_r
         for edge in edges:
             a, b = np.array(edge["start"]), np.array(edge["end"])
             checked = steer_function.curve(a, b, STEP)
-            assert _pose_error(Rebuilt(edge).sampled_as_checked(False, len(checked) - 1), checked) <= TOLERANCE
+            assert pose_error(Rebuilt(edge).sampled_as_checked(False, len(checked) - 1), checked) <= TOLERANCE
         exact = np.array([edges[0]["start"], *(e["end"] for e in edges)])
         resampled = _FromEdges(edges).resample(exact, len(path["trajectory"]))
-        assert _pose_error(resampled, np.array(path["trajectory"])) <= TOLERANCE  # rounding 5e-7 included
+        assert pose_error(resampled, np.array(path["trajectory"])) <= TOLERANCE  # rounding 5e-7 included
