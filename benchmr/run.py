@@ -533,6 +533,7 @@ def _warm_evaluation(scenario: Scenario, steer: SteerFunction) -> None:
     with contextlib.suppress(Exception):  # the run's own evaluation reports any problem
         for kind in (WaypointPath, Trajectory):
             _evaluate(_variant(kind(poses), scenario, steer, None), scenario, plan)
+        edge_records(steer, poses)  # the record's edges: the steer function's word functions, called from Python
 
 
 def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
