@@ -43,8 +43,8 @@ def _drive(pose: Pose, piece: dict[str, Any], s: float) -> Pose:
         return x0 + d * s * math.cos(th0), y0 + d * s * math.sin(th0), th
     if sharp == 0.0:
         return x0 + (math.sin(th) - math.sin(th0)) / k0, y0 - (math.cos(th) - math.cos(th0)) / k0, th
-    cx = quad(lambda w: math.cos(heading(w)), 0.0, s, epsabs=1e-12, epsrel=1e-12, limit=200)[0]
-    cy = quad(lambda w: math.sin(heading(w)), 0.0, s, epsabs=1e-12, epsrel=1e-12, limit=200)[0]
+    cx = quad(lambda w: math.cos(heading(w)), 0.0, s, epsabs=1e-11, epsrel=1e-11, limit=200)[0]
+    cy = quad(lambda w: math.sin(heading(w)), 0.0, s, epsabs=1e-11, epsrel=1e-11, limit=200)[0]
     return x0 + d * cx, y0 + d * cy, th
 
 

@@ -72,7 +72,7 @@ def test_pieces_rebuild_the_curve_the_motion_check_samples(name: str) -> None:
     worst_interpolated = worst_sampled = 0.0
     for a, b in _pairs(seed=len(name), count=25):
         if name == "posq" and a[0] == b[0] and a[1] == b[1]:
-            continue  # POSQ does not turn on the spot: its roll-out ends at once
+            continue  # POSQ does not turn on the spot: its roll-out ends at once, its interpolation jumps to b
         edges = edge_records(steer, np.array([a, b]))
         assert edges is not None and len(edges) == 1
         [edge] = edges
