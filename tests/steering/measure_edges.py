@@ -3,8 +3,9 @@ stored pieces (``steering.rebuild_edges``, independent of benchmr's kernels) and
 function's curve between the exact poses; and compare the curve obtained by re-steering the rounded waypoints.
 
 Run: ``PYTHONPATH=$PWD:$PWD/tests python tests/steering/measure_edges.py SWEEP_DIR``. Prints one line per steer
-function: paths, paths whose rebuilt edges differ from the checked curve by more than 1e-6 m (or rad), paths whose
-re-steered rounded waypoints differ by more than 1 mm, and the largest such difference.
+function: paths, edges, paths whose rebuilt edges differ from the checked curve by more than 1e-6 m (or rad), paths
+whose re-steered rounded waypoints differ by more than 1 mm, how many of those (called collision-free) collide when
+re-checked densely, and the largest difference.
 
 ``measure_edges.py --pairs N``: the same rebuild for N random pose pairs per shipped steer function (0.5, 3 and
 15 m apart in turn; every 7th with parallel headings, every 11th a whole-metre offset), against its interpolation
@@ -25,13 +26,27 @@ from steering.test_curve_pieces import PIECEWISE_SAMPLED, STEERS
 from benchmr.components import build
 from benchmr.core.path import edge_records
 from benchmr.records import RecordError, read_record
+from benchmr.run import compose_scenario
+from benchmr.steering.base import SteerFunction
 
 FRACTIONS = np.linspace(0.0, 1.0, 41)
 
 
+class Tally:
+    """One steer function's counts over a sweep's waypoint paths."""
+
+    def __init__(self) -> None:
+        self.paths = self.edges = self.rebuilt_differ = self.re_steered_differ = self.re_steered_collide = 0
+        self.largest = 0.0
+
+    def row(self, name: str) -> str:
+        return (f"{name:<16} {self.paths:>6} {self.edges:>6} {self.rebuilt_differ:>13} {self.re_steered_differ:>15} "
+                f"{self.re_steered_collide:>18} {self.largest:>15.3f} m")
+
+
 def main(folder: Path) -> None:
-    counts: dict[str, list[float]] = defaultdict(lambda: [0, 0, 0, 0.0, 0])
-    steers: dict[str, object] = {}
+    tallies: dict[str, Tally] = defaultdict(Tally)
+    steers: dict[str, SteerFunction] = {}
     for path in sorted(folder.rglob("record.json")):
         try:
             record = read_record(path)
@@ -43,28 +58,36 @@ def main(folder: Path) -> None:
             steers[key] = build({"_target_": component["target"], **component["params"]}, "steer",
                                 component["name"])
         steer = steers[key]
+        scenario = None
         for variant in ("raw", "smoothed"):
             entry = record["paths"][variant]
             if entry["kind"] != "waypoints" or not entry["edges"]:
                 continue
-            row = counts[component["name"]]
-            row[0] += 1
+            tally = tallies[component["name"]]
+            tally.paths += 1
+            tally.edges += len(entry["edges"])
             rebuilt_error = re_steered_error = 0.0
             rounded = np.array(entry["waypoints"])
             for i, edge in enumerate(entry["edges"]):
                 a, b = np.array(edge["start"]), np.array(edge["end"])
-                checked = steer.interpolate(a, b, FRACTIONS)  # type: ignore[attr-defined]
+                checked = steer.interpolate(a, b, FRACTIONS)
                 rebuilt_error = max(rebuilt_error, pose_error(Rebuilt(edge).at_fractions(FRACTIONS), checked))
-                re_steered = steer.interpolate(rounded[i], rounded[i + 1], FRACTIONS)  # type: ignore[attr-defined]
-                re_steered_error = max(re_steered_error, pose_error(re_steered, checked))
-            row[1] += rebuilt_error > 1e-6
-            row[2] += re_steered_error > 1e-3
-            row[3] = max(row[3], re_steered_error)
-            row[4] += len(entry["edges"])
+                re_steered_error = max(re_steered_error,
+                                       pose_error(steer.interpolate(rounded[i], rounded[i + 1], FRACTIONS), checked))
+            tally.rebuilt_differ += rebuilt_error > 1e-6
+            tally.largest = max(tally.largest, re_steered_error)
+            if re_steered_error > 1e-3:
+                tally.re_steered_differ += 1
+                choices = {group: chosen["name"] for group, chosen in record["components"].items()}
+                scenario = scenario or compose_scenario(record["config"], choices)
+                dense = steer.densify(rounded, scenario.environment.dense_check_step,
+                                      scenario.robot.circumscribed_radius)
+                free = bool(np.all(scenario.collision_checker.are_free(dense)))
+                tally.re_steered_collide += record["metrics"][variant]["collision_free"] is True and not free
     print(f"{'steer':<16} {'paths':>6} {'edges':>6} {'rebuilt>1e-6':>13} {'re-steered>1mm':>15} "
-          f"{'largest re-steer':>17}")
-    for name, (paths, rebuilt, re_steered, largest, edges) in sorted(counts.items()):
-        print(f"{name:<16} {paths:>6} {edges:>6} {rebuilt:>13} {re_steered:>15} {largest:>15.3f} m")
+          f"{'of them colliding':>18} {'largest re-steer':>17}")
+    for name, tally in sorted(tallies.items()):
+        print(tally.row(name))
 
 
 def pairs(count: int) -> None:
