@@ -105,7 +105,8 @@ Piece = CurvaturePiece | PosePiece
 
 
 class CurvePieces(NamedTuple):
-    """What a steer function's curve a→b is: driven from ``a``, its pieces in order end at ``b`` (to rounding).
+    """What a steer function's curve a→b is: driven from ``a``, its pieces in order end at ``b`` (to rounding; the
+    kernels then set the last pose to ``b`` exactly, as OMPL does).
 
     Attributes:
         word: the steer function's name of the curve's word (e.g. Reeds-Shepp ``L+R-S-L-``), or None.
