@@ -73,7 +73,8 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
               "start, end (poses), distance (m, the steer function's), word (e.g. Reeds-Shepp 'L+R-S-L-', or "
               "null), parameters (turning_radius m, kappa 1/m, sigma 1/m^2, ...), pieces}], a piece either {type "
               "L|S|R|clothoid, length (m, negative in reverse), curvature (1/m at its start, + left), sharpness "
-              "(1/m^2)} or {type pose, end: [x, y, yaw]} (position straight, heading along its shortest arc); "
+              "(1/m^2)} or {type poses, ends: [[x, y, yaw], ...]} (blends through each end: position straight, "
+              "heading along its shortest arc); "
               "edges null when the steer function does not describe its curves, for trajectories and when there is "
               "no path: then trajectory is the authoritative path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "

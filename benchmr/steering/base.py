@@ -85,20 +85,20 @@ class CurvaturePiece(NamedTuple):
 
 
 class PosePiece(NamedTuple):
-    """A blend from the previous pose to ``end``: the position on a straight segment and the heading along its
-    shortest arc, both at constant rates, so the pose at fraction t of the piece is the blend at t (``linear``: the
-    whole curve; ``posq``: one segment between roll-out states, the curve's fractions shared among its pieces in
-    proportion to their straight lengths).
+    """Pose blends from the previous pose through each of ``ends`` in turn: in each, the position on a straight
+    segment and the heading along its shortest arc, both at constant rates; the piece's fractions are shared among
+    the blends in proportion to their straight lengths (one blend: the fraction is the blend's). ``linear``: one
+    blend to the end pose; ``posq``: one blend per roll-out step, then the closing one to the end pose.
 
     Attributes:
-        end: the pose ``(x m, y m, yaw rad)`` the piece ends at.
+        ends: the poses ``(x m, y m, yaw rad)`` the blends end at, the last one the curve's end.
     """
 
-    end: tuple[float, float, float]
+    ends: tuple[tuple[float, float, float], ...]
 
     def to_record(self) -> dict[str, Any]:
         """The piece as the record stores it."""
-        return {"type": "pose", "end": [float(v) for v in self.end]}
+        return {"type": "poses", "ends": [[float(v) for v in end] for end in self.ends]}
 
 
 Piece = CurvaturePiece | PosePiece

@@ -86,7 +86,7 @@ class LinearSteer(CompiledSteer):
     def pieces(self, a: np.ndarray, b: np.ndarray) -> CurvePieces | None:
         """One blend to ``b`` (the heading along the shortest arc)."""
         end = as_pose(b)
-        return CurvePieces(None, [PosePiece((float(end[0]), float(end[1]), float(end[2])))],
+        return CurvePieces(None, [PosePiece(((float(end[0]), float(end[1]), float(end[2])),))],
                            {"heading_weight": HEADING_WEIGHT})
 
     @property

@@ -221,9 +221,11 @@ class PosqSteer(CompiledSteer):
         if not np.isfinite(posq_distance(start, end, params)):
             return None
         points, _ = _polyline(start, end, params)
-        pieces = [PosePiece((float(x), float(y), float(yaw))) for x, y, yaw in points[1:, :3]]
+        states = [(float(x), float(y), float(yaw)) for x, y, yaw in points[1:-1, :3]]
+        ends = (*states, (float(end[0]), float(end[1]), float(end[2])))
         names = ("k_alpha", "k_beta", "k_rho", "k_v", "v_max", "rho_end", "dt", "axis_length", "max_steps")
-        return CurvePieces(None, pieces, {name: float(value) for name, value in zip(names, params, strict=True)})
+        parameters = {name: float(value) for name, value in zip(names, params, strict=True)}
+        return CurvePieces(None, [PosePiece(ends)], parameters)
 
     @property
     def nearest_metric(self) -> NearestMetric:

@@ -59,9 +59,10 @@ class Rebuilt:
         self.start: Pose = tuple(edge["start"])  # type: ignore[assignment]
         self.pieces: list[dict[str, Any]] = edge["pieces"]
         self.radius = float((edge["parameters"] or {}).get("turning_radius", 0.0))
-        self.blends = bool(self.pieces) and self.pieces[0]["type"] == "pose"
-        if self.blends:
-            self.joints = [self.start, *(tuple(p["end"]) for p in self.pieces)]
+        self.blends = bool(self.pieces) and self.pieces[0]["type"] == "poses"
+        if self.blends:  # one piece of blends; below, each blend counts as a piece
+            [piece] = self.pieces
+            self.joints = [self.start, *(tuple(end) for end in piece["ends"])]
             self.spans = [math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in itertools.pairwise(self.joints)]
         else:
             self.spans = [abs(p["length"]) for p in self.pieces]
