@@ -32,15 +32,16 @@ import orjson
 
 from benchmr.metrics.definitions import MetricMapping
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 #: the keys of ``paths.raw`` and ``paths.smoothed``
 PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls")
 #: path kinds (:mod:`benchmr.core.path`); null when there is no path
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
 
-#: every status a run can end with
-STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
+#: every status a run can end with; ``solved``: the raw path reaches the goal and passes the dense re-check;
+#: ``colliding``: it reaches the goal but the re-check finds a collision (not a success)
+STATUSES = ("solved", "colliding", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
 
 #: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, meaning), derived
 #: from :data:`benchmr.metrics.definitions.METRICS` whenever it is read (units and more: see there)
@@ -214,8 +215,19 @@ def _upgrade_2(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _upgrade_3(record: dict[str, Any]) -> dict[str, Any]:
+    """Schema 3 -> 4: status ``colliding`` split off ``solved``: a solved run whose raw path failed the dense
+    re-check (``metrics.raw.collision_free`` false) becomes ``colliding`` (its message already says that the path
+    collides when re-checked)."""
+    raw = record.get("metrics", {}).get("raw")
+    if record.get("status") == "solved" and isinstance(raw, dict) and raw.get("collision_free") is False:
+        record["status"] = "colliding"
+    record["schema_version"] = 4
+    return record
+
+
 #: schema version -> the function that lifts such a record one version up (old sweeps stay readable)
-UPGRADES = {1: _upgrade_1, 2: _upgrade_2}
+UPGRADES = {1: _upgrade_1, 2: _upgrade_2, 3: _upgrade_3}
 
 
 _TYPE_CHECKS = {

@@ -628,8 +628,13 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
         message += f"; the path collides when re-checked densely (poses at most {step:g} m apart)"
-    if smoothed is not None and smoothed.message:
-        message = f"{message}; smoother: {smoothed.message}" if message else f"smoother: {smoothed.message}"
+    notes = [smoothed.message] if smoothed is not None and smoothed.message else []
+    block = record["metrics"]["smoothed"]
+    if block is not None and block["found"] and block["collision_free"] is False:
+        notes.append("the smoothed path collides when re-checked densely (a smoothed path that is not a success)")
+    if notes:
+        note = "smoother: " + "; ".join(notes)
+        message = f"{message}; {note}" if message else note
     return record, status, message
 
 
@@ -674,10 +679,12 @@ def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> di
 
 
 def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
+    """The run's status from the raw path's metric block: ``solved`` only for an exact path that passes the dense
+    re-check; an exact path that fails it is ``colliding`` (the smoothed path does not change the status)."""
     if not raw["found"]:
         return "failed", plan.message or "no path found within the time limit"
     if raw["exact"]:
-        return "solved", plan.message
+        return ("solved" if raw["collision_free"] is not False else "colliding"), plan.message
     return "approximate", plan.message or "the path does not reach the goal within the goal tolerance"
 
 

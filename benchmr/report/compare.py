@@ -23,8 +23,8 @@ from benchmr.report import statistics
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData
 from benchmr.report.figures.common import PNG_DPI
 from benchmr.report.html import HTML_FILE, html_page
-from benchmr.report.table import Collection, collect_records
-from benchmr.report.tables import SUMMARY_METRICS, solved, statistic_rows, summary_keys
+from benchmr.report.table import Collection, collect_records, succeeded
+from benchmr.report.tables import SUMMARY_METRICS, statistic_rows, summary_keys
 
 COMPARE_FILE = "compare.md"
 
@@ -102,7 +102,7 @@ def compare_markdown(a: pd.DataFrame, b: pd.DataFrame, labels: tuple[str, str]) 
     for name, runs in zip(labels, (a, b), strict=True):
         rows = statistic_rows(runs, keys)
         for key, group in rows.groupby(keys, sort=True, dropna=False):
-            hits = int(solved(group).sum())
+            hits = int(succeeded(group).sum())
             low, high = statistics.wilson_interval(hits, len(group))
             values = key if isinstance(key, tuple) else (key,)
             success.append(
@@ -144,9 +144,10 @@ def compare_markdown(a: pd.DataFrame, b: pd.DataFrame, labels: tuple[str, str]) 
         )
     lines += [
         "",
-        f"A is {labels[0]}, B is {labels[1]}. Success: exact paths with Wilson's 95 % interval. Medians: path metrics "
-        "over exact paths, planning time over all runs with unsolved ones censored at the time limit. Runs pair up "
-        "on the same scenario and seed (Wilcoxon signed-rank), else Mann-Whitney U; p Holm-adjusted per metric.",
+        f"A is {labels[0]}, B is {labels[1]}. Success: exact, collision-free paths with Wilson's 95 % interval. "
+        "Medians: path metrics over the successes, planning time over all runs with the others censored at the time "
+        "limit. Runs pair up on the same scenario and seed (Wilcoxon signed-rank), else Mann-Whitney U; p "
+        "Holm-adjusted per metric.",
     ]
     return "\n".join(lines) + "\n"
 

@@ -392,6 +392,25 @@ def counted(runs: pd.DataFrame) -> pd.DataFrame:
     return runs[~runs["status"].isin(EXCLUDED_STATUSES)]
 
 
+def _true(rows: pd.DataFrame, column: str) -> pd.Series:
+    """A nullable boolean column as booleans, missing as false."""
+    return rows[column].astype("boolean").fillna(False).astype(bool)
+
+
+def succeeded(rows: pd.DataFrame) -> pd.Series:
+    """The rows whose path is a success: found, exact (it ends within the goal tolerance) and collision-free (it
+    passes the dense re-check). The one definition of success: every share, median and figure of the report uses
+    it, for the raw and the smoothed path alike (a smoothed path is judged on its own)."""
+    return _true(rows, "found") & _true(rows, "exact") & _true(rows, "collision_free")
+
+
+def collided(rows: pd.DataFrame) -> pd.Series:
+    """The rows whose path reaches the goal (found and exact) but fails the dense re-check (status ``colliding``
+    for a raw path): not a success, counted on their own."""
+    fails = rows["collision_free"].astype("boolean").eq(False).fillna(False).astype(bool)
+    return _true(rows, "found") & _true(rows, "exact") & fails
+
+
 def variant_view(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
     """One row per counted run with the metrics of ``variant``; a run without that variant counts as not found.
 

@@ -1,9 +1,11 @@
 """Summary tables: per planner (and per environment, swept parameter, steer function and smoother where the sweep
 varies them), with intervals and tests (:mod:`benchmr.report.statistics`).
 
-Which runs count: every run whose status is not invalid_scenario or error. Success is an exact path (found and
-within the goal tolerance); its share gets Wilson's 95 % interval. Quality metrics are taken over the exact paths
-only (an approximate path that stops short of the goal would look short: its quality is missing, never pooled);
+Which runs count: every run whose status is not invalid_scenario or error. Success is an exact, collision-free
+path (found, within the goal tolerance and passing the dense re-check: :func:`benchmr.report.table.succeeded`);
+its share gets Wilson's 95 % interval, and the share of colliding paths (exact but failing the re-check) is shown
+beside it. Quality metrics are taken over the successful paths only (an approximate path that stops short of the
+goal would look short, a colliding one that cuts through a wall too: their quality is missing, never pooled);
 the planning time over every run that counts, an unsolved run censored at its time limit (it enters medians and
 rank tests as larger than every measured time). Medians carry a 95 % interval from order statistics (ten runs or
 more per group: six at the least), n stated. Planners are compared pairwise within each group (Wilcoxon
@@ -25,7 +27,7 @@ import pandas as pd
 from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.metrics.definitions import metric as metric_definition
 from benchmr.report import statistics
-from benchmr.report.table import counted, planner_choices, swept_axes, variant_view, varying
+from benchmr.report.table import collided, counted, planner_choices, succeeded, swept_axes, variant_view, varying
 
 #: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
 #: metric's decimals; effort metrics over all the runs that count, the others over the exact paths)
@@ -62,17 +64,12 @@ def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def solved(rows: pd.DataFrame) -> pd.Series:
-    """Rows with an exact path (found and within the goal tolerance)."""
-    return rows["found"].fillna(False).astype(bool) & rows["exact"].fillna(False).astype(bool)
-
-
 def statistic_rows(runs: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
     """The rows the statistics are taken over: the counted runs (raw and, where ``keys`` has ``variant``,
-    smoothed), each summary metric as a float; quality metrics NaN where the path is not exact, the planning
-    time +inf (censored) where the run is unsolved."""
+    smoothed), each summary metric as a float; quality metrics NaN where the path is not a success
+    (:func:`benchmr.report.table.succeeded`), the planning time +inf (censored) where the run did not succeed."""
     rows = variant_rows(runs, smoothed="variant" in keys).copy()
-    exact = solved(rows)
+    exact = succeeded(rows)
     for metric, definition in SUMMARY_METRICS.items():
         values = rows[metric].astype(float)
         if metric == CENSORED_METRIC:
@@ -90,10 +87,12 @@ def _key_dict(keys: Sequence[str], key: object) -> dict[str, object]:
 
 
 def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
-    """Numbers of the summary, per group: ``runs``, the three shares (%), ``success_low``/``success_high`` (%,
-    Wilson's interval of the exact share), ``exact_paths``, and for each summary metric ``<metric>_median``,
-    ``<metric>_low``, ``<metric>_high`` (95 %; +inf: censored), ``<metric>_n`` and ``<metric>_mean`` /
-    ``<metric>_std`` (quality over the exact paths; the planning time's mean over the runs, its median censored)."""
+    """Numbers of the summary, per group: ``runs``, ``success`` (%, exact and collision-free) with
+    ``success_low``/``success_high`` (%, Wilson's interval), the three outcome shares (%), ``colliding`` (%, exact
+    paths that fail the re-check) and ``colliding_paths``, ``successes``, and for each summary metric
+    ``<metric>_median``, ``<metric>_low``, ``<metric>_high`` (95 %; +inf: censored), ``<metric>_n`` and
+    ``<metric>_mean`` / ``<metric>_std`` (quality over the successes; the planning time's mean over the runs, its
+    median censored)."""
     keys = summary_keys(runs)
     rows = statistic_rows(runs, keys)
     raw_times = variant_rows(runs, smoothed="variant" in keys)["planning_time"].astype(float)
@@ -106,10 +105,13 @@ def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
         for column in SHARES:
             hit = ok if column == "found" else ok & group[column].fillna(False).astype(bool)
             entry[column] = 100.0 * hit.mean()
-        exact = int(solved(group).sum())
-        low, high = statistics.wilson_interval(exact, len(group))
+        successes = int(succeeded(group).sum())
+        low, high = statistics.wilson_interval(successes, len(group))
+        entry["success"] = 100.0 * successes / len(group)
         entry["success_low"], entry["success_high"] = 100.0 * low, 100.0 * high
-        entry["exact_paths"] = exact
+        entry["successes"] = successes
+        entry["colliding_paths"] = int(collided(group).sum())
+        entry["colliding"] = 100.0 * entry["colliding_paths"] / len(group)
         for metric in SUMMARY_METRICS:
             values = group[metric].dropna()
             entry[f"{metric}_n"] = len(values)
@@ -157,24 +159,33 @@ def _median_rows(stats: pd.DataFrame, keys: list[str]) -> list[list[str]]:
     lines = []
     for _, row in stats.iterrows():
         cells = [*_key_cells(row, keys), str(int(row["runs"]))]
-        cells.append(f"{row['exact']:.0f} [{row['success_low']:.0f}, {row['success_high']:.0f}]")
-        cells += [f"{row[c]:.0f}" for c in SHARES if c != "exact"]
-        cells.append(str(int(row["exact_paths"])))
+        cells.append(f"{row['success']:.0f} [{row['success_low']:.0f}, {row['success_high']:.0f}]")
+        cells += [f"{row[c]:.0f}" for c in SHARES]
+        cells.append(_colliding_cell(row))
+        cells.append(str(int(row["successes"])))
         cells += [_median_cell(row, m, d.decimals) for m, d in SUMMARY_METRICS.items()]
         lines.append(cells)
     return lines
 
 
 def _median_headings(keys: list[str]) -> list[str]:
-    shares = [heading for column, heading in SHARES.items() if column != "exact"]
-    return [*keys, "runs", "success % [95 % CI]", *shares, "exact paths", *(d.label for d in SUMMARY_METRICS.values())]
+    return [*keys, "runs", "success % [95 % CI]", *SHARES.values(), COLLIDING_HEADING, "successes",
+            *(d.label for d in SUMMARY_METRICS.values())]
+
+
+#: the heading of the colliding share: exact paths that fail the dense re-check, % of the runs (and how many)
+COLLIDING_HEADING = "colliding % (n)"
+
+
+def _colliding_cell(row: Mapping[str, object]) -> str:
+    return f"{float(row['colliding']):.0f} ({int(row['colliding_paths'])})"  # type: ignore[call-overload]
 
 
 def _mean_rows(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[list[str]]:
     lines = []
     for _, row in stats.iterrows():
         cells = [*_key_cells(row, keys), str(int(row["runs"]))]
-        cells += [f"{row[c]:.0f}" for c in SHARES]
+        cells += [f"{row['success']:.0f}", *(f"{row[c]:.0f}" for c in SHARES), _colliding_cell(row)]
         cells += [
             _mean_std(row[f"{m}_mean"], row[f"{m}_std"], d.decimals, plus_minus) for m, d in SUMMARY_METRICS.items()
         ]
@@ -183,21 +194,23 @@ def _mean_rows(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[li
 
 
 def _headings(keys: list[str]) -> list[str]:
-    return [*keys, "runs", *SHARES.values(), *(d.label for d in SUMMARY_METRICS.values())]
+    return [*keys, "runs", "success %", *SHARES.values(), COLLIDING_HEADING,
+            *(d.label for d in SUMMARY_METRICS.values())]
 
 
 #: what the median table's numbers are, printed under it
 MEDIAN_CAPTION = (
-    "Success: exact paths, % of the runs that count, with Wilson's 95 % interval. Path metrics: median "
-    "[95 % interval from order statistics] over the exact paths (approximate paths are left out, not pooled; an "
-    "interval needs 6 paths or more). Planning time: median over every run that counts, an unsolved run censored "
-    "at its time limit ('> limit': the value lies beyond it)."
+    "Success: exact and collision-free paths, % of the runs that count, with Wilson's 95 % interval; colliding: "
+    "exact paths that fail the dense re-check, % of the runs (how many), never a success. Path metrics: median "
+    "[95 % interval from order statistics] over the successes (approximate and colliding paths are left out, not "
+    "pooled; an interval needs 6 paths or more). Planning time: median over every run that counts, a run without "
+    "success censored at its time limit ('> limit': the value lies beyond it)."
 )
 #: what the paper-style table's numbers are
 SUMMARY_CAPTION = (
-    "As the paper's tables: shares in % of the runs that count (exact and collision-free need a path found); "
-    "planning time mean ± std over those runs (with the smoothing time for smoothed paths), path metrics mean ± "
-    "std over the exact paths."
+    "As the paper's tables: shares in % of the runs that count (exact and collision-free need a path found; "
+    "success: both; colliding: exact, not collision-free); planning time mean ± std over those runs (with the "
+    "smoothing time for smoothed paths), path metrics mean ± std over the successes."
 )
 
 
@@ -347,7 +360,8 @@ COMPARISON_CAPTION = (
     "Two-sided tests of a against b within each group: Wilcoxon signed-rank over runs on the same scenario and "
     f"seed (at least {statistics.MIN_PAIRS} pairs), Mann-Whitney U otherwise; p adjusted with Holm's method over "
     "the comparisons of one metric; Cliff's δ = P(a > b) − P(a < b) (negligible < 0.147 ≤ small < 0.33 ≤ medium "
-    "< 0.474 ≤ large). Unsolved runs: censored at the time limit for the planning time, missing for path metrics."
+    "< 0.474 ≤ large). Runs without success: censored at the time limit for the planning time, missing for path "
+    "metrics."
 )
 
 
@@ -480,38 +494,45 @@ def console_keys(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> tuple[
 
 
 def console_statistics(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
-    """The numbers of :func:`console_summary` grouped by ``keys``: ``runs``, the shares ``found``, ``exact`` and
-    ``collision_free`` (%), ``median_length`` (m, over the exact paths) and ``median_time`` (s, over the runs)."""
+    """The numbers of :func:`console_summary` grouped by ``keys``: ``runs``, ``success`` (%), the shares
+    ``found``, ``exact`` and ``collision_free`` (%), ``colliding`` (how many exact paths fail the re-check),
+    ``median_length`` (m, over the successes) and ``median_time`` (s, over the runs)."""
     rows = variant_rows(runs, smoothed="variant" in keys)
     table = []
     for key, group in rows.groupby(keys, sort=True, dropna=False):
         found = group["found"].fillna(False).astype(bool)
-        lengths = group.loc[solved(group), "path_length"].astype(float).dropna()
+        lengths = group.loc[succeeded(group), "path_length"].astype(float).dropna()
         entry = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
         entry["runs"] = len(group)
+        entry["success"] = 100.0 * succeeded(group).mean()
         for column in SHARES:
             hit = found if column == "found" else found & group[column].fillna(False).astype(bool)
             entry[column] = 100.0 * hit.mean()
+        entry["colliding"] = int(collided(group).sum())
         entry["median_length"] = lengths.median() if len(lengths) else math.nan
         entry["median_time"] = group["planning_time"].astype(float).median()
         table.append(entry)
-    return pd.DataFrame(table, columns=[*keys, "runs", *SHARES, "median_length", "median_time"])
+    return pd.DataFrame(table, columns=[*keys, "runs", "success", *SHARES, "colliding", "median_length",
+                                        "median_time"])
 
 
 def console_summary(runs: pd.DataFrame, max_rows: int = CONSOLE_MAX_ROWS) -> str:
     """A one-screen table grouped as the summary (:func:`summary_keys`: environment, planner, steer function
-    and smoother where they vary, raw and smoothed paths where smoothers ran): runs, found, exact and
-    collision-free shares (%), median path length (m, over the exact paths) and median planning time (s, with
+    and smoother where they vary, raw and smoothed paths where smoothers ran): runs, success, found, exact and
+    collision-free shares (%), how many paths collided (exact but failing the re-check), median path length (m,
+    over the successes) and median planning time (s, with
     the smoothing time for smoothed paths). With more than ``max_rows`` rows, the least important factors are
     pooled (:data:`CONSOLE_POOLING_ORDER`) and a footer line says which."""
     keys, pooled = console_keys(runs, max_rows)
     stats = console_statistics(runs, keys)
-    headings = [*keys, "runs", *SHARES.values(), "median exact length m", "median time s"]
+    headings = [*keys, "runs", "success %", *SHARES.values(), "colliding", "median length m", "median time s"]
     rows = [
         [
             *_key_cells(entry, keys),
             str(int(entry["runs"])),
+            f"{entry['success']:.0f}",
             *(f"{entry[c]:.0f}" for c in SHARES),
+            str(int(entry["colliding"])),
             "-" if math.isnan(entry["median_length"]) else f"{entry['median_length']:.2f}",
             "-" if math.isnan(entry["median_time"]) else f"{entry['median_time']:.3f}",
         ]

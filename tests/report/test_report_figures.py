@@ -226,7 +226,7 @@ def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) ->
     table = parameter_table(variant_view(data.runs, "raw"), "env.obstacle_ratio").set_index(
         ["planner", "env.obstacle_ratio"]
     )
-    assert table.loc[("rrt", 0.2), "runs"] == 3 and table.loc[("rrt", 0.2), "exact_share"] == pytest.approx(200 / 3)
+    assert table.loc[("rrt", 0.2), "runs"] == 3 and table.loc[("rrt", 0.2), "success_share"] == pytest.approx(200 / 3)
     assert table.loc[("rrt", 0.2), "path_length_mean"] == pytest.approx(61.5)  # seeds 1 and 2; seed 3 failed
     assert table.loc[("rrt_star", 0.2), "path_length_mean"] == pytest.approx(52.0)  # seeds 1 and 3 exact
     assert table.loc[("rrt_star", 0.2), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))

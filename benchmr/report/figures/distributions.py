@@ -32,7 +32,7 @@ from benchmr.report.figures.common import (
     tidy_value_axis,
     value_text,
 )
-from benchmr.report.table import counted, variant_view
+from benchmr.report.table import collided, counted, succeeded, variant_view
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -45,12 +45,13 @@ DISTRIBUTION_METRICS: Mapping[str, str] = MetricMapping(
 
 
 def _distribution_rows(runs: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
-    """The counted runs with an exact path, of each path variant, one row per run and variant; the smoothed
-    planning time includes the smoothing time; metrics as floats (seaborn does not take nullable dtypes)."""
+    """The counted runs with a successful path (exact and collision-free), of each path variant, one row per run
+    and variant; the smoothed planning time includes the smoothing time; metrics as floats (seaborn does not take
+    nullable dtypes)."""
     frames = []
     for variant in variants:
         view = variant_view(runs, variant)
-        view = view[both_true(view, "found", "exact")].copy()
+        view = view[succeeded(view)].copy()
         for metric in DISTRIBUTION_METRICS:
             view[metric] = view[metric].astype(float)
         if variant == "smoothed":
@@ -73,7 +74,7 @@ def distribution_groups(rows: pd.DataFrame) -> tuple[list[str], list[str]]:
 
 
 def distributions_figure(data: ReportData) -> Figure:
-    """Box plots (median line, mean triangle) of the path metrics and the planning time of the exact paths, one
+    """Box plots (median line, mean triangle) of the path metrics and the planning time of the successes, one
     panel per metric, a box per planner, grouped along x by what the sweep varies (steer function, smoother,
     environment, ...) and by path variant (raw, smoothed) when smoothers ran; the smoothed planning time includes
     the smoothing time."""
@@ -81,14 +82,22 @@ def distributions_figure(data: ReportData) -> Figure:
     rows = counted(data.runs)
     if found_rows(raw).empty:
         raise FigureSkipped("no run found a path")
-    if not both_true(raw, "found", "exact").any():
-        raise FigureSkipped("no run found an exact path (approximate paths stop short of the goal: not compared)")
+    if not succeeded(raw).any():
+        raise FigureSkipped("no run found a successful path (exact and collision-free; approximate and colliding "
+                            "paths are not compared)")
     approximate = found_rows(raw)[~both_true(found_rows(raw), "found", "exact")]
     if len(approximate):
         counts = ", ".join(f"{planner} {n}" for planner, n in approximate.groupby("planner").size().items())
         data.notes.append(
-            f"distributions: exact paths only; {len(approximate)} approximate path(s) left out ({counts}): they stop "
-            "short of the goal, so their quality does not compare"
+            f"distributions: successful paths only; {len(approximate)} approximate path(s) left out ({counts}): they "
+            "stop short of the goal, so their quality does not compare"
+        )
+    colliding = raw[collided(raw)]
+    if len(colliding):
+        counts = ", ".join(f"{planner} {n}" for planner, n in colliding.groupby("planner").size().items())
+        data.notes.append(
+            f"distributions: successful paths only; {len(colliding)} colliding raw path(s) left out ({counts}): they "
+            "reach the goal through an obstacle, so their quality does not compare"
         )
     levels, pooled = distribution_groups(rows)
     planners = sorted(rows["planner"].unique())

@@ -1,4 +1,5 @@
-"""The ``metric_vs_parameter`` figure (Bench-MR's Fig. 11): the exact share and, over exact solutions, the metrics
+"""The ``metric_vs_parameter`` figure (Bench-MR's Fig. 11): the success share and, over the successes (exact and
+collision-free paths), the metrics
 of the "metric_vs_parameter" view against each physical environment parameter the sweep varies."""
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ from benchmr.report.figures.common import (
     MAX_FACETS,
     FigureSkipped,
     ReportData,
-    both_true,
     found_rows,
     grouped,
     is_count,
@@ -29,9 +29,10 @@ from benchmr.report.figures.common import (
     tidy_value_axis,
     value_text,
 )
-from benchmr.report.table import physical_parameters, variant_view, varying
+from benchmr.report.table import physical_parameters, succeeded, variant_view, varying
 
-#: the path metrics of ``metric_vs_parameter`` (over exact solutions only, as Bench-MR's Fig. 11), with their labels
+#: the path metrics of ``metric_vs_parameter`` (over the successes only, as Bench-MR's Fig. 11 over exact solutions),
+#: with their labels
 PARAMETER_METRICS: Mapping[str, str] = MetricMapping(
     lambda m: m.label, where=lambda m: "metric_vs_parameter" in m.shown_in
 )
@@ -39,20 +40,20 @@ PARAMETER_METRICS: Mapping[str, str] = MetricMapping(
 
 def parameter_table(raw: pd.DataFrame, parameter: str, by: Sequence[str] = ("planner",)) -> pd.DataFrame:
     """The numbers of ``metric_vs_parameter``: per value of the ``by`` columns and of ``parameter``, the runs,
-    the exact share (%) and, over the exact solutions, the mean and standard deviation of each path metric of
-    :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without an exact solution, the std NaN
-    with fewer than two) and the error bar drawn, ``<metric>_low`` = max(0, mean - std) (the metrics are
-    non-negative, so the bar is clipped at 0) and ``<metric>_high`` = mean + std (both NaN without a std)."""
+    the success share (%, exact and collision-free) and, over the successes, the mean and standard deviation of
+    each path metric of :data:`PARAMETER_METRICS` (``<metric>_mean``, ``<metric>_std``; NaN without a success,
+    the std NaN with fewer than two) and the error bar drawn, ``<metric>_low`` = max(0, mean - std) (the metrics
+    are non-negative, so the bar is clipped at 0) and ``<metric>_high`` = mean + std (both NaN without a std)."""
     keys = [*by, parameter]
     rows = raw[raw[parameter].notna()]
-    exact = both_true(rows, "found", "exact")
+    exact = succeeded(rows)
     entries = []
     for key, group in rows.groupby(keys, sort=True):
         hits = group[exact.loc[group.index]]
         entry: dict[str, Any] = dict(zip(keys, key if isinstance(key, tuple) else (key,), strict=True))
         entry[parameter] = float(entry[parameter])
         entry["runs"] = len(group)
-        entry["exact_share"] = 100.0 * len(hits) / len(group)
+        entry["success_share"] = 100.0 * len(hits) / len(group)
         for metric in PARAMETER_METRICS:
             values = hits[metric].astype(float).dropna()
             mean = values.mean() if len(values) else math.nan
@@ -85,7 +86,7 @@ def _parameter_rows(data: ReportData, raw: pd.DataFrame) -> pd.DataFrame:
 
 
 def metric_vs_parameter_figure(data: ReportData) -> Figure:
-    """The exact share and, over exact solutions only, cusps, path length and normalized curvature against each
+    """The success share and, over the successes only, cusps, path length and normalized curvature against each
     environment parameter that the sweep varies and that is a physical quantity (see
     :func:`benchmr.report.table.physical_parameters`; indices such as a scenario number are left out with a
     note), as Bench-MR's Fig. 11: mean ± standard deviation per planner (colour), the lower bar clipped at 0;
@@ -122,7 +123,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
     faceted = sorted({c for _, facet, _ in panels for c in facet})
     if faceted:
         data.notes.append(f"metric_vs_parameter: a row of panels per {', '.join(faceted)}")
-    columns = {"exact_share": "exact solutions (% of runs)", **PARAMETER_METRICS}
+    columns = {"success_share": "successes (% of runs)", **PARAMETER_METRICS}
     figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(panels) + 0.7), layout="constrained")
     axes = figure.subplots(len(panels), len(columns), squeeze=False)
     for row, (parameter, facet, table) in enumerate(panels):
@@ -137,12 +138,12 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
             for (planner, path), line in grouped(table, ["planner", "path"]).items():
                 line = line.sort_values(parameter)
                 x = line[parameter].to_numpy(dtype=float) + offsets[(planner, path)]
-                y = line[metric if metric == "exact_share" else f"{metric}_mean"].to_numpy(dtype=float)
+                y = line[metric if metric == "success_share" else f"{metric}_mean"].to_numpy(dtype=float)
                 linestyle, marker = styles[path]
                 colour = colours[planner]
                 ax.plot(x, y, color=colour, linestyle=linestyle, marker=marker, markersize=4.5, linewidth=1.2)
                 shown.append(y)
-                if metric == "exact_share":
+                if metric == "success_share":
                     continue
                 low, high = line[f"{metric}_low"].to_numpy(dtype=float), line[f"{metric}_high"].to_numpy(dtype=float)
                 bars = np.isfinite(low)
@@ -165,7 +166,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
             ax.grid(alpha=0.3)
             if facet_text and col == 0:
                 ax.set_title(facet_text, fontsize=9, loc="left")
-            if metric == "exact_share":
+            if metric == "success_share":
                 ax.set_ylim(-5, 105)
             else:
                 drawn = np.concatenate(shown) if shown else np.array([])
@@ -182,8 +183,8 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
         ncols=min(len(handles), 6),
         fontsize=8,
         frameon=False,
-        title="path metrics over exact solutions only: mean ± std, the lower bar clipped at 0 (the metrics are "
-        "non-negative)",
+        title="path metrics over the successes (exact, collision-free) only: mean ± std, the lower bar clipped at 0 "
+        "(the metrics are non-negative)",
         title_fontsize=8,
     )
     notes = [f"{definitions.metric(m).label}: {definitions.metric(m).note}" for m in PARAMETER_METRICS]

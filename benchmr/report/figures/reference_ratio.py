@@ -9,7 +9,7 @@ import seaborn as sns
 from matplotlib.figure import Figure
 
 from benchmr.report.figures.common import FigureSkipped, ReportData, both_true, planner_colours, quiet_seaborn
-from benchmr.report.table import counted
+from benchmr.report.table import counted, succeeded
 
 #: the shortest an any-angle path can be relative to the 8-connected grid optimum between the same cells:
 #: 1 / sqrt(4 - 2 sqrt(2)), where the straight line leaves the grid's directions by 22.5 degrees
@@ -25,14 +25,16 @@ def reference_ratio_figure(data: ReportData) -> Figure:
     if rows.empty:
         raise FigureSkipped("no found path in a scenario with a reference length (e.g. a Moving AI scenario)")
     exact = both_true(rows, "found", "exact")
-    if not exact.all():
+    success = succeeded(rows)
+    if not success.all():
         data.notes.append(
-            f"reference_ratio: exact paths only; {int((~exact).sum())} approximate path(s) left out (they stop short "
-            "of the goal)"
+            f"reference_ratio: successful paths only; {int((~exact).sum())} approximate path(s) (they stop short of "
+            f"the goal) and {int((exact & ~success).sum())} colliding path(s) left out"
         )
-        rows = rows[exact]
+        rows = rows[success]
     if rows.empty:
-        raise FigureSkipped("no exact path in a scenario with a reference length (approximate paths are not compared)")
+        raise FigureSkipped("no successful path in a scenario with a reference length (approximate and colliding "
+                            "paths are not compared)")
     planners = sorted(rows["planner"].unique())
     variants = [v for v in ("raw", "smoothed") if (rows["variant"] == v).any()]
     figure = Figure(figsize=(max(4.0, 0.7 * len(planners) * len(variants) + 2.0), 3.6), layout="constrained")

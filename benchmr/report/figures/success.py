@@ -1,9 +1,10 @@
 """The ``success`` figure: per planner, the shares of runs with a path found, an exact path and a collision-free
-path (the outcome metrics), per steer function and path variant."""
+path (the outcome metrics), a successful path (exact and collision-free) and a colliding one (exact, failing the
+re-check), per steer function and path variant."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import pandas as pd
 import seaborn as sns
@@ -13,25 +14,37 @@ from matplotlib.patches import Patch
 from benchmr.metrics.definitions import MetricMapping
 from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, require_runs
 from benchmr.report.statistics import wilson_interval
-from benchmr.report.table import variant_view, varying
+from benchmr.report.table import collided, succeeded, variant_view, varying
 
-#: the shares of the ``success`` figure (the outcome metrics), with their legend labels
+#: the outcome metrics' shares of the ``success`` figure, with their legend labels
 SUCCESS_MEASURES: Mapping[str, str] = MetricMapping(lambda m: m.label, where=lambda m: m.kind == "outcome")
+#: the two shares that combine them: a success (exact and collision-free) and a colliding path (exact, not free)
+COMBINED_MEASURES: dict[str, tuple[str, Callable[[pd.DataFrame], pd.Series]]] = {
+    "success": ("success (exact, collision-free)", succeeded),
+    "colliding": ("colliding (exact, fails the re-check)", collided),
+}
+
+
+def measures() -> dict[str, tuple[str, Callable[[pd.DataFrame], pd.Series]]]:
+    """Every share of the ``success`` figure: name -> (legend label, the rows it counts)."""
+    outcome = {name: (label, lambda rows, name=name: both_true(rows, "found", name))
+               for name, label in SUCCESS_MEASURES.items()}
+    return {**outcome, **COMBINED_MEASURES}
 
 
 def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
     """The numbers of the ``success`` figure: per path variant (raw, and smoothed for the runs configured with a
     smoother), steer function and planner, the runs that count and the share (%) of them with a path found, an
-    exact path and a collision-free path, with Wilson's 95 % interval. Columns: variant, steer, planner, runs,
-    measure, share, low, high (%)."""
+    exact path, a collision-free path, a success and a colliding path (:func:`measures`), with Wilson's 95 %
+    interval. Columns: variant, steer, planner, runs, measure (its label), share, low, high (%)."""
     views = [variant_view(runs, "raw")]
     if (runs["variant"] == "smoothed").any():
         views.append(variant_view(runs, "smoothed"))
     rows = []
     for view in views:
         for (steer, planner), group in view.groupby(["steer", "planner"], sort=True):
-            for column, label in SUCCESS_MEASURES.items():
-                hit = both_true(group, "found", column)
+            for label, counts in measures().values():
+                hit = counts(group)
                 low, high = wilson_interval(int(hit.sum()), len(group))
                 rows.append(
                     {
@@ -50,8 +63,8 @@ def success_shares(runs: pd.DataFrame) -> pd.DataFrame:
 
 def success_figure(data: ReportData) -> Figure:
     """Per planner, the share of runs with a path found, an exact path and a collision-free path (Bench-MR's
-    aggregate figure) with Wilson's 95 % interval as an error bar: one panel per steer function (where it varies),
-    a row for the smoothed paths of the runs configured with a smoother."""
+    aggregate figure), a success and a colliding path, with Wilson's 95 % interval as an error bar: one panel per
+    steer function (where it varies), a row for the smoothed paths of the runs configured with a smoother."""
     raw = require_runs(data)
     shares = success_shares(data.runs)
     planners = sorted(raw["planner"].unique())
@@ -66,8 +79,9 @@ def success_figure(data: ReportData) -> Figure:
     figure = Figure(figsize=(width * ncols, 3.3 * nrows + 0.4), layout="constrained")
     grid = figure.subplots(nrows, ncols, squeeze=False, sharey=True)
     axes = grid.T if side_by_side else grid
+    labels = [label for label, _ in measures().values()]
     blues = sns.color_palette("Blues", len(SUCCESS_MEASURES) + 1)[1:]
-    palette = dict(zip(SUCCESS_MEASURES.values(), blues, strict=True))
+    palette = dict(zip(labels, [*blues, (0.30, 0.65, 0.30), (0.84, 0.24, 0.20)], strict=True))
     for row, variant in enumerate(variants):
         for col, steer in enumerate(steers):
             ax = axes[row, col]
@@ -95,7 +109,7 @@ def success_figure(data: ReportData) -> Figure:
                 y="share",
                 hue="measure",
                 order=planners,
-                hue_order=list(SUCCESS_MEASURES.values()),
+                hue_order=labels,
                 palette=palette,
                 errorbar=None,
                 edgecolor="black",
@@ -103,7 +117,7 @@ def success_figure(data: ReportData) -> Figure:
                 legend=False,
                 ax=ax,
             )
-            for container, measure in zip(ax.containers, SUCCESS_MEASURES.values(), strict=False):
+            for container, measure in zip(ax.containers, labels, strict=False):
                 ax.bar_label(container, fmt="%.0f", fontsize=7, padding=1)
                 intervals = panel[panel["measure"] == measure].set_index("planner")
                 for bar, planner in zip(container, planners, strict=False):
@@ -127,7 +141,7 @@ def success_figure(data: ReportData) -> Figure:
     figure.legend(
         handles=[Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=m) for m, colour in palette.items()],
         loc="outside upper center",
-        ncols=len(palette),
+        ncols=min(len(palette), 3),
         fontsize=8,
         frameon=False,
         title="error bars: Wilson's 95 % interval",
