@@ -7,10 +7,12 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import pandas as pd
+
 from benchmr.records import RecordError
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
-from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, write_tables
+from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
 from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
 
 #: report items that are tables, not figures (a sweep file may list them beside the figures)
@@ -101,7 +103,26 @@ def _overview(root: Path, collection: Collection) -> list[str]:
         + ", ".join(f"{status} {count}" for status, count in statuses.items())
         + ".",
         f"Runs with status {' or '.join(EXCLUDED_STATUSES)} are left out of the shares and the summary.",
+        *_colliding_lines(runs),
     ]
+
+
+def _colliding_lines(runs: pd.DataFrame) -> list[str]:
+    """How many paths reach the goal but collide, per planner, raw and smoothed (none: no line)."""
+    lines = []
+    for variant in ("raw", "smoothed"):
+        if not (runs["variant"] == variant).any():
+            continue
+        view = variant_view(runs, variant)
+        hits = view[collided(view)]
+        if len(hits):
+            counts = ", ".join(f"{planner} {n}" for planner, n in hits.groupby("planner").size().items())
+            lines.append(
+                f"{len(hits)} {variant} path(s) reach the goal but collide when re-checked densely ({counts}): "
+                + ("status colliding, " if variant == "raw" else "")
+                + "not successes (the summary's colliding column)."
+            )
+    return lines
 
 
 def _index(

@@ -15,6 +15,13 @@ left out):
   under their own names (``cusps``, ``max_curvature``, ``aol``, ...), with ``seed`` and ``run_id``;
 * **progress** rows are the anytime best costs (``time``, ``best_cost``).
 
+``solved`` is OMPL's: the planner returned a solution, exact or approximate (``approximate_solution`` tells them
+apart), except that a **colliding** run (an exact path that fails benchmr's dense re-check) is not solved: its
+``solved`` is 0, its ``correct_solution`` 0 and its ``status`` the value benchmr adds after OMPL's,
+"Colliding solution" (:data:`COLLIDING_STATUS`), so Planner Arena's solved share never counts a path through an
+obstacle. The success share of benchmr's summary (exact and collision-free) is the share of runs with ``solved``
+1 and ``approximate_solution`` 0.
+
 :func:`write_database` writes the SQLite file directly; :func:`write_log` writes OMPL's text log
 (``Benchmark::saveResultsToFile``'s format) of the same experiments, which OMPL's own reader
 (``ompl.tools.readBenchmarkLog``, shipped in the ``ompl`` wheel) turns into the same database (the tests compare
@@ -34,14 +41,17 @@ import pandas as pd
 
 from benchmr.report.table import NO_SMOOTHER, swept_axes, variant_view
 
-#: OMPL's PlannerStatus::StatusType names, by value (ompl/base/PlannerStatus.h); the ``status`` enum
+#: OMPL's PlannerStatus::StatusType names, by value (ompl/base/PlannerStatus.h), and benchmr's one more; the ``status`` enum
 STATUS_NAMES = (
     "Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout", "Approximate solution",
-    "Exact solution", "Crash", "Abort", "Infeasible",
+    "Exact solution", "Crash", "Abort", "Infeasible", "Colliding solution",
 )  # fmt: skip
+#: the status value benchmr adds after OMPL's (the last of :data:`STATUS_NAMES`): an exact path that collides
+COLLIDING_STATUS = 10
 #: benchmr's record status -> OMPL's status value
 STATUS_VALUES = {
     "solved": 6,
+    "colliding": COLLIDING_STATUS,
     "approximate": 5,
     "failed": 4,  # no solution within the time limit: OMPL's TIMEOUT
     "timeout": 4,
@@ -84,6 +94,11 @@ def _flag(row: pd.Series | None, key: str) -> int | None:
     return int(bool(row[key]))
 
 
+def _solved(raw: pd.Series, _: pd.Series | None) -> int:
+    """OMPL's ``solved``: a path found, exact or approximate, that is not a colliding exact path."""
+    return int(bool(raw["found"]) and str(raw["status"]) != "colliding")
+
+
 def _approximate(raw: pd.Series, _: pd.Series | None) -> int:
     return int(bool(raw["found"]) and not bool(raw["exact"] if not pd.isna(raw["exact"]) else False))
 
@@ -91,7 +106,7 @@ def _approximate(raw: pd.Series, _: pd.Series | None) -> int:
 #: OMPL's run properties that benchmr measures, in OMPL's words
 OMPL_COLUMNS = (
     Column("time", "REAL", lambda raw, _: _number(raw, "planning_time")),
-    Column("solved", "BOOLEAN", lambda raw, _: _flag(raw, "found")),
+    Column("solved", "BOOLEAN", _solved),
     Column("approximate solution", "BOOLEAN", _approximate),
     Column("status", "ENUM", lambda raw, _: STATUS_VALUES.get(str(raw["status"]), 0)),
     Column("solution length", "REAL", lambda raw, _: _number(raw, "path_length")),

@@ -61,14 +61,22 @@ def median_interval(values: Sequence[float] | np.ndarray, confidence: float = CO
     if n == 0:
         return math.nan, math.nan, math.nan
     median = float(np.median(x)) if np.isfinite(x).all() else _censored_median(x)
+    lower_rank = median_interval_rank(n, confidence)
+    if lower_rank is None:
+        return median, math.nan, math.nan
+    low, high = float(x[lower_rank]), float(x[n - 1 - lower_rank])
+    return median, low, high
+
+
+def median_interval_rank(n: int, confidence: float = CONFIDENCE) -> int | None:
+    """The 0-based rank ``l`` of :func:`median_interval`'s bounds among ``n`` sorted values (the interval is
+    ``[x[l], x[n - 1 - l]]``), or None where no interval of that coverage exists (fewer than
+    :data:`MIN_MEDIAN_INTERVAL` values)."""
     alpha = 1.0 - confidence
     lower_rank = int(stats.binom.ppf(alpha / 2, n, 0.5))  # smallest k with P(B <= k) >= alpha / 2
     if stats.binom.cdf(lower_rank, n, 0.5) > alpha / 2:
         lower_rank -= 1  # now P(B <= lower_rank) <= alpha / 2: x_(lower_rank + 1) is the lower bound
-    if lower_rank < 0 or n < MIN_MEDIAN_INTERVAL:
-        return median, math.nan, math.nan
-    low, high = float(x[lower_rank]), float(x[n - 1 - lower_rank])
-    return median, low, high
+    return None if lower_rank < 0 or n < MIN_MEDIAN_INTERVAL else lower_rank
 
 
 def _censored_median(x: np.ndarray) -> float:

@@ -8,7 +8,7 @@ are simple functions of (planner, ratio, seed), so that the tests can state the 
   seed 3; cusps seed % 2.
 * rrt_star: path_length 50 + seed, planning_time 1.0 (its time limit), steer time not measured, anytime progress;
   approximate (not exact) at ratio 0.2, seed 2; cusps 0.
-* ratio 0.1, seed 1, rrt: the raw path is in collision.
+* ratio 0.1, seed 1, rrt: the raw path is exact but in collision (status colliding: not a success).
 * smoothed path: length raw - 5, always collision free and as exact as the raw one.
 * reference_length 45 m everywhere.
 """
@@ -81,6 +81,15 @@ def _block(planner: str, ratio: float, seed: int, smoothed: bool) -> dict[str, A
     return block
 
 
+def _status(flags: dict[str, bool]) -> str:
+    """The status benchmr gives these outcomes (benchmr.run._status)."""
+    if not flags["found"]:
+        return "failed"
+    if not flags["exact"]:
+        return "approximate"
+    return "solved" if flags["collision_free"] else "colliding"
+
+
 def make_record(planner: str, ratio: float, seed: int, status: str | None = None) -> dict[str, Any]:
     """One schema-valid synthetic record (see the module docstring)."""
     flags = outcome(planner, ratio, seed)
@@ -136,7 +145,7 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
     record = {
         "schema_version": SCHEMA_VERSION,
         "run_id": f"{planner}-{ratio}-{seed}-{status or 'run'}",
-        "status": status or ("failed" if not flags["found"] else "solved" if flags["exact"] else "approximate"),
+        "status": status or _status(flags),
         "message": "",
         "seed": seed,
         "time_limit": 1.0,

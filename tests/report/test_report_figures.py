@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import logging
+import math
 import subprocess
 import sys
 import warnings
@@ -36,6 +37,7 @@ from benchmr.report.figures import (
     unsolved_quantiles,
 )
 from benchmr.report.figures.common import parameter_label, parameter_unit
+from benchmr.report.statistics import wilson_interval
 from benchmr.report.table import collect, variant_view
 from report.report_records import make_record
 
@@ -153,7 +155,7 @@ def test_paths_without_a_rebuildable_map_are_drawn_with_a_note(tmp_path: Path) -
     assert len(figure.axes[0].lines) >= 2  # the raw and the smoothed path
 
 
-def test_anytime_solution_times_and_costs_over_the_solved_runs(data: ReportData) -> None:
+def test_anytime_solution_times_count_successes_only(data: ReportData) -> None:
     raw = variant_view(data.runs, "raw")
     progress = data.progress[data.progress["seed"] != 3]  # two of six rrt_star runs lose their progress
     curves = anytime_curves(raw, progress)
@@ -161,18 +163,26 @@ def test_anytime_solution_times_and_costs_over_the_solved_runs(data: ReportData)
     # a log grid from half the first solution (rrt, 0.01 s) to the time limit
     assert curve.runs == 6 and curve.grid[0] == pytest.approx(0.005) and curve.grid[-1] == pytest.approx(1.0)
     assert np.all(np.diff(np.log(curve.grid)) == pytest.approx(np.log(200) / 199))
-    # solved from the first progress entry (0.1 s); without progress, from the planning time (1 s) when exact
+    # solved from the first progress entry (0.1 s); without progress, from the planning time (1 s); the
+    # approximate run (ratio 0.2, seed 2) never, though it has progress
     assert curve.solved[curve.grid < 0.1].max() == 0
-    assert curve.solved[(curve.grid >= 0.1) & (curve.grid < 1.0)] == pytest.approx(400 / 6)
-    assert curve.solved[-1] == 100
-    # six scenarios: costs over each scenario's best final cost, quantiles over the runs solved by then only
+    assert curve.solved[(curve.grid >= 0.1) & (curve.grid < 1.0)] == pytest.approx(300 / 6)
+    assert curve.solved[-1] == pytest.approx(500 / 6)
+    low, high = wilson_interval(5, 6)
+    assert curve.solved_low[-1] == pytest.approx(100 * low) and curve.solved_high[-1] == pytest.approx(100 * high)
+    rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times; its colliding run
+    assert not rrt.has_cost and np.isnan(rrt.median).all()  # (ratio 0.1, seed 1) is never solved
+    assert rrt.solved[rrt.grid < 0.02].max() == 0 and rrt.solved[-1] == pytest.approx(400 / 6)
+
+
+def test_anytime_median_is_over_all_runs(data: ReportData) -> None:
+    raw = variant_view(data.runs, "raw")
+    curve = anytime_curves(raw, data.progress)["rrt_star"]
+    # six scenarios: costs over each scenario's best final cost; the approximate run counts as +inf throughout
     at = int(np.searchsorted(curve.grid, 0.3))
-    assert curve.median[at] == pytest.approx((71 / 51 + 72 / 52) / 2)
-    assert curve.low[at] == pytest.approx(72 / 52) and curve.high[at] == pytest.approx(71 / 51)
-    assert curve.median[-1] == pytest.approx(1.0) and np.isnan(curve.median[0])
-    rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times
-    assert not rrt.has_cost and np.isnan(rrt.median).all()
-    assert rrt.solved[rrt.grid < 0.01].max() == 0 and rrt.solved[-1] == pytest.approx(500 / 6)
+    assert curve.median[at] == pytest.approx((72 / 52 + 71 / 51) / 2)  # the 3rd and 4th of 6, none infinite
+    assert curve.low[at] == pytest.approx(73 / 53) and curve.high[at] == math.inf  # ranks 1 and 6 of 6 (95 %)
+    assert curve.median[-1] == pytest.approx(1.0) and np.isnan(curve.median[0]) and np.isnan(curve.low[0])
 
 
 def test_anytime_of_one_scenario_keeps_the_costs(data: ReportData) -> None:

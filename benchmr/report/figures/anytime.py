@@ -1,5 +1,8 @@
-"""The ``anytime`` figure as the field draws it: the share of runs solved against time (log axis) and the median
-best cost with a percentile band over the solved runs, per planner, from the records' anytime progress."""
+"""The ``anytime`` figure: per planner, against time (log axis), the median best cost over ALL its runs (a run
+without a solution yet counts as +inf, so the median exists once half the runs are solved and never rises when a
+slow run joins) with a 95 % interval of that median from order statistics, and the share of runs solved with
+Wilson's 95 % band; from the records' anytime progress. A run counts as solved only if its final path is a success
+(exact and collision-free): a colliding run's progress is not trusted."""
 
 from __future__ import annotations
 
@@ -14,8 +17,9 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from benchmr.report import statistics
 from benchmr.report.figures.common import MAX_FACETS, FigureSkipped, ReportData, grouped, planner_colours, require_runs
-from benchmr.report.table import varying
+from benchmr.report.table import succeeded, varying
 
 #: points of the common time grid the runs' best costs are sampled on
 TIME_GRID_POINTS = 200
@@ -47,11 +51,16 @@ def unsolved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[n
 class AnytimeCurve:
     """One planner's anytime behaviour over its runs, on a logarithmic time grid.
 
-    ``solved`` is the share (%) of the runs with a solution at each time of ``grid`` (a run is solved from its first
-    anytime progress entry on, or, without progress, from its planning time when its path is exact).
-    ``low``, ``median`` and ``high`` (25th, 50th and 75th percentiles) are taken over the runs solved by then (NaN
-    before the first), of the best cost, or of the best cost relative to the best final cost of the run's scenario
-    when the runs are of several scenarios; all NaN for a planner without anytime progress (``has_cost`` False).
+    ``solved`` is the share (%) of the runs with a solution at each time of ``grid`` (a run whose final path is a
+    success is solved from its first anytime progress entry on, or, without progress, from its planning time; a
+    run without success never is), ``solved_low``/``solved_high`` its Wilson 95 % interval (%).
+    ``median`` is the median over ALL runs of the best cost (or of the best cost relative to the best final cost of
+    the run's scenario when the runs are of several scenarios), a run not solved by then counting as +inf: NaN
+    while half of the runs or more are unsolved (the median lies beyond every measured cost). ``low`` and ``high``
+    bound it with 95 % (order statistics, :func:`benchmr.report.statistics.median_interval`, valid with infinite
+    values): ``high`` +inf where the bound is an unsolved run, both NaN where ``low`` is one or with fewer than
+    :data:`benchmr.report.statistics.MIN_MEDIAN_INTERVAL` runs. A solved run without progress has no known cost
+    and counts as +inf in the cost. All NaN for a planner without anytime progress (``has_cost`` False).
     """
 
     grid: np.ndarray  # s
@@ -59,6 +68,8 @@ class AnytimeCurve:
     median: np.ndarray
     high: np.ndarray
     solved: np.ndarray  # %
+    solved_low: np.ndarray  # %
+    solved_high: np.ndarray  # %
     runs: int
     has_cost: bool
 
@@ -76,15 +87,18 @@ def progress_arrays(progress: pd.DataFrame) -> dict[str, tuple[np.ndarray, np.nd
 
 
 def solution_times(runs: pd.DataFrame, by_run: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, float]:
-    """Per run, the time (s) of its first solution: its first anytime progress entry, else its planning time when
-    its path is exact, else +inf."""
-    exact = runs["found"].fillna(False).astype(bool) & runs["exact"].fillna(False).astype(bool)
+    """Per run, the time (s) of its first solution: +inf when its final path is not a success (exact and
+    collision-free, :func:`benchmr.report.table.succeeded`), else its first anytime progress entry, else its
+    planning time."""
+    success = succeeded(runs)
     times = {}
-    for run_id, is_exact, planning_time in zip(runs["run_id"], exact, runs["planning_time"], strict=True):
+    for run_id, ok, planning_time in zip(runs["run_id"], success, runs["planning_time"], strict=True):
         steps = by_run.get(run_id)
-        if steps is not None and len(steps[0]):
+        if not ok:
+            times[run_id] = math.inf
+        elif steps is not None and len(steps[0]):
             times[run_id] = float(steps[0].min())
-        elif is_exact and not pd.isna(planning_time):
+        elif not pd.isna(planning_time):
             times[run_id] = float(planning_time)
         else:
             times[run_id] = math.inf
@@ -99,15 +113,31 @@ def time_grid(first_times: Sequence[float], end: float, points: int) -> np.ndarr
     return np.geomspace(start, end, points)
 
 
-def solved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[np.ndarray]:
-    """Column-wise quantiles over the finite entries only (the runs solved by then); NaN where none is."""
-    finite = np.where(np.isfinite(values), values, np.nan)
-    result = []
+def median_over_runs(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Column-wise median of ``values`` (runs × times, +inf: not solved yet) and its 95 % interval from order
+    statistics: the median NaN where it falls on an unsolved run; the upper bound +inf where it is one, both bounds
+    NaN where the lower one is one or no interval exists (see :class:`AnytimeCurve`)."""
+    ordered = np.sort(values, axis=0)  # +inf last
+    n = ordered.shape[0]
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: no run solved yet
-        for q in quantiles:
-            result.append(np.nanquantile(finite, q, axis=0))
-    return result
+        warnings.simplefilter("ignore", RuntimeWarning)  # inf + inf
+        middle = (ordered[(n - 1) // 2] + ordered[n // 2]) / 2
+    median = np.where(np.isfinite(middle), middle, np.nan)
+    rank = statistics.median_interval_rank(n)
+    if rank is None:
+        return median, np.full(median.shape, np.nan), np.full(median.shape, np.nan)
+    low, high = ordered[rank], ordered[n - 1 - rank]
+    bounded = np.isfinite(low)
+    return median, np.where(bounded, low, np.nan), np.where(bounded, high, np.nan)
+
+
+def solved_share(solved: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The share (%) of runs solved at each time (``solved``: runs × times, booleans) with Wilson's 95 %
+    interval (%)."""
+    n = solved.shape[0]
+    counts = solved.sum(axis=0)
+    bounds = np.array([statistics.wilson_interval(k, n) for k in range(n + 1)])  # one per possible count
+    return 100.0 * counts / n, 100.0 * bounds[counts, 0], 100.0 * bounds[counts, 1]
 
 
 def anytime_curves(
@@ -127,7 +157,8 @@ def anytime_curves(
     values = {}
     for run_id in runs["run_id"]:
         steps = by_run.get(run_id)
-        values[run_id] = unsolved if steps is None else step_values(steps[0], steps[1], grid)
+        solved = steps is not None and math.isfinite(first[run_id])
+        values[run_id] = step_values(steps[0], steps[1], grid) if solved and steps is not None else unsolved
     if runs["scenario_id"].nunique() > 1:
         for ids in runs.groupby("scenario_id")["run_id"]:
             best = min(values[r][-1] for r in ids[1])
@@ -138,11 +169,21 @@ def anytime_curves(
     curves = {}
     for planner in sorted(runs["planner"].unique()):
         ids = runs.loc[runs["planner"] == planner, "run_id"]
-        stacked = np.vstack([values[r] for r in ids])
-        low, median, high = solved_quantiles(stacked, (0.25, 0.5, 0.75))
-        solved = 100.0 * np.mean([grid >= first[r] for r in ids], axis=0)
-        curves[planner] = AnytimeCurve(grid, low, median, high, solved, len(ids), planner in with_progress)
+        median, low, high = median_over_runs(np.vstack([values[r] for r in ids]))
+        solved, solved_low, solved_high = solved_share(np.vstack([grid >= first[r] for r in ids]))
+        curves[planner] = AnytimeCurve(grid, low, median, high, solved, solved_low, solved_high, len(ids),
+                                       planner in with_progress)
     return curves
+
+
+def _band_top(curves: Sequence[AnytimeCurve]) -> float:
+    """The top of a cost panel (a little above every finite median and bound): where a band unbounded above
+    ends; +inf without any finite value."""
+    finite = [v for c in curves for a in (c.low, c.median, c.high) for v in a[np.isfinite(a)]]
+    if not finite:
+        return math.inf
+    low, high = min(finite), max(finite)
+    return high + 0.1 * max(high - low, 0.05 * abs(high), 1e-9)
 
 
 def _counts_text(counts: dict[str, int]) -> str:
@@ -154,10 +195,11 @@ def _counts_text(counts: dict[str, int]) -> str:
 
 
 def anytime_figure(data: ReportData) -> Figure:
-    """Per panel (environment and steer function where they vary): above, the median best cost over the solved
-    runs with the band between their 25th and 75th percentiles (relative to the best cost of each scenario when a
-    panel pools several), per planner with anytime progress; below, the share of runs solved, per planner; time
-    on a logarithmic axis. Each panel's title states n."""
+    """Per panel (environment and steer function where they vary): above, the median best cost over all runs (an
+    unsolved run counts as +inf) with the 95 % interval of the median as a band (to the top of the panel where its
+    upper bound is an unsolved run; relative to the best cost of each scenario when a panel pools several), per
+    planner with anytime progress; below, the share of runs solved with Wilson's 95 % band, per planner; time on a
+    logarithmic axis. Each panel's title states n."""
     progress = data.progress
     if progress.empty:
         raise FigureSkipped("no anytime progress in the records (no optimizing planner reported its best cost)")
@@ -180,16 +222,20 @@ def anytime_figure(data: ReportData) -> Figure:
         curves = anytime_curves(subset, progress[progress["run_id"].isin(subset["run_id"])])
         pooled = subset["scenario_id"].nunique() > 1
         relative |= pooled
-        for planner, curve in curves.items():  # quantiles of step functions: drawn as steps, not re-estimated
+        top = _band_top([c for c in curves.values() if c.has_cost])
+        for planner, curve in curves.items():  # order statistics of step functions: drawn as steps
             colour = colours[planner]
             if curve.has_cost:
-                cost_ax.fill_between(
-                    curve.grid, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0, step="post"
-                )
+                high = np.where(np.isinf(curve.high), top, curve.high)  # unbounded above: to the panel's top
+                cost_ax.fill_between(curve.grid, curve.low, high, color=colour, alpha=0.2, linewidth=0, step="post")
                 cost_ax.plot(curve.grid, curve.median, color=colour, linewidth=1.4, drawstyle="steps-post")
                 if np.isfinite(curve.median[-1]):  # the final median as a dot: visible even when reached at the end
                     cost_ax.plot(curve.grid[-1:], curve.median[-1:], "o", color=colour, markersize=4, clip_on=False)
+            solved_ax.fill_between(curve.grid, curve.solved_low, curve.solved_high, color=colour, alpha=0.15,
+                                   linewidth=0, step="post")
             solved_ax.plot(curve.grid, curve.solved, color=colour, linewidth=1.4, drawstyle="steps-post")
+        if math.isfinite(top):
+            cost_ax.set_ylim(top=top)
         title = ", ".join(f"{c} {v}" for c, v in zip(panel_keys, panel, strict=True))
         scenarios = subset["scenario_id"].nunique()
         counts = {planner: curve.runs for planner, curve in curves.items()}
@@ -225,9 +271,11 @@ def anytime_figure(data: ReportData) -> Figure:
         frameon=False,
         title="\n".join(
             textwrap.wrap(
-                "cost: median over the runs solved by then, band 25-75 % (planners with anytime progress)"
+                "cost: median over all runs, an unsolved run counting as +∞ (drawn once half are solved), band: its "
+                "95 % interval from order statistics (to the top: bounded by an unsolved run; needs "
+                f"{statistics.MIN_MEDIAN_INTERVAL} runs or more), planners with anytime progress"
                 + ("; relative to the best of each scenario" if relative else "")
-                + "; below: share of all runs solved",
+                + "; below: share of all runs solved (exact, collision-free) with Wilson's 95 % band",
                 width=int(11 * figure.get_figwidth()),
             )
         ),
