@@ -41,7 +41,8 @@ import pandas as pd
 
 from benchmr.report.table import NO_SMOOTHER, swept_axes, variant_view
 
-#: OMPL's PlannerStatus::StatusType names, by value (ompl/base/PlannerStatus.h), and benchmr's one more; the ``status`` enum
+#: OMPL's PlannerStatus::StatusType names, by value (ompl/base/PlannerStatus.h), and benchmr's one more: the
+#: ``status`` enum
 STATUS_NAMES = (
     "Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout", "Approximate solution",
     "Exact solution", "Crash", "Abort", "Infeasible", "Colliding solution",

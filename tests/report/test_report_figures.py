@@ -172,7 +172,8 @@ def test_anytime_solution_times_count_successes_only(data: ReportData) -> None:
     assert curve.solved_low[-1] == pytest.approx(100 * low) and curve.solved_high[-1] == pytest.approx(100 * high)
     rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times; its colliding run
     assert not rrt.has_cost and np.isnan(rrt.median).all()  # (ratio 0.1, seed 1) is never solved
-    assert rrt.solved[rrt.grid < 0.02].max() == 0 and rrt.solved[-1] == pytest.approx(400 / 6)
+    assert rrt.solved[rrt.grid < 0.01].max() == 0 and rrt.solved[-1] == pytest.approx(400 / 6)
+    assert rrt.solved[(rrt.grid >= 0.01) & (rrt.grid < 0.02)] == pytest.approx(100 / 6)  # seed 1 of ratio 0.2 only
 
 
 def test_anytime_median_is_over_all_runs(data: ReportData) -> None:
@@ -257,8 +258,10 @@ def test_metric_vs_parameter_clips_the_lower_bar_at_zero(data: ReportData) -> No
     row = table.loc[("rrt", 0.2)]
     assert row["cusps_mean"] == pytest.approx(0.5) and row["cusps_std"] == pytest.approx(2**-0.5)
     assert row["cusps_low"] == 0.0 and row["cusps_high"] == pytest.approx(0.5 + 2**-0.5)
-    # at ratio 0.1 (cusps 1, 0, 1) the bar stays above 0 and is not clipped
-    assert table.loc[("rrt", 0.1), "cusps_low"] == pytest.approx(2 / 3 - np.std([1, 0, 1], ddof=1))
+    # at ratio 0.1 (seed 1 collides: not a success; lengths 62, 63 of seeds 2, 3) the bar stays above 0
+    row = table.loc[("rrt", 0.1)]
+    assert row["runs"] == 3 and row["success_share"] == pytest.approx(200 / 3)
+    assert row["path_length_low"] == pytest.approx(62.5 - np.std([62, 63], ddof=1))
     assert (table[[f"{m}_low" for m in ("cusps", "path_length", "normalized_curvature")]] >= 0).all().all()
     figure = FIGURES["metric_vs_parameter"](data)
     cusps = figure.axes[3]
@@ -299,8 +302,8 @@ def test_metric_vs_parameter_has_a_row_per_steer_function(data: ReportData) -> N
 
 def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
     steers = data.runs.assign(steer=np.where(data.runs["seed"] == 1, "reeds_shepp", "dubins"))
-    # reeds_shepp (seed 1): no progress at all; dubins: two of four rrt_star runs keep theirs (drawn over them)
-    progress = data.progress[data.progress["seed"] == 2]
+    # reeds_shepp (seed 1): no progress at all; dubins: three of four rrt_star runs succeed with progress
+    progress = data.progress[data.progress["seed"] != 1]
     subset = _subset(data, steers, progress)
     figure = FIGURES["anytime"](subset)
     dubins, reeds_shepp = figure.axes[0], figure.axes[1]
@@ -312,21 +315,26 @@ def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
     figure = FIGURES["anytime"](solved)
     assert not figure.axes[0].texts and len(figure.axes[0].get_yticks()) > 0
     assert not any("no cost curve" in note for note in solved.notes)
+    few = _subset(data, steers, data.progress[data.progress["seed"] == 2])  # dubins: one of four runs has a cost
+    figure = FIGURES["anytime"](few)
+    assert next(t.get_text() for t in figure.axes[0].texts).startswith("no median cost: at every time, half")
 
 
 def test_reference_ratio_notes_paths_shorter_than_the_grid_optimum(data: ReportData) -> None:
     figure = FIGURES["reference_ratio"](data)  # reference 45 m, every path longer
-    # the approximate rrt_star path (ratio 0.2, seed 2) and its smoothed one are not compared
+    # the approximate rrt_star path (ratio 0.2, seed 2) and its smoothed one, the colliding raw rrt path (ratio
+    # 0.1, seed 1) are not compared
     assert data.notes == [
-        "reference_ratio: exact paths only; 2 approximate path(s) left out (they stop short of the goal)"
+        "reference_ratio: successful paths only; 2 approximate path(s) (they stop short of the goal) and 1 "
+        "colliding path(s) left out"
     ]
     assert figure.get_supxlabel() == ""
     runs = data.runs.assign(reference_ratio=data.runs["path_length"] / 55.0)
     shorter = _subset(data, runs)
     figure = FIGURES["reference_ratio"](shorter)
-    # below 55 m: the five exact rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 10 + 10 paths
+    # below 55 m: the five exact rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 9 + 10 paths
     _, note = shorter.notes
-    assert note.startswith("reference_ratio: 10 of 20 paths are shorter than the reference")
+    assert note.startswith("reference_ratio: 10 of 19 paths are shorter than the reference")
     assert "8-connected grid optimum of the Moving AI .scen file" in note and "~8 %" in note
     # 46-48 m smoothed paths are 13-16 % shorter than 55 m: more than any-angle paths can be
     assert note.endswith("; 5 by more than that, which the grid metric does not explain")
@@ -472,9 +480,11 @@ def test_distributions_compare_exact_paths_and_say_what_surprises(data: ReportDa
     from benchmr.report.figures.distributions import _distribution_rows
 
     rows = _distribution_rows(data.runs, ["raw"])
-    assert len(rows) == 10 and rows["exact"].all()  # 12 runs: one without a path, one approximate (rrt_star)
+    # 12 runs: one without a path, one approximate (rrt_star), one colliding (rrt)
+    assert len(rows) == 9 and rows["exact"].all() and rows["collision_free"].all()
     figure = FIGURES["distributions"](data)
     assert any("1 approximate path(s) left out (rrt_star 1)" in note for note in data.notes)
+    assert any("1 colliding raw path(s) left out (rrt 1)" in note for note in data.notes)
     curvature = next(ax for ax in figure.axes if ax.get_ylabel() == "max curvature (1/m)")
     assert "cusp" in curvature.get_title() and "Bench-MR" in curvature.get_title()
     bounds = [line.get_ydata()[0] for line in curvature.lines if line.get_linestyle() == "--"]

@@ -242,8 +242,10 @@ def anytime_figure(data: ReportData) -> Figure:
         head = f"{title}{' · ' if title else ''}{scenarios} scenario{'s' if scenarios > 1 else ''}"
         cost_ax.set_title(f"{head}\n{_counts_text(counts)}", fontsize=8)
         cost_ax.set_ylabel("best cost / best in scenario" if pooled else "best cost (m)", fontsize=8)
-        if not any(curve.has_cost and np.isfinite(curve.median).any() for curve in curves.values()):
-            why = "no anytime progress in this panel's runs"
+        drawn = [c for c in curves.values() if c.has_cost]
+        if not any(np.isfinite(c.median).any() or np.isfinite(c.low).any() for c in drawn):
+            why = ("no anytime progress in this panel's runs" if not drawn else
+                   "no median cost: at every time, half of the runs or more have no successful solution with a cost")
             cost_ax.text(0.5, 0.5, why, transform=cost_ax.transAxes, ha="center", va="center", fontsize=8, color="0.3")
             cost_ax.set_yticks([])
             cost_ax.set_ylabel("")
