@@ -72,7 +72,7 @@ def test_runs_carry_the_records_values(databases: tuple[Path, Path, pd.DataFrame
     for _, row in table.iterrows():
         record = raw.loc[row["run_id"]]
         assert row["time"] == pytest.approx(record["planning_time"])
-        assert row["solved"] == int(record["found"])
+        assert row["solved"] == int(record["found"] and record["status"] != "colliding")  # a colliding run is not
         assert row["approximate_solution"] == int(record["status"] == "approximate")
         assert row["status"] == STATUS_VALUES[record["status"]]
         assert row["solution_length"] == pytest.approx(record["path_length"])

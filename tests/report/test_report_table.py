@@ -44,7 +44,8 @@ def test_one_row_per_run_and_variant(sweep: Path) -> None:
     assert raw["run_id"].is_unique and smoothed["run_id"].is_unique
     assert set(smoothed["run_id"]) <= set(raw["run_id"])
     assert raw["status"].value_counts().to_dict() == {
-        "solved": 10,
+        "solved": 9,
+        "colliding": 1,  # ratio 0.1, seed 1, rrt: exact but in collision
         "failed": 1,
         "approximate": 1,
         "invalid_scenario": 1,
@@ -224,7 +225,13 @@ def test_summary_statistics_by_swept_parameter_planner_and_variant(sweep: Path) 
     # quality over the exact paths only: rrt_star at 0.2 is approximate for seed 2, so its lengths are 51 and 53
     assert stats.loc[(0.2, "rrt_star", "raw"), "path_length_n"] == 2
     assert stats.loc[(0.2, "rrt_star", "raw"), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))
-    assert stats.loc[(0.1, "rrt", "raw"), "path_length_median"] == 62.0
+    # ... and over the collision-free ones: rrt at 0.1 collides for seed 1 (colliding, not a success): 62 and 63
+    assert stats.loc[(0.1, "rrt", "raw"), "path_length_median"] == 62.5
+    assert stats.loc[(0.1, "rrt", "raw"), ["success", "colliding", "colliding_paths", "successes"]].tolist() == \
+        pytest.approx([200 / 3, 100 / 3, 1, 2])
+    assert stats.loc[(0.1, "rrt", "smoothed"), ["success", "colliding_paths"]].tolist() == [100, 0]  # smoothed free
+    # the planning time censors the colliding run too: 0.02, 0.03 and > limit
+    assert stats.loc[(0.1, "rrt", "raw"), "planning_time_median"] == pytest.approx(0.03)
     # the planning time censors the unsolved run (rrt, 0.2, seed 3) at the limit: median of 0.01, 0.02 and > limit
     assert stats.loc[(0.2, "rrt", "raw"), "planning_time_median"] == pytest.approx(0.02)
     assert stats.loc[(0.2, "rrt", "raw"), "planning_time_n"] == 3
@@ -235,22 +242,25 @@ def test_summary_statistics_by_swept_parameter_planner_and_variant(sweep: Path) 
 def test_summary_texts(sweep: Path) -> None:
     runs, _ = collect(sweep)
     markdown = summary_markdown(runs)
-    # medians with Wilson's interval of the exact share (3 of 3: 44-100 %), then the paper's mean ± std
-    assert "| 0.1 | rrt | raw | 3 | 100 [44, 100] | 100 | 67 | 3 | 62.00 | 0.200 | 1.00 | 2.10 | 0.020 |" in markdown
-    assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 100 | 2 | 52.00 |" in markdown
+    # medians with Wilson's interval of the success share (2 of 3: 21-94 %; seed 1 collides), the colliding
+    # share and count, then the paper's mean ± std
+    assert ("| 0.1 | rrt | raw | 3 | 67 [21, 94] | 100 | 100 | 67 | 33 (1) | 2 | 62.50 | 0.250 | 0.50 | 2.10 | 0.030 |"
+            in markdown)
+    assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 67 | 100 | 0 (0) | 2 | 52.00 |" in markdown
     row = (
-        "| 0.1 | rrt | raw | 3 | 100 | 100 | 67 | 62.00 ± 1.00 | 0.200 ± 0.100 | 0.67 ± 0.58 | 2.10 ± 0.00 "
-        "| 0.020 ± 0.010 |"
+        "| 0.1 | rrt | raw | 3 | 67 | 100 | 100 | 67 | 33 (1) | 62.50 ± 0.71 | 0.250 ± 0.071 | 0.50 ± 0.71 "
+        "| 2.10 ± 0.00 | 0.020 ± 0.010 |"
     )
     assert row in markdown
     assert (
-        "| 0.1 | raw | path length (m) | rrt vs rrt_star | 62.00 vs 52.00 | 3 / 3 | mann-whitney | 0.100 |" in markdown
+        "| 0.1 | raw | path length (m) | rrt vs rrt_star | 62.50 vs 52.00 | 2 / 3 | mann-whitney | 0.200 |" in markdown
     )
     assert "(none: no pairwise difference is significant at 5 %)" in markdown
     assert "Friedman's test needs 3 planners or more" in markdown
     latex = summary_latex(runs)
-    assert r"0.2 & rrt\_star & raw & $3$ & $100$ & $67$ & $100$ & $52.00 \pm 1.41$ & $0.200 \pm 0.141$" in latex
-    assert r"0.1 & rrt & raw & $3$ & $100 [44, 100]$ & $100$ & $67$ & $3$ & $62.00$" in latex
+    assert (r"0.2 & rrt\_star & raw & $3$ & $67$ & $100$ & $67$ & $100$ & $0 (0)$ & $52.00 \pm 1.41$ & "
+            r"$0.200 \pm 0.141$") in latex
+    assert r"0.1 & rrt & raw & $3$ & $67 [21, 94]$ & $100$ & $100$ & $67$ & $33 (1)$ & $2$ & $62.50$" in latex
     assert latex.count(r"\begin{tabular}") == 3
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
@@ -259,14 +269,15 @@ def test_console_summary_rows_are_the_summarys_groups(sweep: Path) -> None:
     text = console_summary(collect(sweep)[0])
     lines = text.splitlines()
     assert lines[0].split() == [
-        "env.obstacle_ratio", "planner", "variant", "runs", "found", "%", "exact", "%", "collision-free", "%",
-        "median", "exact", "length", "m", "median", "time", "s",
+        "env.obstacle_ratio", "planner", "variant", "runs", "success", "%", "found", "%", "exact", "%",
+        "collision-free", "%", "colliding", "median", "length", "m", "median", "time", "s",
     ]  # fmt: skip
-    assert lines[2].split() == ["0.1", "rrt", "raw", "3", "100", "100", "67", "62.00", "0.020"]
+    # seed 1 collides: not a success, counted as colliding; the median length over seeds 2 and 3
+    assert lines[2].split() == ["0.1", "rrt", "raw", "3", "67", "100", "100", "67", "1", "62.50", "0.020"]
     # smoothed: 5 m shorter, always collision free; planning time with the 0.005 s of smoothing
-    assert lines[3].split() == ["0.1", "rrt", "smoothed", "3", "100", "100", "100", "57.00", "0.025"]
+    assert lines[3].split() == ["0.1", "rrt", "smoothed", "3", "100", "100", "100", "100", "0", "57.00", "0.025"]
     # rrt_star at 0.2: the median length over its two exact paths (51 and 53 m; seed 2 is approximate)
-    assert lines[8].split() == ["0.2", "rrt_star", "raw", "3", "100", "67", "100", "52.00", "1.000"]
+    assert lines[8].split() == ["0.2", "rrt_star", "raw", "3", "67", "100", "67", "100", "0", "52.00", "1.000"]
     assert "1 run(s) with status invalid_scenario or error not counted" in lines[-1]
     assert len(lines) == 11
 
@@ -289,9 +300,9 @@ def test_console_summary_keeps_environments_apart(sweep: Path) -> None:
         for variant in ("raw", "smoothed")
     ]
     # random_forest (ratio 0.2), rrt: seed 3 fails; lengths 61, 62; times 0.01, 0.02, 0.03 s
-    assert rows[0] == ["random_forest", "rrt", "raw", "3", "67", "67", "67", "61.50", "0.020"]
+    assert rows[0] == ["random_forest", "rrt", "raw", "3", "67", "67", "67", "67", "0", "61.50", "0.020"]
     # random_outdoor (ratio 0.1), rrt: every seed found a path, seed 1's is in collision
-    assert rows[4] == ["random_outdoor", "rrt", "raw", "3", "100", "100", "67", "62.00", "0.020"]
+    assert rows[4] == ["random_outdoor", "rrt", "raw", "3", "67", "100", "100", "67", "1", "62.50", "0.020"]
     assert not any(line.startswith("(pooled") for line in lines)
 
 
@@ -301,7 +312,7 @@ def test_console_summary_pools_the_least_important_factor_to_stay_short(sweep: P
     assert console_keys(runs, max_rows=4) == (["planner", "variant"], {"env": 2})
     lines = console_summary(runs, max_rows=4).splitlines()
     assert len(lines) == 2 + 4 + 2
-    assert lines[2].split() == ["rrt", "raw", "6", "83", "83", "67", "62.00", "0.020"]  # both maps pooled
+    assert lines[2].split() == ["rrt", "raw", "6", "67", "83", "83", "67", "1", "62.00", "0.020"]  # maps pooled
     assert lines[-2] == ("(pooled over env (2 values) to keep within 4 rows; the report's summary.md has every group)")
     steers = runs.assign(steer=np.where(runs["seed"] == 1, "reeds_shepp", "dubins"))
     assert console_keys(steers, max_rows=8) == (["env", "planner", "variant"], {"steer": 2})
