@@ -125,12 +125,32 @@ def test_time_split_says_where_steering_is_not_measured(data: ReportData) -> Non
     assert table.loc["rrt", "runs"] == 6 and table.loc["rrt_star", "runs"] == 6
     # rrt: planning 0.01 * seed (mean 0.02 s), collision checks 30 %, steering 10 %, measured
     assert table.loc["rrt", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.006, 0.002, 0.012])
-    assert table.loc["rrt_star", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.3, 0.0, 0.7])
-    assert table["steering_measured"].tolist() == [True, False]
+    star = table.loc["rrt_star"]  # steering not measured: NaN, not 0; it stays in the rest
+    assert star["collision"] == pytest.approx(0.3) and np.isnan(star["steering"]) and star["rest"] == pytest.approx(0.7)
+    assert table["steering_measured"].tolist() == [True, False] and table["collision_measured"].all()
     figure = FIGURES["time_split"](data)
     assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["rrt", "rrt_star *"]
-    assert "* steering time not measured" in figure.legends[0].get_title().get_text()
-    assert data.notes == ["time_split: steering time not measured (counted in the rest) for: rrt_star"]
+    assert "* a part is not measured" in figure.legends[0].get_title().get_text()
+    assert [t.get_text() for t in figure.axes[1].texts] == ["not measured: steering"]
+    assert data.notes == ["time_split: steering time not measured (inside the hatched rest) for: rrt_star"]
+
+
+def test_time_split_marks_an_unmeasured_collision_time_instead_of_drawing_zero(data: ReportData) -> None:
+    runs = data.runs.copy()
+    runs.loc[runs["planner"] == "rrt_star", "collision_time"] = None  # as lattice planners recorded 0.0 before
+    subset = _subset(data, runs)
+    table = time_split_table(variant_view(runs, "raw")).set_index("label")
+    assert np.isnan(table.loc["rrt_star", "collision"]) and table.loc["rrt_star", "rest"] == pytest.approx(1.0)
+    assert not table.loc["rrt_star", "collision_measured"]
+    figure = FIGURES["time_split"](subset)
+    relative = figure.axes[1]
+    assert [t.get_text() for t in relative.texts] == ["not measured: collision checking, steering"]
+    # rrt_star's bar (y = 1) is one hatched segment over 100 %: no collision segment, not even of width 0
+    star = [bar for bar in relative.patches if abs(bar.get_y() + bar.get_height() / 2 - 1) < 1e-9]
+    assert len(star) == 1 and star[0].get_hatch() and star[0].get_width() == pytest.approx(100.0)
+    rrt = [bar for bar in relative.patches if abs(bar.get_y() + bar.get_height() / 2) < 1e-9]
+    assert [bar.get_width() for bar in rrt] == pytest.approx([30.0, 10.0, 60.0]) and not any(b.get_hatch() for b in rrt)
+    assert any(note.startswith("time_split: collision checking time not measured") for note in subset.notes)
 
 
 def test_paths_draw_the_rebuilt_map_and_cache_it(data: ReportData) -> None:

@@ -273,11 +273,10 @@ def anytime_figure(data: ReportData) -> Figure:
         frameon=False,
         title="\n".join(
             textwrap.wrap(
-                "cost: median over all runs, an unsolved run counting as +∞ (drawn once half are solved), band: its "
-                "95 % interval from order statistics (to the top: bounded by an unsolved run; needs "
-                f"{statistics.MIN_MEDIAN_INTERVAL} runs or more), planners with anytime progress"
+                "cost: median over all runs, an unsolved one as +∞ (drawn once half are solved); band: its 95 % "
+                f"interval (order statistics, {statistics.MIN_MEDIAN_INTERVAL}+ runs; to the top: unbounded)"
                 + ("; relative to the best of each scenario" if relative else "")
-                + "; below: share of all runs solved (exact, collision-free) with Wilson's 95 % band",
+                + ". Below: share of runs solved (exact, collision-free), Wilson's 95 % band",
                 width=int(11 * figure.get_figwidth()),
             )
         ),
