@@ -59,6 +59,23 @@ class ArcPlanner(Planner):
         return PlanResult("approximate", Trajectory(poses, -np.ones(len(poses))), planning_time_s=0.001)
 
 
+class StraightThroughWallsPlanner(Planner):
+    """Returns the straight start→goal segment as a dense trajectory and claims it exact, whatever lies between:
+    a planner that ignores obstacles (the benchmark's re-check must catch it)."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import numpy as np
+
+        from benchmr.core.path import Trajectory
+
+        start, goal = np.asarray(problem.scenario.start, float), np.asarray(problem.scenario.goal, float)
+        fractions = np.linspace(0.0, 1.0, 200)[:, None]
+        poses = start + fractions * (goal - start)
+        poses[:-1, 2] = start[2]
+        poses[-1] = goal
+        return PlanResult("exact", Trajectory(poses, np.ones(len(poses))), planning_time_s=0.001, cost=None)
+
+
 class SegfaultingConstructorPlanner(Planner):
     """Dies from a segmentation fault while it is built (a binding that crashes in its constructor)."""
 

@@ -115,6 +115,29 @@ def test_unknown_schema_version_fails_clearly(tmp_path: Path) -> None:
         read_record(tmp_path / "record.json")
 
 
+@pytest.mark.parametrize(("version", "free", "status"), [(3, False, "colliding"), (3, True, "solved"),
+                                                      (2, False, "colliding"), (1, None, "solved")])
+def test_old_solved_records_whose_path_collides_are_read_as_colliding(tmp_path: Path, version: int,
+                                                                     free: bool | None, status: str) -> None:
+    record = minimal_record()
+    record["schema_version"], record["status"] = version, "solved"
+    record["message"] = "; the path collides when re-checked densely (poses at most 0.1 m apart)"
+    record["metrics"]["raw"].update(found=True, exact=True, collision_free=free)
+    paths = record["paths"]
+    for variant in ("raw", "smoothed"):  # as the version wrote them
+        for key in {3: (), 2: ("controls",), 1: ("controls", "directions", "kind")}[version]:
+            del paths[variant][key]
+    (tmp_path / "record.json").write_text(json.dumps(record))
+    read = read_record(tmp_path / "record.json")
+    assert read["schema_version"] == SCHEMA_VERSION == 4
+    assert read["status"] == status and read["message"] == record["message"]
+    failed = minimal_record() | {"schema_version": 3}  # other statuses are kept
+    failed["metrics"]["raw"].update(found=True, exact=False, collision_free=False)
+    failed["status"] = "approximate"
+    (tmp_path / "record.json").write_text(json.dumps(failed))
+    assert read_record(tmp_path / "record.json")["status"] == "approximate"
+
+
 def test_failed_write_keeps_the_old_record(tmp_path: Path) -> None:
     good = minimal_record()
     write_record(good, tmp_path)

@@ -14,7 +14,7 @@ def test_schema_1_records_are_upgraded_through_2_to_3(tmp_path: Path) -> None:
     source = next(DATA.rglob("record.json"))
     assert json.loads(source.read_text())["schema_version"] == 1
     record = read_record(source)
-    assert record["schema_version"] == SCHEMA_VERSION == 3
+    assert record["schema_version"] == SCHEMA_VERSION == 4
     for variant in ("raw", "smoothed"):
         assert set(record["paths"][variant]) == set(PATH_FIELDS) and record["paths"][variant]["controls"] == []
     version_2 = json.loads(source.read_text())
