@@ -42,6 +42,8 @@ def _write_sweep(root: Path, axis: str, values: tuple[str, str]) -> Path:
             for seed in SEEDS:
                 record: dict[str, Any] = make_record(planner, 0.1, seed)
                 record["run_id"] += f"-{value}"
+                record["status"] = "solved"  # every path a success here (make_record's rrt seed 1 collides)
+                record["metrics"]["raw"]["collision_free"] = True
                 if axis == "sampler":
                     record["components"]["planner"]["params"]["sampler"] = value
                 else:

@@ -37,9 +37,10 @@ def test_groups_are_compared_between_the_sweeps(two_sweeps: tuple[Path, Path]) -
     assert keys == ["env.obstacle_ratio", "planner", "variant"]
     lengths = {c.group: c for c in found if c.metric == "path_length"}
     rrt = lengths[("0.1", "rrt", "raw")]
-    assert (rrt.median_a, rrt.median_b) == (62.0, 72.0)
-    assert rrt.test == "mann-whitney" and rrt.pairs == 3  # 3 pairs: fewer than a signed-rank test needs
-    assert rrt.delta == cliffs_delta([61, 62, 63], [71, 72, 73]) == -1.0
+    # seed 1's path collides (not a success): lengths of seeds 2 and 3 only
+    assert (rrt.median_a, rrt.median_b) == (62.5, 72.5)
+    assert rrt.test == "mann-whitney" and rrt.pairs == 2  # 2 pairs: fewer than a signed-rank test needs
+    assert rrt.delta == cliffs_delta([62, 63], [72, 73]) == -1.0
     unchanged = lengths[("0.1", "rrt_star", "raw")]
     assert unchanged.delta == 0.0 and unchanged.p == pytest.approx(1.0)
     assert lengths[("0.1", "rrt", "smoothed")].median_a == lengths[("0.1", "rrt", "smoothed")].median_b
@@ -55,8 +56,8 @@ def test_compare_writes_figures_side_by_side_a_table_and_a_page(
     assert main([*arguments, "--plannerarena", str(database)]) == 0
     printed = capsys.readouterr().out
     assert "#### longer against sweep" in printed
-    assert "| 0.1 | rrt | raw | path length (m) | 62.00 | 72.00 | 3 / 3 (3 paired) |" not in printed  # unpaired
-    assert "| 0.1 | rrt | raw | path length (m) | 62.00 | 72.00 | 3 / 3 | mann-whitney |" in printed
+    assert "| 0.1 | rrt | raw | path length (m) | 62.50 | 72.50 | 2 / 2 (2 paired) |" not in printed  # unpaired
+    assert "| 0.1 | rrt | raw | path length (m) | 62.50 | 72.50 | 2 / 2 | mann-whitney |" in printed
     single = Image.open(generate_report(a, figures=["success"], output=tmp_path / "alone") / "success.png")
     pair = Image.open(out / "success.png")
     assert pair.size == (2 * single.width + 20, single.height + 40)  # the two figures next to each other

@@ -59,7 +59,10 @@ def test_golden_counts_and_means(tables: tuple[pd.DataFrame, pd.DataFrame]) -> N
     runs, progress = tables
     raw = runs[runs["variant"] == "raw"]
     assert len(raw) == 10 and (runs["variant"] == "smoothed").sum() == 8
-    assert raw["status"].value_counts().to_dict() == {"solved": 5, "approximate": 5}
+    # two of the version-1 records were solved with a path that fails the re-check: read as colliding
+    assert raw["status"].value_counts().to_dict() == {"solved": 3, "colliding": 2, "approximate": 5}
+    colliding = raw[raw["status"] == "colliding"]
+    assert colliding["exact"].all() and not colliding["collision_free"].any()
     assert len(progress) == 15 and set(progress["planner"]) == {"rrt_star"}
     lengths = raw.groupby(["planner", "steer"])["path_length"].mean()
     assert lengths["rrt", "dubins"] == pytest.approx((72.163873 + 132.841547 + 76.042471 + 83.998925) / 4, abs=1e-5)
@@ -70,7 +73,7 @@ def test_golden_counts_and_means(tables: tuple[pd.DataFrame, pd.DataFrame]) -> N
         (berlin["path_length"] / berlin["reference_length"]).tolist()
     )
     # random_outdoor at obstacle ratio 0.2: both planners end approximate, so no exact path has a length
-    assert "| random_outdoor | 0.2 | rrt | dubins | shortcut | raw | 2 | 0 [0, 66] | 100 | 0 | 0 | – |" in (
+    assert "| random_outdoor | 0.2 | rrt | dubins | shortcut | raw | 2 | 0 [0, 66] | 100 | 0 | 0 | 0 (0) | 0 | – |" in (
         summary_markdown(runs)
     )
 
@@ -80,12 +83,12 @@ def test_summary_has_a_block_per_environment(tables: tuple[pd.DataFrame, pd.Data
     # the obstacle ratio is swept on random_outdoor (berlin has none: "–")
     assert summary_keys(runs) == ["env", "env.obstacle_ratio", "planner", "steer", "smoother", "variant"]
     lines = summary_markdown(runs).splitlines()
-    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 10) + " |"
+    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 12) + " |"
     table = lines[: lines.index("")]
     envs = [line.split(" | ")[0].removeprefix("| ") for line in table[2:]]
     assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 8  # berlin: no smoother; outdoor: raw and smoothed
     assert [line.split(" | ")[1] for line in table[2:4]] == ["–", "–"]
-    assert lines[lines.index("") + 1].startswith("Success: exact paths")
+    assert lines[lines.index("") + 1].startswith("Success: exact and collision-free paths")
     latex = summary_latex(runs).splitlines()
     body = latex[latex.index(r"\midrule") + 1 : latex.index(r"\bottomrule")]
     assert [line.split(" & ")[0] for line in body] == ["berlin\\_0\\_256"] * 2 + [r"\midrule"] + [
