@@ -6,7 +6,10 @@ import ctypes
 import os
 import time
 
+import numpy as np
+
 from benchmr.planners.base import Planner, PlanResult, Problem
+from benchmr.smoothers.base import Smoother, SmoothResult
 
 
 class CrashingPlanner(Planner):
@@ -74,6 +77,20 @@ class StraightThroughWallsPlanner(Planner):
         poses[:-1, 2] = start[2]
         poses[-1] = goal
         return PlanResult("exact", Trajectory(poses, np.ones(len(poses))), planning_time_s=0.001, cost=None)
+
+
+class StraightThroughWallsSmoother(Smoother):
+    """"Smooths" any path into the straight segment from its first to its last pose, whatever lies between."""
+
+    name = "straight_smoother"
+    returns_trajectory = True
+
+    def smooth(self, waypoints: np.ndarray, problem: Problem) -> SmoothResult:
+        fractions = np.linspace(0.0, 1.0, 200)[:, None]
+        poses = waypoints[0] + fractions * (waypoints[-1] - waypoints[0])
+        poses[:-1, 2] = waypoints[0, 2]
+        poses[-1] = waypoints[-1]
+        return SmoothResult(poses, smoothing_time_s=0.001)
 
 
 class SegfaultingConstructorPlanner(Planner):

@@ -10,12 +10,15 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import Composer
+from omegaconf import OmegaConf, open_dict
 from sweep_runs import benchmr, records_below, user_planner
 
 from benchmr.report.figures import success_shares
 from benchmr.report.plannerarena import COLLIDING_STATUS, experiments, write_database
 from benchmr.report.table import collect, collided, succeeded, variant_view
 from benchmr.report.tables import statistic_rows, summary_keys, summary_statistics
+from benchmr.run import run
 
 #: three seeds of a 50 x 50 corridor grid with 3-cell corridors: the straight start-goal segment crosses walls
 SWEEP = ["-m", "env=random_indoor", "env.corridor_radius=1", "robot=point", "steer=reeds_shepp",
@@ -86,3 +89,17 @@ def test_planner_arena_does_not_count_them_solved(sweep: tuple[Path, str], tmp_p
         ).fetchone()
     assert rows == [(0, 0, 0, COLLIDING_STATUS)] * 3
     assert name == ("Colliding solution",)
+
+
+def test_a_smoother_that_makes_a_free_path_collide_is_said_and_kept_apart(compose_run: Composer,
+                                                                          tmp_path: Path) -> None:
+    cfg, choices = compose_run("env=random_indoor", "env.corridor_radius=1", "robot=point", "steer=reeds_shepp",
+                               "planner=rrt", "time_limit=30", "seed=0")
+    with open_dict(cfg):
+        cfg.smoother = OmegaConf.create({"_target_": "fakes.StraightThroughWallsSmoother"})
+    record = run(cfg, choices, tmp_path)
+    raw, smoothed = record["metrics"]["raw"], record["metrics"]["smoothed"]
+    assert raw["exact"] and raw["collision_free"], record["message"]
+    assert record["status"] == "solved"  # the planner's result: its raw path
+    assert smoothed["exact"] and smoothed["collision_free"] is False
+    assert "smoother: the smoothed path collides when re-checked densely" in record["message"]

@@ -245,3 +245,16 @@ def test_evaluation_kernels_are_loaded_before_the_fork(compose_run: Composer) ->
     run_module._warm_evaluation(scenario, steer)
     assert formulas._curvature_triples.signatures
     assert (type(scenario.environment), type(scenario.collision_checker), type(steer)) in run_module._warmed
+
+
+@pytest.mark.parametrize(("raw", "status"), [
+    ({"found": True, "exact": True, "collision_free": True}, "solved"),
+    ({"found": True, "exact": True, "collision_free": False}, "colliding"),
+    ({"found": True, "exact": False, "collision_free": False}, "approximate"),
+    ({"found": False, "exact": None, "collision_free": None}, "failed"),
+])
+def test_an_exact_path_that_fails_the_re_check_is_colliding(raw: dict[str, object], status: str) -> None:
+    from benchmr.planners.base import PlanResult
+    from benchmr.run import _status
+
+    assert _status(PlanResult("exact" if raw["found"] else "failed"), raw)[0] == status

@@ -329,10 +329,11 @@ def write_database(found: Sequence[ArenaExperiment], path: str | Path) -> Path:
                 for run, steps in zip(planner.runs, planner.progress, strict=True):
                     cursor.execute(insert, [experiment_id, planner_id, *(run[c.column] for c in experiment.columns)])
                     run_id = cursor.lastrowid
-                    cursor.executemany(
-                        "INSERT OR IGNORE INTO progress (runid, time, best_cost) VALUES (?, ?, ?)",
-                        [(run_id, time, cost) for time, cost in steps],
-                    )
+                    if steps:  # without any progress the table has no best_cost column
+                        cursor.executemany(
+                            "INSERT OR IGNORE INTO progress (runid, time, best_cost) VALUES (?, ?, ?)",
+                            [(run_id, time, cost) for time, cost in steps],
+                        )
         _create_views(cursor)
         connection.commit()
     return target

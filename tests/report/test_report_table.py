@@ -400,3 +400,16 @@ def test_a_run_held_twice_is_counted_once_with_a_warning(tmp_path: Path) -> None
     assert twice.record_count == once.record_count
     assert len(twice.runs) == len(once.runs) and twice.runs["run_id"].is_unique == once.runs["run_id"].is_unique
     assert len(twice.skipped) == sum(1 for _ in job.rglob("record.json"))
+
+
+def test_a_smoothed_path_that_collides_is_not_a_success_of_the_smoothed_rows(sweep: Path) -> None:
+    runs, _ = collect(sweep)
+    # rrt, ratio 0.1, seed 2: the raw path is free (status solved), the smoother makes it collide
+    runs.loc[(runs["run_id"] == "rrt-0.1-2-run") & (runs["variant"] == "smoothed"), "collision_free"] = False
+    stats = summary_statistics(runs).set_index(["env.obstacle_ratio", "planner", "variant"])
+    raw, smoothed = stats.loc[(0.1, "rrt", "raw")], stats.loc[(0.1, "rrt", "smoothed")]
+    assert raw["colliding_paths"] == 1 and raw["success"] == pytest.approx(200 / 3)  # seed 1's raw path only
+    assert smoothed["colliding_paths"] == 1 and smoothed["success"] == pytest.approx(200 / 3)
+    assert smoothed["path_length_n"] == 2  # seeds 1 and 3 (56 and 58 m): the colliding smoothed path left out
+    assert smoothed["path_length_median"] == pytest.approx(57.0)
+    assert runs.loc[runs["run_id"] == "rrt-0.1-2-run", "status"].unique().tolist() == ["solved"]
