@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import pandas as pd
 
@@ -110,8 +111,8 @@ def summary_statistics(runs: pd.DataFrame) -> pd.DataFrame:
         entry["success"] = 100.0 * successes / len(group)
         entry["success_low"], entry["success_high"] = 100.0 * low, 100.0 * high
         entry["successes"] = successes
-        entry["colliding_paths"] = int(collided(group).sum())
-        entry["colliding"] = 100.0 * entry["colliding_paths"] / len(group)
+        colliding = int(collided(group).sum())
+        entry["colliding_paths"], entry["colliding"] = colliding, 100.0 * colliding / len(group)
         for metric in SUMMARY_METRICS:
             values = group[metric].dropna()
             entry[f"{metric}_n"] = len(values)
@@ -178,7 +179,8 @@ COLLIDING_HEADING = "colliding % (n)"
 
 
 def _colliding_cell(row: Mapping[str, object]) -> str:
-    return f"{float(row['colliding']):.0f} ({int(row['colliding_paths'])})"  # type: ignore[call-overload]
+    share, count = float(cast(float, row["colliding"])), int(cast(float, row["colliding_paths"]))
+    return f"{share:.0f} ({count})"
 
 
 def _mean_rows(stats: pd.DataFrame, keys: list[str], plus_minus: str) -> list[list[str]]:

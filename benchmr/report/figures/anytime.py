@@ -157,8 +157,8 @@ def anytime_curves(
     values = {}
     for run_id in runs["run_id"]:
         steps = by_run.get(run_id)
-        solved = steps is not None and math.isfinite(first[run_id])
-        values[run_id] = step_values(steps[0], steps[1], grid) if solved and steps is not None else unsolved
+        counted = steps is not None and math.isfinite(first[run_id])
+        values[run_id] = step_values(steps[0], steps[1], grid) if counted and steps is not None else unsolved
     if runs["scenario_id"].nunique() > 1:
         for ids in runs.groupby("scenario_id")["run_id"]:
             best = min(values[r][-1] for r in ids[1])
