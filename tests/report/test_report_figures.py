@@ -34,7 +34,6 @@ from benchmr.report.figures import (
     success_shares,
     tidy_value_axis,
     time_split_table,
-    unsolved_quantiles,
 )
 from benchmr.report.figures.common import parameter_label, parameter_unit
 from benchmr.report.statistics import wilson_interval
@@ -221,16 +220,6 @@ def test_anytime_legend_and_titles_state_n_per_panel(data: ReportData) -> None:
     assert figure.axes[0].get_title().endswith("n = 6 runs per planner")
     assert figure.axes[0].get_xscale() == "log" and figure.axes[1].get_xlabel() == "time (s, log scale)"
     assert [t.get_text() for t in figure.legends[0].get_texts()] == ["rrt", "rrt_star"]
-
-
-def test_unsolved_quantiles_are_exact_next_to_infinity() -> None:
-    values = np.array([[1.0, 2.0, 3.0, np.inf, np.inf], [1.0, 2.0, 3.0, 4.0, 5.0]]).T
-    low, median, high = unsolved_quantiles(values, (0.25, 0.5, 0.75))
-    np.testing.assert_array_equal(low, [2.0, 2.0])
-    np.testing.assert_array_equal(median, [3.0, 3.0])  # np.quantile gives NaN here (inf * 0)
-    assert np.isnan(high[0]) and high[1] == 4.0
-    (middle,) = unsolved_quantiles(np.array([[1.0], [2.0], [np.inf], [np.inf]]), (0.5,))
-    assert np.isnan(middle[0])  # halfway to an unsolved run
 
 
 def test_success_shares(data: ReportData) -> None:

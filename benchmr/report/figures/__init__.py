@@ -22,8 +22,8 @@ from benchmr.report.figures.anytime import (
     AnytimeCurve,
     anytime_curves,
     anytime_figure,
+    median_over_runs,
     step_values,
-    unsolved_quantiles,
 )
 from benchmr.report.figures.common import (
     MAX_FACETS,
@@ -85,6 +85,7 @@ __all__ = [
     "is_count",
     "map_panels",
     "map_title",
+    "median_over_runs",
     "metric_label",
     "metric_vs_parameter_figure",
     "parameter_table",
@@ -99,5 +100,4 @@ __all__ = [
     "tidy_value_axis",
     "time_split_figure",
     "time_split_table",
-    "unsolved_quantiles",
 ]

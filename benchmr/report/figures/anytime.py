@@ -37,16 +37,6 @@ def step_values(times: np.ndarray, costs: np.ndarray, grid: np.ndarray) -> np.nd
     return values
 
 
-def unsolved_quantiles(values: np.ndarray, quantiles: Sequence[float]) -> list[np.ndarray]:
-    """Column-wise quantiles (linear interpolation) of ``values`` where +inf stands for "no solution yet": NaN
-    where a quantile falls on or beyond an unsolved run, exact otherwise (``np.quantile`` itself returns NaN
-    for a quantile that lands exactly on a finite value next to an infinite one, as inf * 0 is NaN)."""
-    sentinel = np.finfo(float).max / 4
-    finite = np.where(np.isfinite(values), values, sentinel)
-    result = np.quantile(finite, list(quantiles), axis=0)
-    return [np.where(q < sentinel * 1e-3, q, np.nan) for q in result]
-
-
 @dataclass
 class AnytimeCurve:
     """One planner's anytime behaviour over its runs, on a logarithmic time grid.
