@@ -32,7 +32,7 @@ import orjson
 
 from benchmr.metrics.definitions import MetricMapping
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 #: the keys of ``paths.raw`` and ``paths.smoothed``
 PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls", "edges")
 #: the keys of one entry of ``paths.*.edges`` (see :func:`benchmr.core.path.edge_records`)
@@ -41,8 +41,9 @@ EDGE_FIELDS = ("steer", "start", "end", "distance", "word", "parameters", "piece
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
 
-#: every status a run can end with
-STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
+#: every status a run can end with; ``solved``: the raw path reaches the goal and passes the dense re-check;
+#: ``colliding``: it reaches the goal but the re-check finds a collision (not a success)
+STATUSES = ("solved", "colliding", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
 
 #: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, meaning), derived
 #: from :data:`benchmr.metrics.definitions.METRICS` whenever it is read (units and more: see there)
@@ -180,8 +181,6 @@ def read_record(path: Path) -> dict[str, Any]:
     while version in UPGRADES:
         record = UPGRADES[version](record)
         version = record["schema_version"]
-    if version == SCHEMA_VERSION:
-        record = _add_edges(record)  # records of this version written before paths had edges (unchanged otherwise)
     if version != SCHEMA_VERSION:
         raise RecordError(f"{path}: schema_version {version!r}, but this benchmr reads version {SCHEMA_VERSION}")
     try:
@@ -236,8 +235,20 @@ def _add_edges(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _upgrade_3(record: dict[str, Any]) -> dict[str, Any]:
+    """Schema 3 -> 4: status ``colliding`` split off ``solved``: a solved run whose raw path failed the dense
+    re-check (``metrics.raw.collision_free`` false) becomes ``colliding`` (its message already says that the path
+    collides when re-checked)."""
+    raw = record.get("metrics", {}).get("raw")
+    if record.get("status") == "solved" and isinstance(raw, dict) and raw.get("collision_free") is False:
+        record["status"] = "colliding"
+    _add_edges(record)  # paths gained edges in schema 4: a record written before stored no curves
+    record["schema_version"] = 4
+    return record
+
+
 #: schema version -> the function that lifts such a record one version up (old sweeps stay readable)
-UPGRADES = {1: _upgrade_1, 2: _upgrade_2}
+UPGRADES = {1: _upgrade_1, 2: _upgrade_2, 3: _upgrade_3}
 
 
 _TYPE_CHECKS = {
