@@ -35,7 +35,7 @@ def test_malformed_edges_are_refused() -> None:
 
 
 def test_records_written_before_edges_are_read_with_edges_null(tmp_path: Path) -> None:
-    record = minimal_record()
+    record = minimal_record() | {"schema_version": 3}  # schema 4 added the edges
     for variant in ("raw", "smoothed"):
         del record["paths"][variant]["edges"]
     (tmp_path / "record.json").write_text(json.dumps(record))
