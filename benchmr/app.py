@@ -26,8 +26,9 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
+from benchmr.inputs import changed_inputs, run_inputs
 from benchmr.isolation import Runner
-from benchmr.records import RECORD_FILE, sync_files
+from benchmr.records import RECORD_FILE, SUPERSEDED, legacy_run_id, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
 
@@ -156,13 +157,21 @@ def _run_or_skip(cfg: DictConfig, choices: dict[str, str], seed: int, folder: Pa
         cfg.seed = seed
     _remove_temporary_files(folder)
     identity = identity_of(cfg)
-    existing = _existing_record(folder, compute_run_id(identity))
-    # A record of the same run id is kept, unless it is an error (a configuration or input problem, cheap to
-    # retry once fixed outside the config, e.g. a missing map file).
-    if existing is not None and cfg.control.skip_existing and existing.get("status") != "error":
-        _sweep_progress(runs, skipped=True)
-        return existing
-    record = run(cfg, choices, folder, identity, runner)
+    inputs = run_inputs(identity)
+    existing = _existing_record(folder)
+    # A record of the same run (id and inputs) is kept, unless it is an error (a configuration or input problem,
+    # cheap to retry once fixed outside the config, e.g. a missing map file). Any other record that is not an
+    # error is moved aside before the run writes its own: results are never silently overwritten.
+    if existing is not None and existing.get("status") != "error":
+        why = stale_reason(existing, identity, choices, inputs)
+        if why is None and cfg.control.skip_existing:
+            _sweep_progress(runs, skipped=True)
+            return existing
+        kept = supersede(folder, why or "control.skip_existing=false")
+        if not quiet:
+            print(f"[benchmr] {folder / RECORD_FILE}: re-run ({why or 'control.skip_existing=false'}); the old "
+                  f"record is kept as {kept}", flush=True)
+    record = run(cfg, choices, folder, identity, runner, inputs)
     progress = _sweep_progress(runs)
     if not quiet:
         print(summary_line(record, folder / RECORD_FILE) + progress, flush=True)
@@ -181,21 +190,38 @@ def write_job_marker(cfg: DictConfig, output_dir: Path, overrides: list[str], fi
     a rerun skips the job; the state of a sweep is on disk as each job finishes. Returns whether it wrote it."""
     runs = job_runs(cfg, output_dir)
     records = []
+    inputs: list[Any] = []
     for _, folder in runs:
         path = folder / RECORD_FILE
         try:
-            status = json.loads(path.read_text()).get("status")
+            record = json.loads(path.read_text())
+            status = record.get("status")
         except (OSError, json.JSONDecodeError, AttributeError):
             return False
         if status == "error":
             return False  # no marker: the next invocation retries the runs that ended in an error
         records.append(str(path.relative_to(output_dir)))
+        inputs.append((record.get("provenance") or {}).get("inputs"))
     sync_files(folder / RECORD_FILE for _, folder in runs)  # on disk before the marker claims them
-    marker = {"fingerprint": fingerprint, "overrides": sorted(overrides), "records": sorted(records)}
+    marker = {"fingerprint": fingerprint, "overrides": sorted(overrides), "records": sorted(records),
+              "inputs": job_inputs(inputs)}
     temporary = output_dir / f"{JOB_MARKER}.{os.getpid()}.tmp"
     temporary.write_text(json.dumps(marker))
     os.replace(temporary, output_dir / JOB_MARKER)
     return True
+
+
+def job_inputs(inputs: list[Any]) -> dict[str, Any] | None:
+    """The inputs of a job's runs in one (:func:`~benchmr.inputs.run_inputs`): benchmr's code digest (null when
+    the runs differ in it) and every file's digest; None when a record has none (written by an older benchmr)."""
+    if not inputs or any(not isinstance(entry, dict) for entry in inputs):
+        return None
+    codes = {entry.get("benchmr") for entry in inputs}
+    files: dict[str, Any] = {}
+    for entry in inputs:
+        for name, digest in (entry.get("files") or {}).items():
+            files[name] = digest if files.get(name, digest) == digest else None
+    return {"benchmr": codes.pop() if len(codes) == 1 else None, "files": dict(sorted(files.items()))}
 
 
 def _sweep_progress(runs_per_job: int, skipped: bool = False) -> str:
@@ -251,7 +277,8 @@ def default_sweep_dir(arguments: list[str]) -> str:
     return f"outputs/sweeps/{name}"
 
 
-def _existing_record(folder: Path, expected_id: str) -> dict[str, Any] | None:
+def _existing_record(folder: Path) -> dict[str, Any] | None:
+    """The record in ``folder``, None when there is none or it is unreadable (a torn file is run again)."""
     path = folder / RECORD_FILE
     if not path.is_file():
         return None
@@ -259,7 +286,59 @@ def _existing_record(folder: Path, expected_id: str) -> dict[str, Any] | None:
         record = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
         return None
-    return record if isinstance(record, dict) and record.get("run_id") == expected_id else None
+    return record if isinstance(record, dict) else None
+
+
+def stale_reason(record: dict[str, Any], identity: dict[str, Any], choices: dict[str, str],
+                 inputs: dict[str, Any]) -> str | None:
+    """Why an existing record is not the result of this run (its config, option names or inputs changed), or
+    None when it is. A record written before benchmr stored its inputs (no ``provenance.inputs``) is this run's
+    when its id is the old formula's (:func:`~benchmr.records.legacy_run_id`) and its option names are
+    ``choices``: an old sweep resumes without re-running, although what it read was not recorded."""
+    stored = (record.get("provenance") or {}).get("inputs")
+    names = {group: ((record.get("components") or {}).get(group) or {}).get("name") for group in choices}
+    if stored is None:
+        if record.get("run_id") == legacy_run_id(identity) and names == choices:
+            return None
+    elif record.get("run_id") == compute_run_id(identity, choices):
+        changed = changed_inputs(stored, inputs)
+        return f"changed: {', '.join(changed)}" if changed else None
+    renamed = [f"{group} {names[group]} -> {choices[group]}" for group in choices if names[group] != choices[group]]
+    keys = _changed_keys(record.get("config") or {}, identity)
+    parts = renamed + ([f"config: {', '.join(keys[:3])}{' ...' if len(keys) > 3 else ''}"] if keys else [])
+    return f"changed: {'; '.join(parts) or 'its run id'}"
+
+
+def _changed_keys(old: Any, new: Any, prefix: str = "") -> list[str]:
+    """The dotted keys whose values differ between two plain configs."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        return [key for name in sorted(set(old) | set(new), key=str)
+                for key in _changed_keys(old.get(name), new.get(name), f"{prefix}{name}.")]
+    return [] if old == new else [prefix.rstrip(".")]
+
+
+def supersede(folder: Path, why: str) -> Path:
+    """Move ``folder``'s record aside, to ``<sweep>/superseded/<UTC start of this sweep>/<its path in the sweep>/``
+    (outside a sweep, below ``folder`` itself), and note why in ``reasons.txt`` there. Returns the new path."""
+    sweep = os.environ.get("BENCHMR_SWEEP_DIR")
+    root = Path(sweep) if sweep and folder.resolve().is_relative_to(Path(sweep).resolve()) else folder
+    started = float(os.environ.get("BENCHMR_SWEEP_START", time.time())) if sweep else time.time()
+    stamp = time.strftime("%Y-%m-%dT%H-%M-%SZ", time.gmtime(started))
+    aside = root / SUPERSEDED / stamp
+    target = aside / folder.resolve().relative_to(root.resolve()) / RECORD_FILE
+    target.parent.mkdir(parents=True, exist_ok=True)
+    number = 1
+    while target.exists():  # a second rerun within the same second
+        number += 1
+        target = target.with_name(f"record-{number}.json")
+    os.replace(folder / RECORD_FILE, target)
+    line = f"{target.relative_to(aside)}: {why}\n"
+    descriptor = os.open(aside / "reasons.txt", os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(descriptor, line.encode())
+    finally:
+        os.close(descriptor)
+    return target
 
 
 def _number(value: Any, spec: str) -> str:

@@ -38,6 +38,9 @@ PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls")
 #: path kinds (:mod:`benchmr.core.path`); null when there is no path
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
+#: the folder of a sweep (or of a run's output folder) that keeps the records reruns replaced (never read as
+#: current results)
+SUPERSEDED = "superseded"
 
 #: every status a run can end with
 STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
@@ -49,7 +52,8 @@ METRIC_BLOCK: Mapping[str, tuple[str, str]] = MetricMapping(lambda m: (m.schema_
 #: the top-level record fields: dotted name -> (type, unit and meaning)
 RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "schema_version": ("int", "the schema version of this record (see SCHEMA_VERSION)"),
-    "run_id": ("str", "hex digest of the resolved run configuration, seed included; same config, same id"),
+    "run_id": ("str", "hex digest of the resolved run configuration (seed included) and of the chosen option's "
+               "name in each group; same config and names, same id"),
     "status": ("str", "one of " + ", ".join(STATUSES)),
     "message": ("str", "what happened, in words (why a run failed, was refused or crashed)"),
     "seed": ("int", "the run's seed (environment generation and planner sampling)"),
@@ -68,7 +72,9 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
               "the model's units (steer=kinematic_car: v m/s, δ rad; kinematic_single_track: a m/s², δ̇ rad/s), "
               "else empty; kind null and empty lists when there is no path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
-                   "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
+                   "ISO 8601), wall time of the whole run (s), isolation overhead (s); inputs: {benchmr: digest "
+                   "of benchmr's code, files: {file: digest} of the data files and plug-in modules the run read} "
+                   "(absent in records written before benchmr stored it)"),
     "config": ("object", "the resolved configuration that ran"),
 }
 
@@ -80,10 +86,20 @@ class RecordError(ValueError):
     """A record that does not match the schema."""
 
 
-def run_id(config: Mapping[str, Any]) -> str:
-    """A stable identity of a run: the SHA-256 of its resolved configuration (seed included), 16 hex digits."""
-    canonical = json.dumps(to_plain(config), sort_keys=True, separators=(",", ":"))
+def run_id(config: Mapping[str, Any], choices: Mapping[str, str] | None = None) -> str:
+    """A stable identity of a run: the SHA-256 (16 hex digits) of its resolved configuration (seed included) and
+    of the chosen option's name in each group (``choices``), so that two options with the same resolved config
+    (``myrrt.yaml`` made of ``defaults: [rrt]``) are two runs. Without ``choices``: the config's alone, the id that
+    records written before the names counted have (:func:`legacy_run_id`)."""
+    plain = to_plain(config)
+    identity = plain if not choices else {"choices": {str(k): str(v) for k, v in choices.items()}, "config": plain}
+    canonical = json.dumps(identity, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+def legacy_run_id(config: Mapping[str, Any]) -> str:
+    """The run id that benchmr gave a run before the option names were part of it (its config's hash alone)."""
+    return run_id(config)
 
 
 def to_plain(value: Any) -> Any:
@@ -301,14 +317,19 @@ def machine_provenance() -> dict[str, Any]:
     }
 
 
-def provenance(start_time: datetime, wall_time: float, isolation_time: float | None) -> dict[str, Any]:
-    """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601."""
-    return {
+def provenance(start_time: datetime, wall_time: float, isolation_time: float | None,
+               inputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601; ``inputs``: the digests of what
+    the run read besides its config (:func:`benchmr.inputs.run_inputs`), kept as ``inputs`` when given."""
+    block = {
         **machine_provenance(),
         "start_time": start_time.astimezone(UTC).isoformat(timespec="milliseconds"),
         "wall_time": wall_time,
         "isolation_time": isolation_time,
     }
+    if inputs is not None:
+        block["inputs"] = dict(inputs)
+    return block
 
 
 def _git_revision() -> str | None:

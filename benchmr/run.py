@@ -40,6 +40,7 @@ from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
 from benchmr.core.path import Trajectory, WaypointPath
 from benchmr.geometry import Pose
+from benchmr.inputs import run_inputs
 from benchmr.isolation import ExpectedError, Runner, mark_planned, run_isolated, send_note
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
@@ -219,12 +220,14 @@ def _copied(value: Any) -> Any:
 
 
 def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
-        identity: dict[str, Any] | None = None, runner: Runner | None = None) -> dict[str, Any]:
+        identity: dict[str, Any] | None = None, runner: Runner | None = None,
+        inputs: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run one benchmark run and write its record into ``output_dir``; return the record.
 
     Never raises for a failing planner, an invalid scenario, a bad value or a bad component: those end as a
     record with the matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
-    ``identity`` is :func:`identity_config` of ``cfg`` when the caller has it already.
+    ``identity`` is :func:`identity_config` of ``cfg`` and ``inputs`` its :func:`~benchmr.inputs.run_inputs`
+    (kept in the record's ``provenance.inputs``) when the caller has them already.
 
     Without ``runner`` (or for a component from outside benchmr), the parent composes the scenario (cached while
     it does not change) and the steer function and warms the compiled kernels; the planner, smoother and objective
@@ -236,6 +239,7 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     clock = time.perf_counter()
     config = identity_config(cfg) if identity is None else identity
     record = _skeleton(config, choices)
+    record["provenance"]["inputs"] = run_inputs(config) if inputs is None else inputs
     try:
         limits = run_limits(config)  # the resolved plain config: ~10x faster to read than the DictConfig
     except ConfigError as exc:
@@ -697,7 +701,7 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         components[group] = {"name": choices.get(group, target or "unknown"), "target": target, "params": params}
     return {
         "schema_version": SCHEMA_VERSION,
-        "run_id": run_id(config),
+        "run_id": run_id(config, choices),
         "status": "error",
         "message": "",
         "seed": _as_number(config.get("seed"), int),
@@ -752,7 +756,8 @@ def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path,
         record["metrics"]["raw"]["planning_time"] = planning_time
     record["status"] = status
     record["message"] = message
-    record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time)
+    record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time,
+                                      record["provenance"].get("inputs"))
     paths = record.pop("paths")  # rounded arrays or rows (see path_array): spare them the recursive conversion
     plain = to_plain(record)
     plain["paths"] = paths

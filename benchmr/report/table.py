@@ -29,7 +29,7 @@ import pandas as pd
 
 from benchmr.components import GROUPS
 from benchmr.metrics.definitions import Metric, MetricMapping
-from benchmr.records import METRIC_BLOCK, RECORD_FILE, SCHEMA_VERSION, RecordError, read_record
+from benchmr.records import METRIC_BLOCK, RECORD_FILE, SCHEMA_VERSION, SUPERSEDED, RecordError, read_record
 
 #: statuses whose runs say nothing about the planner (the scenario or the config was at fault): left out of the
 #: success shares and of the summary tables, but kept in the runs table
@@ -63,10 +63,12 @@ class Collection:
 
 
 def record_files(sweep_dir: Path) -> Iterator[Path]:
-    """Every ``record.json`` below ``sweep_dir``, sorted, skipping hidden folders (``.hydra``, ``.cache``...)."""
+    """Every ``record.json`` below ``sweep_dir``, sorted, skipping hidden folders (``.hydra``, ``.cache``...) and
+    the records that reruns replaced (``superseded/``; give such a folder itself to read them)."""
     for path in sorted(sweep_dir.rglob(RECORD_FILE)):
         relative = path.relative_to(sweep_dir)
-        if any(part.startswith(".") for part in relative.parts) or not path.is_file():
+        if any(part.startswith(".") for part in relative.parts) or relative.parts[0] == SUPERSEDED \
+                or not path.is_file():
             continue
         yield path
 
@@ -208,8 +210,17 @@ def collect_records(sweep_dir: str | Path) -> Collection:
     skipped: list[tuple[Path, str]] = []
     count = 0
     first_of: dict[str, Path] = {}  # run id -> the file that holds it (a folder can hold a job twice)
+    names_of: dict[str, tuple[Any, ...]] = {}  # run id -> its option names
     for path, record_rows, record_progress, why in _read_cached(root, list(record_files(root))):
         run = str(record_rows[0]["run_id"]) if why is None and record_rows else None
+        names = tuple(record_rows[0].get(group) for group in GROUPS) if run is not None else ()
+        if run is not None and run in names_of and names_of[run] != names:
+            # an older record's id covers its config only: two options of the same config are two runs
+            run = hashlib.sha256(f"{run}:{names}".encode()).hexdigest()[:16]
+            for row in (*record_rows, *record_progress):
+                row["run_id"] = run
+        if run is not None:
+            names_of.setdefault(run, names)
         if why is None and run in first_of:
             why = f"a second record of run {run} (counted once, from {first_of[run]})"
         if why is not None:

@@ -3,9 +3,11 @@
 - It does not compose every job's config up front (Hydra's basic sweeper does, at about 16 configs a second):
   only the first job is validated, so a typo still fails at once.
 - It skips jobs that a previous invocation finished: a finished job leaves a marker in its folder with a
-  fingerprint of the job's overrides and of every config file; a job whose marker matches is not launched.
-  Inside a job, each run is skipped when its record (same run id) exists, so a sweep killed half-way loses
-  no finished record and a changed config re-runs exactly what it changes.
+  fingerprint of the job's overrides and of every config file, and the digests of what its runs read besides
+  their config (benchmr's code, data files, plug-in modules: :mod:`benchmr.inputs`); a job whose marker matches
+  is not launched, and the plan line names what changed for the others. Inside a job, each run is skipped when
+  its record (same run id, same inputs) exists, so a sweep killed half-way loses no finished record and a change
+  re-runs exactly what it changes; a replaced record is kept in ``superseded/``.
 - It prints a plan (total, done, to run), tells the jobs the sweep's size for their progress lines, and at
   the end runs the report stage over the sweep folder and prints a summary per planner.
 """
@@ -69,9 +71,20 @@ def config_fingerprint(config_sources: Any = None) -> str:
     and every file-based source of the composed config (``hydra.runtime.config_sources``: a user's
     ``hydra.searchpath=[file://...]`` and ``--config-dir`` included).
     """
+    return config_digests(config_sources)[0]
+
+
+def config_digests(config_sources: Any = None) -> tuple[str, dict[str, str]]:
+    """:func:`config_fingerprint` and the digest of each file it covers (by :func:`benchmr.inputs.label`), with
+    benchmr's version as ``benchmr version``: what the plan line compares to name the files that changed."""
+    from benchmr.inputs import label
+
     digest = hashlib.sha256()
+    files: dict[str, str] = {}
     with contextlib.suppress(metadata.PackageNotFoundError):
-        digest.update(metadata.version("benchmr").encode())
+        version = metadata.version("benchmr")
+        digest.update(version.encode())
+        files["benchmr version"] = version
     folders: list[Path | None] = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
     for source in config_sources or []:
         if source.get("schema") in ("file", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
@@ -83,9 +96,15 @@ def config_fingerprint(config_sources: Any = None) -> str:
         seen.add(folder.resolve())
         digest.update(str(folder.resolve()).encode())
         for path in sorted(folder.rglob("*.yaml")):
+            content = path.read_bytes()
             digest.update(str(path.relative_to(folder)).encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
+            digest.update(content)
+            files[label(path)] = hashlib.sha256(content).hexdigest()[:16]
+    return digest.hexdigest()[:16], files
+
+
+#: the sweep folder's record of each fingerprint's config files (``<fingerprint>.json``: label -> digest)
+FINGERPRINTS = ".benchmr-fingerprints"
 
 
 def _record_status(record: Path) -> tuple[str | None, str]:
@@ -200,12 +219,14 @@ class BenchmrSweeper(BasicSweeper):
         overrides = parser.parse_overrides(self._parse_config() + list(arguments))
         jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
-        fingerprint = config_fingerprint(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
-        states = {tuple(job): self._state(sweep_dir, job, parser, fingerprint) for job in jobs}
+        fingerprint, files = config_digests(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
+        self._save_fingerprint(sweep_dir, fingerprint, files)
+        found = {tuple(job): self._state(sweep_dir, job, parser, fingerprint, files) for job in jobs}
+        states = {job: state for job, (state, _) in found.items()}
         todo = [job for job in jobs if not (self.resume and states[tuple(job)] == "done")]
         todo, busy = self._not_still_running(sweep_dir, todo)
         print(f"[benchmr] sweep {sweep_dir}: {len(jobs)} jobs, {len(jobs) - len(todo) - len(busy)} already done, "
-              f"{len(todo)} to run{self._reasons(states, todo)}", flush=True)
+              f"{len(todo)} to run{self._reasons(found, todo, sweep_dir)}", flush=True)
         (sweep_dir / "plan.json").write_text(json.dumps({"jobs": len(jobs), "to_run": len(todo)}))
 
         returns: list[list[JobReturn]] = []
@@ -302,13 +323,18 @@ class BenchmrSweeper(BasicSweeper):
                                                   lost_after_s=self.lost_after_s)
         return returns
 
-    def _reasons(self, states: dict[tuple[str, ...], str], todo: list[list[str]]) -> str:
-        """Why jobs run again: their marker's config files changed, or records are missing."""
-        counts = {state: sum(1 for job in todo if states[tuple(job)] == state) for state in ("changed", "incomplete")}
+    def _reasons(self, found: dict[tuple[str, ...], tuple[str, list[str]]], todo: list[list[str]],
+                 sweep_dir: Path) -> str:
+        """Why jobs run again: what changed since their marker was written (config files, benchmr's code, data
+        files, plug-in modules), or records are missing."""
+        counts = {state: sum(1 for job in todo if found[tuple(job)][0] == state) for state in ("changed", "incomplete")}
+        names = list(dict.fromkeys(name for job in todo for name in found[tuple(job)][1]))
         parts = []
         if counts["changed"]:
-            parts.append(f"{counts['changed']} whose config files or benchmr version changed since they finished: "
-                         "their runs are re-run where a run's identity changed")
+            shown = ", ".join(names[:6]) + (f" and {len(names) - 6} more" if len(names) > 6 else "")
+            parts.append(f"{counts['changed']} whose inputs changed since they finished ({shown}): a run whose "
+                         "config or inputs changed is re-run, its old record moved to "
+                         f"{sweep_dir / 'superseded'}")
         if counts["incomplete"]:
             parts.append(f"{counts['incomplete']} finished before but with records missing")
         return f" ({'; '.join(parts)})" if parts else ""
@@ -419,18 +445,61 @@ class BenchmrSweeper(BasicSweeper):
                                         item_sep=naming.item_sep, kv_sep=naming.kv_sep)
         return sweep_dir / dirname
 
-    def _state(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str) -> str:
-        """``done`` (its marker matches), ``changed`` (config files changed since), ``incomplete`` (records are
-        missing) or ``new``."""
+    def _state(self, sweep_dir: Path, job: list[str], parser: OverridesParser, fingerprint: str,
+               files: dict[str, str]) -> tuple[str, list[str]]:
+        """(``done`` (its marker matches), ``changed``, ``incomplete`` (records are missing) or ``new``, what
+        changed since the marker was written: config files (``files`` against the marker's fingerprint's), its
+        overrides, benchmr's code, the data files and plug-in modules its runs read). A marker of an older benchmr
+        (no ``inputs``) matches on its fingerprint alone: its runs read what was not recorded."""
+        from benchmr.inputs import code_digest, current_digests
+
         marker = self._job_dir(sweep_dir, job, parser) / MARKER
         try:
             data = json.loads(marker.read_text())
         except (OSError, json.JSONDecodeError):
-            return "new"
-        if data.get("fingerprint") != fingerprint or data.get("overrides") != sorted(job):
-            return "changed"
+            return "new", []
+        if not isinstance(data, dict):
+            return "new", []
+        changed = [] if data.get("overrides") == sorted(job) else ["the job's overrides"]
+        if data.get("fingerprint") != fingerprint:
+            changed += self._changed_config(sweep_dir, str(data.get("fingerprint")), files)
+        inputs = data.get("inputs")
+        if isinstance(inputs, dict):
+            if inputs.get("benchmr") != code_digest():
+                changed.append("benchmr's code")
+            stored = inputs.get("files") or {}
+            changed += [name for name, digest in current_digests(stored).items() if digest != stored[name]]
+        if changed:
+            return "changed", changed
         records = data.get("records") or []
-        return "done" if records and all((marker.parent / record).is_file() for record in records) else "incomplete"
+        done = records and all((marker.parent / record).is_file() for record in records)
+        return ("done" if done else "incomplete"), []
+
+    @staticmethod
+    def _save_fingerprint(sweep_dir: Path, fingerprint: str, files: dict[str, str]) -> None:
+        """Keep the config files' digests of this fingerprint, so that a later invocation can name those that
+        changed."""
+        folder = sweep_dir / FINGERPRINTS
+        target = folder / f"{fingerprint}.json"
+        if target.is_file():
+            return
+        folder.mkdir(exist_ok=True)
+        temporary = folder / f".{fingerprint}.{os.getpid()}.tmp"
+        temporary.write_text(json.dumps(files, sort_keys=True))
+        os.replace(temporary, target)
+
+    @staticmethod
+    def _changed_config(sweep_dir: Path, fingerprint: str, files: dict[str, str]) -> list[str]:
+        """The config files (and benchmr's version) that differ from those of an earlier ``fingerprint``; one
+        general reason when that fingerprint's files were not kept (a sweep of an older benchmr)."""
+        try:
+            before = json.loads((sweep_dir / FINGERPRINTS / f"{fingerprint}.json").read_text())
+        except (OSError, json.JSONDecodeError, ValueError):
+            return ["config files or benchmr's version"]
+        if not isinstance(before, dict):
+            return ["config files or benchmr's version"]
+        return sorted(name for name in set(before) | set(files) if before.get(name) != files.get(name)) or \
+            ["config files"]
 
     def _report(self, sweep_dir: Path) -> None:
         assert self.config is not None
