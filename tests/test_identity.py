@@ -134,7 +134,9 @@ def test_a_changed_plugin_module_or_benchmr_code_reruns_its_runs(tmp_path: Path)
     assert len(superseded(sweep)) == 2
 
     # records and marker written by another version of benchmr's code (a metric formula changed)
-    for path in [*sweep.glob("planner=*/seed=*/record.json"), *sweep.glob("planner=*/.benchmr-job.json")]:
+    written = [sweep / name for name in current(sweep)] + list(sweep.rglob(".benchmr-job.json"))
+    assert len(written) == 3
+    for path in written:
         path.write_text(path.read_text().replace(inputs.code_digest(), "0000000000000000"))
     third = benchmr(*arguments, cwd=tmp_path, env=env)
     assert third.returncode == 0, third.stderr[-3000:]

@@ -42,10 +42,16 @@ def test_changed_user_yaml_reruns_its_runs(tmp_path: Path) -> None:
     (mine / "planner" / "my_rrt.yaml").write_text(text.replace("range: 0", "range: 3"))
     second = benchmr(*arguments, cwd=tmp_path)
     assert second.returncode == 0, second.stderr[-3000:]
-    assert "1 jobs, 0 already done, 1 to run (1 whose config files or benchmr version changed" in second.stdout
-    after = records_below(tmp_path / "sweep")
+    assert "1 jobs, 0 already done, 1 to run (1 whose inputs changed since they finished " \
+        "(mine/planner/my_rrt.yaml)" in second.stdout
+    found = records_below(tmp_path / "sweep")
+    after = {name: r for name, r in found.items() if not name.startswith("superseded/")}
     assert all(after[name]["run_id"] != before[name] for name in before)
     assert all(r["config"]["planner"]["params"]["range"] == 3 for r in after.values())
+    # the range-0 records are kept aside, not lost
+    kept = {name: r for name, r in found.items() if name.startswith("superseded/")}
+    assert sorted(r["run_id"] for r in kept.values()) == sorted(before.values())
+    assert all(r["config"]["planner"]["params"]["range"] == 0 for r in kept.values())
 
 
 def test_sweep_whose_runs_all_fail_exits_non_zero_with_one_line_per_error(tmp_path: Path) -> None:
