@@ -53,8 +53,8 @@ def code_digest() -> str:
 
 
 def file_digest(path: Path) -> str:
-    """SHA-256 (16 hex digits) of a file's content, :data:`MISSING` when it cannot be read; computed again only
-    when the file's size, modification time or inode change."""
+    """SHA-256 (16 hex digits) of a file's content (read in 1 MiB chunks), :data:`MISSING` when it cannot be read;
+    computed again only when the file's size, modification time or inode change."""
     key = str(path)
     try:
         status = os.stat(path)
@@ -64,10 +64,15 @@ def file_digest(path: Path) -> str:
     known = _file_digests.get(key)
     if known is not None and known[0] == stamp:
         return known[1]
-    try:
-        digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
-    except OSError:
-        return MISSING
+    hasher = hashlib.sha256()
+    if status.st_size > 0:  # /proc files say 0 and may block when read: their digest is the empty file's
+        try:
+            with open(path, "rb") as file:
+                while chunk := file.read(1 << 20):
+                    hasher.update(chunk)
+        except OSError:
+            return MISSING
+    digest = hasher.hexdigest()[:16]
     _file_digests[key] = (stamp, digest)
     return digest
 
@@ -123,7 +128,7 @@ def _lookup(value: str) -> tuple[Path, ...]:
             path = given.resolve() if given.is_file() else None
         except OSError:
             path = None
-    if path is None:
+    if path is None or path.parts[1:2] in (("proc",), ("sys",), ("dev",)):  # the machine's state, not data
         return ()
     if path.suffix == ".map":
         beside = path.with_name(path.name + ".scen")

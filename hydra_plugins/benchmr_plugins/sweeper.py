@@ -403,7 +403,11 @@ class BenchmrSweeper(BasicSweeper):
         return os.cpu_count() or 1
 
     def _export(self, sweep_dir: Path, started: float, fingerprint: str, jobs: int, runs: int) -> None:
-        """What the jobs read from their environment: the sweep's folder, size, start, fingerprint and process."""
+        """What the jobs read from their environment: the sweep's folder, size, start, fingerprint and process.
+        benchmr's code digest is computed here, once, for the workers forked from this process to inherit."""
+        from benchmr.inputs import code_digest
+
+        code_digest()
         os.environ.update({"BENCHMR_SWEEP_DIR": str(sweep_dir.resolve()), "BENCHMR_SWEEP_JOBS": str(jobs),
                            "BENCHMR_SWEEP_RUNS": str(runs), "BENCHMR_SWEEP_START": str(started),
                            "BENCHMR_SWEEP_FINGERPRINT": fingerprint, "BENCHMR_SWEEP_PID": str(os.getpid()),
