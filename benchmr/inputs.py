@@ -29,8 +29,6 @@ SHIPPED = "benchmr:"
 CODE = "benchmr"
 #: the digest of a file that is missing or unreadable
 MISSING = "missing"
-#: the folders of shipped data files, in the order a bare name is looked up
-DATA_FOLDERS = ("moving_ai_scenarios", "image_mazes", "polygon_mazes", "sbpl_mprim")
 
 _file_digests: dict[str, tuple[tuple[int, int, int], str]] = {}
 _named: dict[tuple[str, str], tuple[Path, ...]] = {}
@@ -120,9 +118,8 @@ def named_files(value: str) -> tuple[Path, ...]:
 def _lookup(value: str) -> tuple[Path, ...]:
     given = Path(value).expanduser()
     path: Path | None = None
-    if given.name == value:
-        path = next((DATA_DIR / folder / value for folder in DATA_FOLDERS if (DATA_DIR / folder / value).is_file()),
-                    None)
+    if given.name == value:  # a bare name of a shipped file means the shipped file, in any of the data folders
+        path = next((folder / value for folder in _data_folders() if (folder / value).is_file()), None)
     if path is None:
         try:
             path = given.resolve() if given.is_file() else None
@@ -131,11 +128,17 @@ def _lookup(value: str) -> tuple[Path, ...]:
     if path is None or path.parts[1:2] in (("proc",), ("sys",), ("dev",)):  # the machine's state, not data
         return ()
     if path.suffix == ".map":
-        beside = path.with_name(path.name + ".scen")
-        shipped = DATA_DIR / "moving_ai_scenarios" / beside.name
-        scenarios = beside if beside.is_file() else shipped if shipped.is_file() else None
+        from benchmr.environments.moving_ai import scenarios_path
+
+        scenarios = scenarios_path(path, None)
         return (path,) if scenarios is None else (path, scenarios)
     return (path,)
+
+
+@cache
+def _data_folders() -> tuple[Path, ...]:
+    """The folders of shipped data files (maps, images, SVG worlds, motion primitives)."""
+    return tuple(sorted(folder for folder in DATA_DIR.iterdir() if folder.is_dir()))
 
 
 def plugin_module(target: str) -> Path | None:
