@@ -317,14 +317,18 @@ def _changed_keys(old: Any, new: Any, prefix: str = "") -> list[str]:
     return [] if old == new else [prefix.rstrip(".")]
 
 
+def superseded_dir(root: Path, started: float) -> Path:
+    """Where the records that a sweep (or run) started at ``started`` (epoch s) replaced are kept."""
+    return root / SUPERSEDED / time.strftime("%Y-%m-%dT%H-%M-%SZ", time.gmtime(started))
+
+
 def supersede(folder: Path, why: str) -> Path:
     """Move ``folder``'s record aside, to ``<sweep>/superseded/<UTC start of this sweep>/<its path in the sweep>/``
     (outside a sweep, below ``folder`` itself), and note why in ``reasons.txt`` there. Returns the new path."""
     sweep = os.environ.get("BENCHMR_SWEEP_DIR")
     root = Path(sweep) if sweep and folder.resolve().is_relative_to(Path(sweep).resolve()) else folder
     started = float(os.environ.get("BENCHMR_SWEEP_START", time.time())) if sweep else time.time()
-    stamp = time.strftime("%Y-%m-%dT%H-%M-%SZ", time.gmtime(started))
-    aside = root / SUPERSEDED / stamp
+    aside = superseded_dir(root, started)
     target = aside / folder.resolve().relative_to(root.resolve()) / RECORD_FILE
     target.parent.mkdir(parents=True, exist_ok=True)
     number = 1

@@ -109,6 +109,7 @@ def test_a_changed_map_reruns_its_runs_says_why_and_keeps_the_old_records(tmp_pa
     assert len(kept) == 2
     assert sorted(r["provenance"]["start_time"] for r in kept.values()) == \
         sorted(r["provenance"]["start_time"] for r in old.values())
+    assert "2 records that this rerun replaced are kept in sweep/superseded/" in second.stdout
     reasons = next(sweep.glob("superseded/*/reasons.txt")).read_text()
     assert reasons.count("changed: room.map") == 2
     with (sweep / "report" / "runs.csv").open() as file:

@@ -38,7 +38,7 @@ from hydra.core.utils import JobReturn, JobStatus
 from omegaconf import OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
-from benchmr.app import JOB_MARKER, progress_text
+from benchmr.app import JOB_MARKER, progress_text, superseded_dir
 from benchmr.components import CONF_DIR, SWEEPS_DIR, ConfigError, user_folder
 
 log = logging.getLogger(__name__)
@@ -268,6 +268,11 @@ class BenchmrSweeper(BasicSweeper):
                     returns.append(results)
         problems += self._run_problems(todo, expected)
         print(f"[benchmr] sweep finished in {time.time() - started:.1f} s", flush=True)
+        aside = superseded_dir(sweep_dir, started)
+        replaced = sum(1 for _ in aside.rglob("record*.json")) if aside.is_dir() else 0
+        if replaced:
+            print(f"[benchmr] {replaced} record{'s' if replaced > 1 else ''} that this rerun replaced "
+                  f"{'are' if replaced > 1 else 'is'} kept in {aside} (why: {aside / 'reasons.txt'})", flush=True)
         if self.report and (todo or not (sweep_dir / "report" / "index.md").is_file()):
             self._report(sweep_dir)
         elif self.report:
