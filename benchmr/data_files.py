@@ -87,6 +87,11 @@ def _inside(path: Path, roots: Iterable[Path]) -> bool:
     return any(path == root or path.is_relative_to(root) for root in roots)
 
 
+def allowed_data_file(path: Path) -> bool:
+    """Whether the resolved ``path`` lies inside :func:`data_roots` (what :func:`checked_data_file` accepts)."""
+    return _inside(path, data_roots())
+
+
 def checked_data_file(path: str | Path, key: str | None = None, value: object = None) -> Path:
     """``path`` with its symbolic links resolved, if it lies inside :func:`data_roots`; else
     :class:`DataPathError` (a file that does not exist is refused the same way: existence outside is not told)."""

@@ -19,7 +19,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from benchmr.data_files import DATA_DIR
+from benchmr.data_files import DATA_DIR, DataPathError, allowed_data_file
 
 #: benchmr's package folder; its source files (but ``report/``, which only reads records) make the code digest
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -125,12 +125,15 @@ def _lookup(value: str) -> tuple[Path, ...]:
             path = given.resolve() if given.is_file() else None
         except OSError:
             path = None
-    if path is None or path.parts[1:2] in (("proc",), ("sys",), ("dev",)):  # the machine's state, not data
+    if path is None or not allowed_data_file(path):  # a file no run may read: its build refuses it, unread here
         return ()
     if path.suffix == ".map":
         from benchmr.environments.moving_ai import scenarios_path
 
-        scenarios = scenarios_path(path, None)
+        try:
+            scenarios = scenarios_path(path, None)
+        except DataPathError:  # a scenario file outside: the run's build refuses it
+            return (path,)
         return (path,) if scenarios is None else (path, scenarios)
     return (path,)
 
