@@ -30,6 +30,7 @@ from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
+from benchmr.trust import RefusedConfig
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
@@ -362,6 +363,9 @@ def main() -> None:
     signal.signal(signal.SIGTERM, _terminate)
     try:
         _hydra_main()
+    except RefusedConfig as exc:
+        print(f"benchmr: {exc}", file=sys.stderr)  # a config file outside the trust boundary (benchmr/trust.py)
+        raise SystemExit(2) from None
     except KeyboardInterrupt:
         print("\nbenchmr: interrupted. Every finished run's record is kept; run the same command again to resume.",
               file=sys.stderr)

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import hydra
@@ -125,4 +126,10 @@ def _hydra_main(cfg: DictConfig) -> None:
 
 def main() -> None:
     """Console entry point ``benchmr-show``."""
-    _hydra_main()
+    from benchmr.trust import RefusedConfig
+
+    try:
+        _hydra_main()
+    except RefusedConfig as exc:
+        print(f"benchmr-show: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None

@@ -38,6 +38,9 @@ from hydra.plugins.launcher import Launcher
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig, open_dict
 
+from benchmr.components import ConfigError
+from benchmr.trust import RefusedConfig
+
 _PR_SET_PDEATHSIG = 1
 _WAIT = object()  # the parent's answer "no job yet, ask again" (kept in the parent, never sent)
 
@@ -272,4 +275,6 @@ class BenchmrLauncher(Launcher):
                              job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
         except Exception as exc:
             return JobStatus.FAILED, exc
+        except RefusedConfig as exc:  # a job's own option (a sweep parameter) is a refused config file
+            return JobStatus.FAILED, ConfigError(str(exc))
         return result.status, result._return_value

@@ -38,6 +38,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.app import JOB_MARKER, progress_text
 from benchmr.components import CONF_DIR, SWEEPS_DIR, ConfigError, user_folder
+from benchmr.trust import RefusedConfig
 
 log = logging.getLogger(__name__)
 
@@ -74,7 +75,7 @@ def config_fingerprint(config_sources: Any = None) -> str:
         digest.update(metadata.version("benchmr").encode())
     folders: list[Path | None] = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
     for source in config_sources or []:
-        if source.get("schema") in ("file", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
+        if source.get("schema") in ("file", "benchmr-conf", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
             folders.append(Path(str(source["path"])))
     seen: set[Path] = set()
     for folder in folders:
@@ -330,6 +331,9 @@ class BenchmrSweeper(BasicSweeper):
             job_seeds(cfg)
         except (ConfigError, OmegaConfBaseException) as exc:
             print(f"benchmr: {_error_line(exc)}", file=sys.stderr)
+            raise SystemExit(2) from None
+        except RefusedConfig as exc:
+            print(f"benchmr: {exc}", file=sys.stderr)
             raise SystemExit(2) from None
 
     def _job_seeds(self, job: list[str], parser: OverridesParser) -> list[int | None] | None:

@@ -10,25 +10,104 @@
 
 Both apply to benchmr's own apps only (those whose primary config folder is benchmr's), not to other Hydra apps
 of the same environment. The shipped folders come from :func:`benchmr.components.shipped_folder`.
+
+Every file of these folders (and of benchmr's shipped ``conf/``) is read through :mod:`benchmr.trust`: with bounds,
+and, for experiment files and component YAMLs, with the checks of a shared file (only the sweep's ``hydra`` keys,
+defaults that stay inside the config folders, no resolver that reads the machine), before Hydra merges or
+instantiates anything. A config path that leaves the config folders (``..``) is refused by a guard at the front of
+the search path, before any source (Hydra's own ``pkg://`` one included) could read it.
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 from hydra._internal.core_plugins.file_config_source import FileConfigSource
 from hydra.core.config_search_path import ConfigSearchPath, SearchPathQuery
 from hydra.core.object_type import ObjectType
-from hydra.plugins.config_source import ConfigResult
+from hydra.plugins.config_source import ConfigLoadError, ConfigResult, ConfigSource
 from hydra.plugins.search_path_plugin import SearchPathPlugin
 
 from benchmr.components import CONF_DIR, SWEEPS_DIR, user_folder
+from benchmr.trust import RefusedConfig, read_config_file, shown
 
 GROUP = "sweep"
 
 
-class SweepsConfigSource(FileConfigSource):
+def _leaves(config_path: str) -> bool:
+    """Whether a config path names a file outside the folder it is looked up in (a ``..`` step)."""
+    return ".." in config_path.replace("\\", "/").split("/")
+
+
+class _BoundedFileSource(FileConfigSource):
+    """A folder of config files, each read through :func:`benchmr.trust.read_config_file` (bounded; checked as a
+    shared file unless :meth:`_shared` says it is benchmr's primary config or one of Hydra's groups)."""
+
+    @staticmethod
+    def scheme() -> str:
+        return "benchmr-file"
+
+    def _shared(self, config_path: str) -> bool:
+        return True
+
+    def _read(self, config_path: str) -> ConfigResult:
+        normalized = self._normalize_file_name(config_path)
+        root = os.path.realpath(self.path)
+        full_path = os.path.realpath(os.path.join(self.path, normalized))
+        if not os.path.exists(full_path):
+            raise ConfigLoadError(f"Config not found : {full_path}")
+        if os.path.commonpath([root, full_path]) != root:
+            raise RefusedConfig(f"{shown(Path(self.path) / normalized)}: refused: it leads outside {shown(Path(root))} "
+                                "(a symbolic link): config files are read only inside their config folders")
+        cfg, header = read_config_file(Path(full_path), self._shared(config_path))
+        return ConfigResult(config=cfg, path=f"{self.scheme()}://{self.path}", provider=self.provider, header=header)
+
+    def load_config(self, config_path: str) -> ConfigResult:
+        return self._read(config_path)
+
+
+class BenchmrConfConfigSource(_BoundedFileSource):
+    """benchmr's shipped ``conf/`` (the primary config folder of benchmr's apps): ``config.yaml`` and benchmr's
+    Hydra group files (``hydra/launcher/slurm.yaml``) are benchmr's own; its component YAMLs are checked as shared
+    files, as a user's are."""
+
+    @staticmethod
+    def scheme() -> str:
+        return "benchmr-conf"
+
+    def _shared(self, config_path: str) -> bool:
+        path = config_path.strip("/")
+        return "/" in path and not path.startswith("hydra/")
+
+
+class GuardConfigSource(ConfigSource):
+    """First in benchmr's search path: claims every config path that leaves the config folders (``..``) and
+    refuses it, so that no source reads a file outside them."""
+
+    @staticmethod
+    def scheme() -> str:
+        return "benchmr-guard"
+
+    def load_config(self, config_path: str) -> ConfigResult:
+        raise RefusedConfig(f"{config_path}: refused: a defaults entry or option may not leave the config folders "
+                            "(..); name a config group and option inside them")
+
+    def available(self) -> bool:
+        return True
+
+    def is_group(self, config_path: str) -> bool:
+        return False
+
+    def is_config(self, config_path: str) -> bool:
+        return _leaves(config_path)
+
+    def list(self, config_path: str, results_filter: ObjectType | None) -> list[str]:
+        return []
+
+
+class SweepsConfigSource(_BoundedFileSource):
     """A folder of experiment files served as the config group ``sweep``."""
 
     @staticmethod
@@ -45,7 +124,9 @@ class SweepsConfigSource(FileConfigSource):
 
     def load_config(self, config_path: str) -> ConfigResult:
         inside = self._inside(config_path)
-        return super().load_config(inside if inside is not None else f"../{config_path}")
+        if inside is None:
+            raise ConfigLoadError(f"{config_path}: not an experiment file (sweep/NAME)")
+        return self._read(inside)
 
     def available(self) -> bool:
         return os.path.isdir(self.path)
@@ -72,10 +153,11 @@ class SweepsConfigSource(FileConfigSource):
                       if name.endswith(".yaml") and os.path.isfile(os.path.join(folder, name)))
 
 
-class UserConfConfigSource(FileConfigSource):
+class UserConfConfigSource(_BoundedFileSource):
     """The working directory's ``conf/`` folder: its subfolders' files as options of those config groups.
 
-    Top-level files are not served, so a ``config.yaml`` there cannot replace benchmr's primary config.
+    Top-level files are not served, so a ``config.yaml`` there cannot replace benchmr's primary config; nor are
+    Hydra's own groups (``hydra/...``: callbacks, logging, launchers): a file there is refused when it is chosen.
     """
 
     @staticmethod
@@ -92,7 +174,11 @@ class UserConfConfigSource(FileConfigSource):
     def load_config(self, config_path: str) -> ConfigResult:
         if not self._in_group(config_path):
             raise FileNotFoundError(f"{config_path}: benchmr serves only config group options from {self.path}")
-        return super().load_config(config_path)
+        if config_path.strip("/").startswith("hydra/"):
+            raise RefusedConfig(f"{shown(Path(self.path) / self._normalize_file_name(config_path))}: refused: "
+                                "Hydra's own config groups (hydra/...) are not read from ./conf; choose Hydra's "
+                                "settings on the command line")
+        return self._read(config_path)
 
     def is_config(self, config_path: str) -> bool:
         return self._in_group(config_path) and super().is_config(config_path)
@@ -103,16 +189,16 @@ class UserConfConfigSource(FileConfigSource):
         return super().list(config_path, results_filter)
 
 
-def _is_benchmr_app(search_path: ConfigSearchPath) -> bool:
-    """Whether the app's primary config folder is benchmr's (shipped) ``conf/``."""
+def _main_element(search_path: ConfigSearchPath) -> Any:
+    """The search path's element of the app's primary config folder when it is benchmr's (shipped) ``conf/``."""
     for element in search_path.get_path():
         if element.provider == "main" and element.path:
             path = element.path.partition("://")[2] if "://" in element.path else element.path
             try:
-                return Path(path).resolve() == CONF_DIR.resolve()
+                return element if Path(path).resolve() == CONF_DIR.resolve() else None
             except OSError:
-                return False
-    return False
+                return None
+    return None
 
 
 class SweepsSearchPath(SearchPathPlugin):
@@ -120,8 +206,11 @@ class SweepsSearchPath(SearchPathPlugin):
     benchmr's ``sweeps/`` folders to the search path of benchmr's apps."""
 
     def manipulate_search_path(self, search_path: ConfigSearchPath) -> None:
-        if not _is_benchmr_app(search_path):
+        main = _main_element(search_path)
+        if main is None:
             return
+        main.path = f"benchmr-conf://{CONF_DIR}"
+        search_path.prepend(provider="benchmr-guard", path="benchmr-guard://")
         conf = user_folder("conf")
         if conf is not None:
             search_path.prepend(provider="benchmr-user-conf", path=f"benchmr-user-conf://{conf}",
