@@ -11,11 +11,11 @@ target's module is the only code that runs):
 
 - the component itself must be a class that subclasses its group's interface (:data:`INTERFACES`), or a
   function whose return annotation names such a class (``def polygon_robot(...) -> Robot``);
-- a nested ``_target_`` (at any depth of the node, in mappings and lists) must be a class, or a function
-  annotated to return a class, defined in a module of ``benchmr`` or of the top-level package that defines the
-  component (a plug-in's own package). Any class is not enough: ``subprocess.Popen`` is a class that runs a
-  command, ``io.FileIO`` one that truncates a file. Trusting the code that the component itself comes from adds
-  no code to trust.
+- a nested ``_target_`` (at any depth of the node, in mappings and lists) must be a registered value type
+  (:data:`VALUE_TYPES`): a class or factory that components take as a value, registered by benchmr (the robot
+  factories) or by a plug-in with :func:`value_type` when its module is imported. Neither any class
+  (``subprocess.Popen`` runs a command, ``io.FileIO`` truncates a file) nor any function annotated to return a
+  class (``benchmr.report.plannerarena.write_database`` writes a file) is enough.
 
 Everything else (``os.system``, ``subprocess.run``, ``builtins.eval``, a lambda, a partial) is refused with one
 :class:`ConfigError` line naming where the target came from, the key and what was expected.
@@ -33,7 +33,7 @@ import inspect
 import json
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, TypeVar, cast
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -89,6 +89,21 @@ SPECIAL_KEYS = frozenset({"_target_", "_args_", "_partial_", "_recursive_", "_co
 
 class ConfigError(ValueError):
     """A configuration that cannot be built: names the config file, the key and what was expected."""
+
+
+_T = TypeVar("_T")
+
+#: the nested ``_target_``s a component may take, by dotted name (``module.qualname``): benchmr's own below, a
+#: plug-in's added by :func:`value_type`
+VALUE_TYPES: set[str] = {"benchmr.robots.Robot", "benchmr.robots.point_robot", "benchmr.robots.polygon_robot"}
+
+
+def value_type(obj: _T) -> _T:
+    """Register a class or factory as a value type that a component's config may build as a nested ``_target_``
+    (a decorator: ``@value_type class Helper: ...``). A plug-in registers its own types in the module that
+    defines its component, so that they are registered when the component's ``_target_`` is imported."""
+    VALUE_TYPES.add(_qualified(obj))
+    return obj
 
 
 @functools.cache
@@ -208,11 +223,6 @@ def _qualified(obj: Any) -> str:
     return f"{getattr(obj, '__module__', '?')}.{getattr(obj, '__qualname__', type(obj).__name__)}"
 
 
-def _top_package(obj: Any) -> str | None:
-    module = getattr(obj, "__module__", None)
-    return module.partition(".")[0] if isinstance(module, str) and module else None
-
-
 class _Checked:
     """A target that passed its check: the object to call."""
 
@@ -228,22 +238,20 @@ def _where(group: str, choice: str | None, keys: tuple[str | int, ...], target: 
     return f"{origin} ({'.'.join([group, *map(str, keys)])})"
 
 
-def _check_tree(value: Any, group: str, choice: str | None, keys: tuple[str | int, ...],
-                packages: frozenset[str]) -> Any:
+def _check_tree(value: Any, group: str, choice: str | None, keys: tuple[str | int, ...]) -> Any:
     """``value`` with every nested ``_target_`` (below the component's own) replaced by its checked object."""
     if isinstance(value, list):
-        return [_check_tree(v, group, choice, (*keys, i), packages) for i, v in enumerate(value)]
+        return [_check_tree(v, group, choice, (*keys, i)) for i, v in enumerate(value)]
     if not isinstance(value, dict):
         return value
-    checked = {k: _check_tree(v, group, choice, (*keys, k), packages) for k, v in value.items() if k != "_target_"}
+    checked = {k: _check_tree(v, group, choice, (*keys, k)) for k, v in value.items() if k != "_target_"}
     if "_target_" not in value:
         return checked
     target = value["_target_"]
-    expected = (f"expected a class (or a function annotated to return one) defined in "
-                f"{' or '.join(sorted(packages))}")
+    expected = "expected a registered value type (benchmr.components.VALUE_TYPES; a plug-in adds its own with " \
+               "benchmr.components.value_type)"
     obj = _import_target(target, lambda: _where(group, choice, keys, target), expected)
-    declared = obj if inspect.isclass(obj) else _declared_class(obj)
-    if declared is None or _top_package(obj) not in packages:
+    if _qualified(obj) not in VALUE_TYPES:
         raise ConfigError(f"{_where(group, choice, keys, target)}: nested _target_ {target!r} is refused: "
                           f"{expected}, got {_describe(obj)}")
     checked["_target_"] = _Checked(obj)
@@ -295,9 +303,7 @@ def _checked_component(plain: dict[str, Any], group: str, choice: str | None) ->
     declared = obj if inspect.isclass(obj) else _declared_class(obj)
     if declared is None or not issubclass(declared, required):
         raise ConfigError(f"{_where(group, choice, (), target)}: _target_ {target!r} is not {noun}: {expected}")
-    own = _top_package(obj)
-    packages = frozenset({"benchmr"} if own is None else {"benchmr", own})
-    checked = _check_tree({k: v for k, v in plain.items() if k != "_target_"}, group, choice, (), packages)
+    checked = _check_tree({k: v for k, v in plain.items() if k != "_target_"}, group, choice, ())
     return checked, obj
 
 

@@ -122,11 +122,10 @@ def scan_yaml(text: str, name: str) -> None:
         for event in yaml.parse(text, Loader=yaml.SafeLoader):
             if isinstance(event, yaml.CollectionStartEvent | yaml.ScalarEvent):
                 tag = event.tag
-                if tag is not None and tag not in _PLAIN_TAGS and not (tag == "!" and isinstance(event, yaml.ScalarEvent)):
-                    where = _line(event)
-                    raise RefusedConfig(f"{name}{where}: the YAML tag {tag.replace('tag:yaml.org,2002:', '!!')} is "
-                                        "refused: a config file holds plain values (strings, numbers, true/false, "
-                                        "null, lists, mappings)")
+                if tag is not None and tag not in _PLAIN_TAGS:
+                    spelled = tag.replace("tag:yaml.org,2002:", "!!")
+                    raise RefusedConfig(f"{name}{_line(event)}: the YAML tag {spelled} is refused: a config file "
+                                        "holds plain values (strings, numbers, true/false, null, lists, mappings)")
             size = 0
             if isinstance(event, yaml.CollectionStartEvent):
                 stack.append([event.anchor, 1])

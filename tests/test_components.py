@@ -31,16 +31,29 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from benchmr.components import value_type
 from benchmr.planners.base import Planner, PlanResult, Problem
 
 
+@value_type
 class Helper:
     def __init__(self, value: int = 1) -> None:
         self.value = value
 
 
+@value_type
 def make_helper(value: int = 2) -> Helper:
     return Helper(value)
+
+
+class Unregistered:
+    def __init__(self, marker: str) -> None:
+        Path(marker).write_text("called")
+
+
+def annotated_helper(marker: str) -> Helper:
+    Path(marker).write_text("called")
+    return Helper()
 
 
 def touching_helper(marker: str):
@@ -213,7 +226,7 @@ def test_a_partial_is_not_a_component(plugin: str) -> None:
 # ---- nested targets -----------------------------------------------------------------------------------------------
 
 
-def test_nested_targets_from_benchmr_or_the_plug_ins_package_build(plugin: str) -> None:
+def test_registered_nested_targets_of_benchmr_or_of_a_plug_in_build(plugin: str) -> None:
     planner = build(node(_target_=f"{plugin}.PluginPlanner",
                          helper={"_target_": f"{plugin}.make_helper", "value": 5},
                          helpers=[{"_target_": f"{plugin}.Helper", "value": 3},
@@ -229,6 +242,11 @@ def test_nested_targets_from_benchmr_or_the_plug_ins_package_build(plugin: str) 
     ({"_target_": "builtins.exec", "_args_": ["open('{marker}', 'w')"]}, "built-in function builtins.exec"),
     ({"_target_": "collections.OrderedDict"}, "the class collections.OrderedDict"),
     ({"_target_": "benchmr_test_plugin.touching_helper", "marker": "{marker}"}, "no return annotation"),
+    # a class or an annotated factory of benchmr's or the plug-in's own package is not enough: only registered ones
+    ({"_target_": "benchmr_test_plugin.Unregistered", "marker": "{marker}"}, "the class benchmr_test_plugin."),
+    ({"_target_": "benchmr_test_plugin.annotated_helper", "marker": "{marker}"}, "the function benchmr_test_plugin."),
+    ({"_target_": "benchmr.report.plannerarena.write_database", "found": [], "path": "{marker}"},
+     "the function benchmr.report.plannerarena.write_database"),
 ])
 def test_nested_targets_are_refused_at_any_depth(plugin: str, tmp_path: Path, nested: dict[str, Any],
                                                  got: str) -> None:
@@ -240,10 +258,10 @@ def test_nested_targets_are_refused_at_any_depth(plugin: str, tmp_path: Path, ne
             build(node(_target_=f"{plugin}.PluginPlanner", **tree), "planner", "mine")
         message = str(error.value)
         assert message.startswith(f"planner=mine ({where}): nested _target_ '{nested['_target_']}' is refused: "
-                                  "expected a class (or a function annotated to return one) defined in benchmr or "
-                                  f"{plugin}, got ")
+                                  "expected a registered value type (benchmr.components.VALUE_TYPES; a plug-in adds "
+                                  "its own with benchmr.components.value_type), got ")
         assert got in message and "\n" not in message
-    with pytest.raises(ConfigError, match=r"robot=car \(robot\.footprint\): nested _target_.*defined in benchmr, got"):
+    with pytest.raises(ConfigError, match=r"robot=car \(robot\.footprint\): nested _target_.*registered value type"):
         build(node(_target_="benchmr.robots.polygon_robot", footprint=text), "robot", "car")
     assert not marker.exists(), "a refused nested target was called"
 

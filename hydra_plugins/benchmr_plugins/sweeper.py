@@ -63,6 +63,10 @@ class BenchmrSweeperConf:
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
 
 
+#: the schemes of the config sources that read files (Hydra's and benchmr's: hydra_plugins/.../sweeps_source.py)
+_FILE_SCHEMES = ("file", "benchmr-conf", "benchmr-sweeps", "benchmr-user-conf")
+
+
 def config_fingerprint(config_sources: Any = None) -> str:
     """A hash of every config and experiment file that can compose a run, and of benchmr's installed version.
 
@@ -75,7 +79,7 @@ def config_fingerprint(config_sources: Any = None) -> str:
         digest.update(metadata.version("benchmr").encode())
     folders: list[Path | None] = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
     for source in config_sources or []:
-        if source.get("schema") in ("file", "benchmr-conf", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
+        if source.get("schema") in _FILE_SCHEMES and source.get("path"):
             folders.append(Path(str(source["path"])))
     seen: set[Path] = set()
     for folder in folders:
@@ -200,6 +204,7 @@ class BenchmrSweeper(BasicSweeper):
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         overrides = parser.parse_overrides(self._parse_config() + list(arguments))
         jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
+        self._refuse_outside(sweep_dir, jobs, parser)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
         fingerprint = config_fingerprint(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
         states = {tuple(job): self._state(sweep_dir, job, parser, fingerprint) for job in jobs}
@@ -415,6 +420,17 @@ class BenchmrSweeper(BasicSweeper):
             lines.append(f"{missing} run{'s' if missing > 1 else ''} left no record (a job died, was cancelled or "
                          "timed out)")
         return lines
+
+    def _refuse_outside(self, sweep_dir: Path, jobs: list[list[str]], parser: OverridesParser) -> None:
+        """Exit 2 if a job's folder (named from its overrides, e.g. a sweep parameter's value ``a/../../x``) would
+        be outside the sweep's folder: a shared experiment file writes only inside it."""
+        root = os.path.normpath(os.path.abspath(sweep_dir))
+        for job in jobs:
+            folder = os.path.normpath(os.path.abspath(self._job_dir(sweep_dir, job, parser)))
+            if os.path.commonpath([root, folder]) != root:
+                print(f"benchmr: job {' '.join(job)}: refused: its folder {folder} would be outside the sweep's "
+                      f"folder {root} (a value with '..'); give values without '..'", file=sys.stderr)
+                raise SystemExit(2)
 
     def _job_dir(self, sweep_dir: Path, job: list[str], parser: OverridesParser) -> Path:
         assert self.config is not None
