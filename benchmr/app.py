@@ -30,7 +30,7 @@ from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
-from benchmr.trust import RefusedConfig
+from benchmr.trust import RefusedConfig, composition_deadline
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
@@ -362,7 +362,8 @@ def main() -> None:
         sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
     signal.signal(signal.SIGTERM, _terminate)
     try:
-        _hydra_main()
+        with composition_deadline():
+            _hydra_main()
     except RefusedConfig as exc:
         print(f"benchmr: {exc}", file=sys.stderr)  # a config file outside the trust boundary (benchmr/trust.py)
         raise SystemExit(2) from None

@@ -17,12 +17,18 @@ Experiment files (``sweeps/*.yaml``, shipped or the working directory's) and com
   ``${hydra:...}``, ``${oc.decode:...}`` and any other resolver that reads the machine are refused.
 
 A refusal is a :class:`RefusedConfig`: one line naming the file, the key and what was expected; ``benchmr`` prints
-it and exits with code 2.
+it and exits with code 2. Composing the config is also bounded in time (:func:`composition_deadline`), and SIGTERM
+or Ctrl-C end it at once (``benchmr.app.main`` turns SIGTERM into an interrupt before composing).
 """
 
 from __future__ import annotations
 
+import contextlib
 import io
+import os
+import signal
+import sys
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -35,7 +41,10 @@ MAX_FILE_BYTES = 1 << 20
 #: levels of nesting of mappings and lists in one config file
 MAX_DEPTH = 64
 #: values (mappings, lists and scalars) of one config file after alias expansion
-MAX_NODES = 100_000
+MAX_NODES = 10_000
+
+#: s that composing benchmr's config may take (about a second in practice)
+COMPOSITION_SECONDS = 30.0
 
 #: the ``hydra.*`` keys (and everything below them) a shared config file may set
 SHARED_HYDRA_KEYS = ("hydra.sweeper.params", "hydra.sweeper.report", "hydra.sweeper.split",
@@ -303,3 +312,49 @@ def _check_resolvers(text: str, where: str, name: str) -> None:
                                     f"file (allowed: {', '.join(sorted(SHARED_RESOLVERS))} and plain "
                                     "${key} interpolations); give machine-dependent values on the command line")
         nodes.extend(getattr(node, "children", None) or [])
+
+
+# ---- composition time -----------------------------------------------------------------------------------------------
+
+#: the module and function of Hydra that compose the app's config before a run or a sweep (the frame
+#: :func:`_deadline` looks for; a sweep's later per-job compositions do not pass through it)
+_COMPOSING = ("hydra._internal.hydra", "compose_config")
+
+
+def _composing(frame: Any) -> bool:
+    """Whether ``frame`` (or a caller of it) is Hydra composing the app's config."""
+    while frame is not None:
+        if (frame.f_globals.get("__name__"), frame.f_code.co_name) == _COMPOSING:
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _deadline(signum: int, frame: Any) -> None:
+    """End the process with one line and exit code 2 if Hydra is still composing (nothing is written yet: no
+    output folder, no record); an exception raised here could be swallowed or replaced by the code it interrupts."""
+    if _composing(frame):
+        sys.stdout.flush()
+        sys.stderr.write(f"benchmr: composing the config took more than {COMPOSITION_SECONDS:g} s (the limit): a "
+                         "config file or its defaults make it too large\n")
+        sys.stderr.flush()
+        os._exit(2)
+
+
+@contextlib.contextmanager
+def composition_deadline(seconds: float = COMPOSITION_SECONDS) -> Iterator[None]:
+    """End a composition of benchmr's config that is still running after ``seconds`` (one line, exit code 2).
+
+    One timer (SIGALRM) for the first ``seconds`` of the block: when it fires while Hydra is still composing, the
+    composition ends; once composed (a run or a sweep under way), it does nothing. Only in the main thread.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGALRM, _deadline)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)

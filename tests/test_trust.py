@@ -9,11 +9,13 @@ import subprocess
 import sys
 import textwrap
 import time
+import types
 from pathlib import Path
 
 import pytest
 from omegaconf import OmegaConf
 
+from benchmr import trust
 from benchmr.trust import MAX_DEPTH, MAX_NODES, RefusedConfig, check_shared, load_config_text, scan_yaml
 
 TESTS = Path(__file__).resolve().parent
@@ -272,3 +274,52 @@ def test_shared_files_keep_the_sweeps_hydra_keys_and_plain_interpolations() -> N
 def test_shared_files_refusals(text: str, package: str | None, match: str) -> None:
     with pytest.raises(RefusedConfig, match=match.replace("+", r"\+")):
         shared(text, package)
+
+
+def test_the_composition_deadline_ends_only_a_composition(monkeypatch: pytest.MonkeyPatch,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:
+    def compose_config() -> None:  # stands for Hydra's, by its module and name
+        trust._deadline(0, sys._getframe())
+
+    monkeypatch.setattr(os, "_exit", lambda code: (_ for _ in ()).throw(SystemExit(code)))
+    fake = types.FunctionType(compose_config.__code__, {"__name__": "hydra._internal.hydra", "trust": trust,
+                                                        "sys": sys})
+    with pytest.raises(SystemExit) as ended:
+        fake()
+    assert ended.value.code == 2
+    assert capsys.readouterr().err == ("benchmr: composing the config took more than 30 s (the limit): a config "
+                                       "file or its defaults make it too large\n")
+    trust._deadline(0, sys._getframe())  # a run or a sweep under way: nothing happens
+
+
+def slow_composition(paper: Path, files: int = 200) -> None:
+    """An experiment file whose defaults pull ``files`` component files, each just inside the bounds: composing
+    them takes minutes (about 5 s each on a loaded 2-core machine, 0.5 s on a fast one)."""
+    payload = "\n".join(f"k{i}: [{', '.join(['1'] * 99)}]" for i in range(98)) + "\n"
+    for index in range(files):
+        (paper / "conf" / "planner" / f"big{index}.yaml").write_text(payload)
+    experiment(paper, "big", "defaults:\n" + "".join(f"  - /planner@payload.p{i}: big{i}\n" for i in range(files)))
+
+
+def test_composition_ends_at_its_time_limit(paper: Path) -> None:
+    slow_composition(paper)
+    started = time.monotonic()
+    result = benchmr("+sweep=big", *TINY, "hydra.run.dir=run", cwd=paper)
+    refused(result, "composing the config took more than 30 s (the limit)")
+    assert time.monotonic() - started < 90
+    assert not (paper / "run").exists()
+
+
+def test_sigterm_ends_a_long_composition_at_once(paper: Path) -> None:
+    slow_composition(paper)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
+    process = subprocess.Popen([*BENCHMR, "+sweep=big", *TINY, "hydra.run.dir=run"], cwd=paper, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(5.0)
+    started = time.monotonic()
+    process.terminate()
+    _, stderr = process.communicate(timeout=60)
+    assert time.monotonic() - started < 10, "SIGTERM did not end the composition at once"
+    assert process.returncode in (130, -15), stderr
+    assert "Traceback" not in stderr
+    assert not (paper / "run").exists()
