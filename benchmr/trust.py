@@ -76,7 +76,7 @@ def shown(path: Path) -> str:
 # ---- bounded reading ----------------------------------------------------------------------------------------------
 
 
-def read_config_file(path: Path, shared: bool) -> tuple[DictConfig | ListConfig, dict[str, str]]:
+def read_config_file(path: Path, shared: bool) -> tuple[DictConfig | ListConfig, dict[str, str | None]]:
     """The config and Hydra header (``# @package ...``) of the YAML file ``path``, read within the bounds above and,
     when it is ``shared`` (an experiment file or a component YAML), checked by :func:`check_shared`."""
     text = _read_text(path)

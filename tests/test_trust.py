@@ -143,6 +143,12 @@ def test_hydras_own_groups_are_not_read_from_the_users_conf(paper: Path) -> None
     assert (paper / "CANARY").read_text() == CANARY_TEXT
 
 
+def test_a_symbolic_link_out_of_the_config_folders_is_refused(paper: Path) -> None:
+    (paper / "sweeps" / "linked.yaml").symlink_to(paper.parent / "elsewhere" / "evil.yaml")
+    result = benchmr("+sweep=linked", *TINY, "hydra.run.dir=/dev/null/never", cwd=paper)
+    refused(result, "sweeps/linked.yaml: refused: it leads outside", "(a symbolic link)")
+
+
 def test_the_command_line_still_sets_hydra_keys(paper: Path) -> None:
     result = benchmr(*TINY, "hydra.run.dir=run", "hydra.output_subdir=meta", cwd=paper)
     assert result.returncode == 0, result.stderr
