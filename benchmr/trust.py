@@ -298,7 +298,7 @@ def _check_resolvers(text: str, where: str, name: str) -> None:
     try:
         tree = parse(text)
     except Exception:
-        return  # not an interpolation OmegaConf can evaluate either: it reports it when resolving
+        return  # OmegaConf refuses such a string when it loads the file (it parses every interpolation then)
     nodes: list[Any] = [tree]
     while nodes:
         node = nodes.pop()
@@ -308,10 +308,14 @@ def _check_resolvers(text: str, where: str, name: str) -> None:
             computed = any(isinstance(child, OmegaConfGrammarParser.InterpolationContext)
                            for child in resolver.getChildren())
             if computed or spelled not in SHARED_RESOLVERS:
-                raise RefusedConfig(f"{name}: {where}: the resolver ${{{spelled}:...}} is refused in a shared config "
-                                    f"file (allowed: {', '.join(sorted(SHARED_RESOLVERS))} and plain "
-                                    "${key} interpolations); give machine-dependent values on the command line")
+                _refuse_resolver(spelled, where, name)
         nodes.extend(getattr(node, "children", None) or [])
+
+
+def _refuse_resolver(spelled: str, where: str, name: str) -> None:
+    raise RefusedConfig(f"{name}: {where}: the resolver ${{{spelled}:...}} is refused in a shared config file "
+                        f"(allowed: {', '.join(sorted(SHARED_RESOLVERS))} and plain ${{key}} interpolations); give "
+                        "machine-dependent values on the command line")
 
 
 # ---- composition time -----------------------------------------------------------------------------------------------

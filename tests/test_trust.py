@@ -275,6 +275,7 @@ def test_shared_files_keep_the_sweeps_hydra_keys_and_plain_interpolations() -> N
     ("hydra: {sweeper: {params: {+hydra/callbacks: evil}}}", "_global_", "may not set hydra keys"),
     ("hydra: {sweeper: {params: {planner@_global_: evil}}}", "_global_", "may not set hydra keys"),
     ("a: '${${b}.env:HOME}'\nb: oc", None, "the resolver"),
+    ("hydra: {sweeper: {params: {seed: '1,${oc.env:HOME}'}}}", "_global_", r"the resolver \$\{oc.env"),
     ("defaults: [{sub: '${oc.env:X}'}]", None, "an interpolation"),
 ])
 def test_shared_files_refusals(text: str, package: str | None, match: str) -> None:
