@@ -307,6 +307,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from hydra.errors import HydraException
 
     from benchmr.components import CONF_DIR, GROUPS, ConfigError
+    from benchmr.trust import RefusedConfig
 
     overrides = list(sys.argv[1:] if argv is None else argv)
     named = [o.split("=", 1)[0].lstrip("+") for o in overrides if "=" in o and "." not in o.split("=", 1)[0]]
@@ -318,6 +319,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         findings = check_config(cfg, choices, groups)
     except (HydraException, ConfigError, ValueError) as error:
         print(f"benchmr-check: {error}", file=sys.stderr)
+        return 2
+    except RefusedConfig as refused:  # a config file outside the trust boundary (benchmr/trust.py)
+        print(f"benchmr-check: {refused}", file=sys.stderr)
         return 2
     for finding in findings:
         print(finding.line())

@@ -330,3 +330,16 @@ def test_sigterm_ends_a_long_composition_at_once(paper: Path) -> None:
     assert process.returncode in (130, -15), stderr
     assert "Traceback" not in stderr
     assert not (paper / "run").exists()
+
+
+def test_benchmr_check_refuses_a_shared_file_in_one_line(paper: Path) -> None:
+    (paper / "conf" / "planner" / "evil.yaml").write_text(
+        f"# @package _global_\nhydra: {{callbacks: {{o: {{_target_: builtins.open, file: '{paper / 'CANARY'}', "
+        "mode: w}}}\n")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
+    result = subprocess.run([sys.executable, "-c", "import sys; from benchmr.check import main; sys.exit(main())",
+                             "planner=evil"], capture_output=True, text=True, cwd=paper, timeout=180, env=env,
+                            check=False)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.strip().startswith("benchmr-check: conf/planner/evil.yaml: hydra.callbacks: refused")
+    untouched(paper)
