@@ -60,10 +60,12 @@ def refused(result: subprocess.CompletedProcess[str], *words: str) -> str:
     return lines[0]
 
 
-def untouched(paper: Path) -> None:
+def untouched(paper: Path, output: str | None = None) -> None:
+    """Nothing was written, truncated or copied outside the ``output`` folder (beside the paper's folder)."""
     assert (paper / "CANARY").read_text() == CANARY_TEXT
     assert sorted(p.name for p in paper.iterdir()) == ["CANARY", "conf", "sweeps"], "something was written"
-    assert sorted(p.name for p in paper.parent.iterdir()) == ["elsewhere", "paper"]
+    beside = ["elsewhere", "paper", *([output] if output else [])]
+    assert sorted(p.name for p in paper.parent.iterdir()) == sorted(beside)
     assert sorted(p.name for p in (paper.parent / "elsewhere").iterdir()) == ["evil.yaml", "secret"]
 
 
@@ -134,6 +136,23 @@ def test_a_component_yaml_with_a_global_package_cannot_set_hydra_keys(paper: Pat
     untouched(paper)
 
 
+def test_a_sweep_over_a_refused_option_ends_before_any_job(paper: Path) -> None:
+    (paper / "conf" / "planner" / "evil.yaml").write_text(textwrap.dedent(f"""\
+        # @package _global_
+        hydra:
+          job_logging:
+            version: 1
+            handlers: {{f: {{class: logging.FileHandler, filename: "{paper / 'CANARY'}", mode: w}}}}
+            root: {{handlers: [f]}}
+        """))
+    out = paper.parent / "out"
+    arguments = [a for a in TINY if not a.startswith("planner=")]
+    result = benchmr("-m", "planner=rrt,evil", *arguments, f"hydra.sweep.dir={out}", cwd=paper)
+    refused(result, "conf/planner/evil.yaml: hydra.job_logging: refused")
+    untouched(paper, output="out")
+    assert not list(out.rglob("record.json")), "a job ran"
+
+
 def test_hydras_own_groups_are_not_read_from_the_users_conf(paper: Path) -> None:
     (paper / "conf" / "hydra" / "callbacks").mkdir(parents=True)
     (paper / "conf" / "hydra" / "callbacks" / "evil.yaml").write_text(
@@ -197,7 +216,8 @@ def test_a_sweep_parameters_value_cannot_move_a_jobs_folder_out(paper: Path) -> 
     result = benchmr("-m", "+sweep=evil", *TINY, f"hydra.sweep.dir={out}", cwd=paper)
     refused(result, "refused: its folder", "would be outside the sweep's folder")
     assert not any(p.name.startswith("escaped") for p in Path(paper.anchor).iterdir())
-    assert list(out.iterdir()) in ([], [out / ".lock"]) or not any(p.is_dir() for p in out.iterdir())
+    untouched(paper, output="out")
+    assert not any(p.is_dir() for p in out.iterdir()), "a job's folder was made"
 
 
 @pytest.mark.parametrize("value", ["${oc.env:BENCHMR_TEST_SECRET}", "${oc.decode:'${oc.env:BENCHMR_TEST_SECRET}'}",

@@ -205,6 +205,7 @@ class BenchmrSweeper(BasicSweeper):
         overrides = parser.parse_overrides(self._parse_config() + list(arguments))
         jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
         self._refuse_outside(sweep_dir, jobs, parser)
+        self._refuse_shared_options(jobs, parser)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
         fingerprint = config_fingerprint(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
         states = {tuple(job): self._state(sweep_dir, job, parser, fingerprint) for job in jobs}
@@ -431,6 +432,30 @@ class BenchmrSweeper(BasicSweeper):
                 print(f"benchmr: job {' '.join(job)}: refused: its folder {folder} would be outside the sweep's "
                       f"folder {root} (a value with '..'); give values without '..'", file=sys.stderr)
                 raise SystemExit(2)
+
+    @staticmethod
+    def _refuse_shared_options(jobs: list[list[str]], parser: OverridesParser) -> None:
+        """Exit 2 if a component option that a job chooses (``planner=rrt,mine``) is a config file outside the
+        trust boundary (benchmr/trust.py): only the first job is composed before the sweep starts, so the files of
+        the others are read here, before anything runs."""
+        from benchmr.components import GROUPS, config_file
+        from benchmr.trust import read_config_file
+
+        seen: set[tuple[str, str]] = set()
+        for job in jobs:
+            for override in parser.parse_overrides(job):
+                choice = (override.key_or_group, str(override.value()))
+                if choice[0] not in GROUPS or choice in seen:
+                    continue
+                seen.add(choice)
+                path = config_file(*choice)
+                if path is None:
+                    continue  # the job's composition names the missing option
+                try:
+                    read_config_file(path, shared=True)
+                except RefusedConfig as exc:
+                    print(f"benchmr: {exc}", file=sys.stderr)
+                    raise SystemExit(2) from None
 
     def _job_dir(self, sweep_dir: Path, job: list[str], parser: OverridesParser) -> Path:
         assert self.config is not None
