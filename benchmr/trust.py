@@ -4,7 +4,7 @@ Experiment files (``sweeps/*.yaml``, shipped or the working directory's) and com
 (``conf/<group>/*.yaml``, shipped or the working directory's ``./conf``) travel between papers. Before Hydra merges
 (let alone instantiates) anything, every such file is read here with bounds and checked:
 
-- **Bounded reading** (:func:`load_config_file`): at most :data:`MAX_FILE_BYTES` bytes, :data:`MAX_DEPTH` levels of
+- **Bounded reading** (:func:`read_config_file`): at most :data:`MAX_FILE_BYTES` bytes, :data:`MAX_DEPTH` levels of
   nesting and :data:`MAX_NODES` values after alias expansion (a "billion laughs" file ends at once), only YAML's
   plain value types (no ``!!binary``, ``!!python/...`` or other tags); anything OmegaConf cannot hold ends in one line.
 - **Hydra keys** (:func:`check_shared`): of ``hydra.*`` only :data:`SHARED_HYDRA_KEYS` (the sweep's parameters
@@ -12,7 +12,7 @@ Experiment files (``sweeps/*.yaml``, shipped or the working directory's) and com
   sweeper targets come only from the command line or the primary config (``config.yaml``). The sweep's
   parameters may not name ``hydra`` keys or groups either.
 - **Defaults lists**: entries name config groups and options inside the config folders (no ``..``, no absolute
-  paths, no interpolation), never Hydra's own groups (``hydra/...``) nor a package at the root or in ``hydra``.
+  option paths, no interpolation), never Hydra's own groups (``hydra/...``) nor a package at the root or in ``hydra``.
 - **Resolvers**: only :data:`SHARED_RESOLVERS` (those that read the config itself); ``${oc.env:...}``, ``${now:...}``,
   ``${hydra:...}``, ``${oc.decode:...}`` and any other resolver that reads the machine are refused.
 
