@@ -328,6 +328,7 @@ def slow_composition(paper: Path, files: int = 200) -> None:
     experiment(paper, "big", "defaults:\n" + "".join(f"  - /planner@payload.p{i}: big{i}\n" for i in range(files)))
 
 
+@pytest.mark.slow  # waits for the 30 s limit
 def test_composition_ends_at_its_time_limit(paper: Path) -> None:
     slow_composition(paper)
     started = time.monotonic()
