@@ -30,7 +30,7 @@ from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
-from benchmr.trust import RefusedConfig, composition_deadline
+from benchmr.trust import RefusedConfig, composition_deadline, end_composition
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
@@ -347,8 +347,11 @@ def _hydra_main(cfg: DictConfig, claim: Claim | None = None) -> Any:
     return [{"status": r["status"], "message": (r["message"] or "").split("\n", 1)[0]} for r in records]
 
 
-def _terminate(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt  # SIGTERM (scancel, kill, a closed session) ends a sweep as Ctrl-C does
+def _terminate(signum: int, frame: Any) -> None:
+    """SIGTERM (scancel, kill, a closed session) and Ctrl-C: end a sweep or a run with KeyboardInterrupt; while
+    Hydra composes the config (nothing written yet), end the process at once (see benchmr.trust.end_composition)."""
+    end_composition(frame, "interrupted while composing the config", 130)
+    raise KeyboardInterrupt
 
 
 def main() -> None:
@@ -361,6 +364,7 @@ def main() -> None:
         position = overrides[-1] + 2 if overrides else len(sys.argv)
         sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
     signal.signal(signal.SIGTERM, _terminate)
+    signal.signal(signal.SIGINT, _terminate)
     try:
         with composition_deadline():
             _hydra_main()

@@ -114,6 +114,11 @@ def load_config_text(text: str, name: str) -> DictConfig | ListConfig:
     try:
         return OmegaConf.load(io.StringIO(text))
     except (Exception, RecursionError) as exc:
+        cause: BaseException | None = exc
+        while cause is not None:  # an interrupt that OmegaConf's clean-up replaced by its own error
+            if isinstance(cause, KeyboardInterrupt):
+                raise cause from None
+            cause = cause.__context__
         reason = (str(exc).strip().splitlines() or [""])[0][:200]
         raise RefusedConfig(f"{name}: not a config benchmr can read ({type(exc).__name__}: {reason})") from None
 
@@ -334,15 +339,21 @@ def _composing(frame: Any) -> bool:
     return False
 
 
-def _deadline(signum: int, frame: Any) -> None:
-    """End the process with one line and exit code 2 if Hydra is still composing (nothing is written yet: no
-    output folder, no record); an exception raised here could be swallowed or replaced by the code it interrupts."""
+def end_composition(frame: Any, reason: str, code: int) -> None:
+    """For a signal handler: if Hydra is composing the config (``frame`` is where the signal landed), print
+    ``benchmr: reason`` and end the process with exit ``code`` at once. Nothing is written yet then (no output
+    folder, no record), and an exception raised instead could be swallowed or replaced by the code it interrupts
+    (OmegaConf's clean-up replaces it with a ConfigKeyError)."""
     if _composing(frame):
         sys.stdout.flush()
-        sys.stderr.write(f"benchmr: composing the config took more than {COMPOSITION_SECONDS:g} s (the limit): a "
-                         "config file or its defaults make it too large\n")
+        sys.stderr.write(f"benchmr: {reason}\n")
         sys.stderr.flush()
-        os._exit(2)
+        os._exit(code)
+
+
+def _deadline(signum: int, frame: Any) -> None:
+    end_composition(frame, f"composing the config took more than {COMPOSITION_SECONDS:g} s (the limit): a config "
+                           "file or its defaults make it too large", 2)
 
 
 @contextlib.contextmanager

@@ -5,6 +5,7 @@ folder, read the machine into a record, or exhaust the machine; each route ends 
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 import textwrap
@@ -338,18 +339,19 @@ def test_composition_ends_at_its_time_limit(paper: Path) -> None:
     assert not (paper / "run").exists()
 
 
-def test_sigterm_ends_a_long_composition_at_once(paper: Path) -> None:
+@pytest.mark.parametrize("sent", [signal.SIGTERM, signal.SIGINT])
+def test_sigterm_and_ctrl_c_end_a_long_composition_at_once(paper: Path, sent: signal.Signals) -> None:
     slow_composition(paper)
     env = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
     process = subprocess.Popen([*BENCHMR, "+sweep=big", *TINY, "hydra.run.dir=run"], cwd=paper, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(5.0)
     started = time.monotonic()
-    process.terminate()
+    process.send_signal(sent)
     _, stderr = process.communicate(timeout=60)
-    assert time.monotonic() - started < 10, "SIGTERM did not end the composition at once"
-    assert process.returncode in (130, -15), stderr
-    assert "Traceback" not in stderr
+    assert time.monotonic() - started < 10, f"{sent.name} did not end the composition at once"
+    assert process.returncode in (130, -sent), stderr  # -sent: it came before Python's handlers were set
+    assert stderr in ("", "benchmr: interrupted while composing the config\n"), stderr
     assert not (paper / "run").exists()
 
 
