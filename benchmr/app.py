@@ -32,6 +32,7 @@ from benchmr.isolation import Runner
 from benchmr.records import RECORD_FILE, SUPERSEDED, legacy_run_id, sync_files
 from benchmr.records import run_id as compute_run_id
 from benchmr.run import SeedIdentity, run, run_seed
+from benchmr.trust import RefusedConfig, composition_deadline, end_composition
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
@@ -446,8 +447,11 @@ def _hydra_main(cfg: DictConfig, claim: Claim | None = None) -> Any:
     return [{"status": r["status"], "message": (r["message"] or "").split("\n", 1)[0]} for r in records]
 
 
-def _terminate(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt  # SIGTERM (scancel, kill, a closed session) ends a sweep as Ctrl-C does
+def _terminate(signum: int, frame: Any) -> None:
+    """SIGTERM (scancel, kill, a closed session) and Ctrl-C: end a sweep or a run with KeyboardInterrupt; while
+    Hydra composes the config (nothing written yet), end the process at once (see benchmr.trust.end_composition)."""
+    end_composition(frame, "interrupted while composing the config", 130)
+    raise KeyboardInterrupt
 
 
 def main() -> None:
@@ -464,8 +468,13 @@ def main() -> None:
         print(f"benchmr: {refused}", file=sys.stderr)
         raise SystemExit(2)
     signal.signal(signal.SIGTERM, _terminate)
+    signal.signal(signal.SIGINT, _terminate)
     try:
-        _hydra_main()
+        with composition_deadline():
+            _hydra_main()
+    except RefusedConfig as exc:
+        print(f"benchmr: {exc}", file=sys.stderr)  # a config file outside the trust boundary (benchmr/trust.py)
+        raise SystemExit(2) from None
     except KeyboardInterrupt:
         print("\nbenchmr: interrupted. Every finished run's record is kept; run the same command again to resume.",
               file=sys.stderr)

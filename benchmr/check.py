@@ -308,6 +308,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     from benchmr.components import CONF_DIR, GROUPS, ConfigError
     from benchmr.data_files import read_data_dirs
+    from benchmr.trust import RefusedConfig
 
     overrides = list(sys.argv[1:] if argv is None else argv)
     refused = read_data_dirs(overrides)
@@ -323,6 +324,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         findings = check_config(cfg, choices, groups)
     except (HydraException, ConfigError, ValueError) as error:
         print(f"benchmr-check: {error}", file=sys.stderr)
+        return 2
+    except RefusedConfig as refused:  # a config file outside the trust boundary (benchmr/trust.py)
+        print(f"benchmr-check: {refused}", file=sys.stderr)
         return 2
     for finding in findings:
         print(finding.line())

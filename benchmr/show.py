@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import hydra
@@ -125,14 +126,18 @@ def _hydra_main(cfg: DictConfig) -> None:
 
 def main() -> None:
     """Console entry point ``benchmr-show``."""
-    import sys
-
     from benchmr.data_files import read_data_dirs
+    from benchmr.trust import RefusedConfig
 
     refused = read_data_dirs(sys.argv[1:])
     if refused is not None:
-        raise SystemExit(f"benchmr-show: {refused}")
-    _hydra_main()
+        print(f"benchmr-show: {refused}", file=sys.stderr)
+        raise SystemExit(2)
+    try:
+        _hydra_main()
+    except RefusedConfig as exc:
+        print(f"benchmr-show: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 if __name__ == "__main__":

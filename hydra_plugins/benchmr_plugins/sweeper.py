@@ -40,6 +40,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from benchmr.app import JOB_MARKER, progress_text, superseded_dir
 from benchmr.components import CONF_DIR, SWEEPS_DIR, ConfigError, user_folder
+from benchmr.trust import RefusedConfig
 
 log = logging.getLogger(__name__)
 
@@ -62,6 +63,10 @@ class BenchmrSweeperConf:
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
+
+
+#: the schemes of the config sources that read files (Hydra's and benchmr's: hydra_plugins/.../sweeps_source.py)
+_FILE_SCHEMES = ("file", "benchmr-conf", "benchmr-sweeps", "benchmr-user-conf")
 
 
 def config_fingerprint(config_sources: Any = None) -> str:
@@ -87,7 +92,7 @@ def config_digests(config_sources: Any = None) -> tuple[str, dict[str, str]]:
         files["benchmr version"] = version
     folders: list[Path | None] = [CONF_DIR, SWEEPS_DIR, Path.cwd() / "sweeps", user_folder("conf")]
     for source in config_sources or []:
-        if source.get("schema") in ("file", "benchmr-sweeps", "benchmr-user-conf") and source.get("path"):
+        if source.get("schema") in _FILE_SCHEMES and source.get("path"):
             folders.append(Path(str(source["path"])))
     seen: set[Path] = set()
     for folder in folders:
@@ -218,6 +223,8 @@ class BenchmrSweeper(BasicSweeper):
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         overrides = parser.parse_overrides(self._parse_config() + list(arguments))
         jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
+        self._refuse_outside(sweep_dir, jobs, parser)
+        self._refuse_shared_options(jobs, parser)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
         fingerprint, files = config_digests(OmegaConf.select(self.config, "hydra.runtime.config_sources"))
         self._save_fingerprint(sweep_dir, fingerprint, files)
@@ -362,6 +369,9 @@ class BenchmrSweeper(BasicSweeper):
         except (ConfigError, OmegaConfBaseException) as exc:
             print(f"benchmr: {_error_line(exc)}", file=sys.stderr)
             raise SystemExit(2) from None
+        except RefusedConfig as exc:
+            print(f"benchmr: {exc}", file=sys.stderr)
+            raise SystemExit(2) from None
 
     def _job_seeds(self, job: list[str], parser: OverridesParser) -> list[int | None] | None:
         """The job's seeds (``[None]``: the single run of ``seed``, in the job's folder), from the sweep's config
@@ -446,6 +456,41 @@ class BenchmrSweeper(BasicSweeper):
             lines.append(f"{missing} run{'s' if missing > 1 else ''} left no record (a job died, was cancelled or "
                          "timed out)")
         return lines
+
+    def _refuse_outside(self, sweep_dir: Path, jobs: list[list[str]], parser: OverridesParser) -> None:
+        """Exit 2 if a job's folder (named from its overrides, e.g. a sweep parameter's value ``a/../../x``) would
+        be outside the sweep's folder: a shared experiment file writes only inside it."""
+        root = os.path.normpath(os.path.abspath(sweep_dir))
+        for job in jobs:
+            folder = os.path.normpath(os.path.abspath(self._job_dir(sweep_dir, job, parser)))
+            if os.path.commonpath([root, folder]) != root:
+                print(f"benchmr: job {' '.join(job)}: refused: its folder {folder} would be outside the sweep's "
+                      f"folder {root} (a value with '..'); give values without '..'", file=sys.stderr)
+                raise SystemExit(2)
+
+    @staticmethod
+    def _refuse_shared_options(jobs: list[list[str]], parser: OverridesParser) -> None:
+        """Exit 2 if a component option that a job chooses (``planner=rrt,mine``) is a config file outside the
+        trust boundary (benchmr/trust.py): only the first job is composed before the sweep starts, so the files of
+        the others are read here, before anything runs."""
+        from benchmr.components import GROUPS, config_file
+        from benchmr.trust import read_config_file
+
+        seen: set[tuple[str, str]] = set()
+        for job in jobs:
+            for override in parser.parse_overrides(job):
+                choice = (override.key_or_group, str(override.value()))
+                if choice[0] not in GROUPS or choice in seen:
+                    continue
+                seen.add(choice)
+                path = config_file(*choice)
+                if path is None:
+                    continue  # the job's composition names the missing option
+                try:
+                    read_config_file(path, shared=True)
+                except RefusedConfig as exc:
+                    print(f"benchmr: {exc}", file=sys.stderr)
+                    raise SystemExit(2) from None
 
     def _job_dir(self, sweep_dir: Path, job: list[str], parser: OverridesParser) -> Path:
         assert self.config is not None
