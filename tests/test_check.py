@@ -120,13 +120,17 @@ class LyingKernelGrid(GridEnvironment):
 
     def collision_checker(self, robot):  # type: ignore[no-untyped-def]
         checker = super().collision_checker(robot)
-        honest = checker.kernel()
-        always = CollisionKernel(_always_free, honest.poses_free, honest.args)
-        checker.kernel = lambda: always  # type: ignore[method-assign]
+        honest = checker.kernel
+
+        def lying(margin: float = 0.0) -> CollisionKernel:
+            kernel = honest(margin)
+            return CollisionKernel(_always_free, kernel.poses_free, kernel.args)
+
+        checker.kernel = lying  # type: ignore[method-assign]
         return checker
 
 
-def _always_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
+def _always_free(x: float, y: float, yaw: float, model: np.ndarray, margin: float) -> bool:
     return True
 
 

@@ -3,15 +3,46 @@
 A checker tests robot poses against one environment for one robot (units: metres and radians). Besides its
 Python methods it exposes a :class:`CollisionKernel`: numba functions and the arrays they read, so that compiled
 code (native planners, the planning core's motion check) tests poses without calling Python.
+
+**Margins: a free verdict over a curve.** A test with ``margin`` m > 0 calls a pose free only when the footprint
+inflated by m (every point within m of it; a disc of radius m for a point robot) stays inside the bounds and off
+every obstacle (on a grid: the footprint's distance to every occupied cell square is at least m; in a polygon
+world: more than m). Along a curve sampled so that no point of the footprint moves more than ``step`` (m) between
+consecutive poses (the rotation-aware spacing: arc length + circumscribed radius × heading change), every
+intermediate pose lies within ``step / 2`` of a sampled one, so testing *every* sampled pose, the first and last
+included, with ``margin >= step / 2`` (:func:`sweep_margin`) guarantees that no point of any intermediate pose
+touches an obstacle: a free verdict covers the swept area, not only the samples. The planners' motion check adds
+the dense re-check's own margin (:func:`motion_check_margin`), so a curve it accepts keeps at least that margin
+everywhere and passes the re-check.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from abc import ABC, abstractmethod
 from typing import Any, NamedTuple
 
 import numpy as np
+
+
+def checked_margin(margin: float) -> float:
+    """``margin`` (m) as a float, or ``ValueError`` unless it is a finite length >= 0."""
+    value = float(margin)
+    if not (value >= 0.0 and math.isfinite(value)):
+        raise ValueError(f"collision margin: expected a finite length >= 0 m, got {margin!r}")
+    return value
+
+
+def sweep_margin(step: float) -> float:
+    """The margin (m) that makes pose tests at most ``step`` (m, rotation-aware) apart cover the curve between them."""
+    return 0.5 * float(step)
+
+
+def motion_check_margin(step: float, dense_check_step: float) -> float:
+    """The planners' margin (m): their own spacing's sweep margin plus the dense re-check's, so that a motion they
+    accept (tested ``step`` m apart) keeps ``sweep_margin(dense_check_step)`` everywhere and the re-check passes."""
+    return sweep_margin(step) + sweep_margin(dense_check_step)
 
 
 class CollisionKernel(NamedTuple):
@@ -20,7 +51,8 @@ class CollisionKernel(NamedTuple):
     Attributes:
         pose_free: ``@njit (x m, y m, yaw rad, *args) -> bool``, whether the robot at the pose is free.
         poses_free: ``@njit (states f8[:, 3], *args) -> bool[:]``, the batched form.
-        args: the arrays both functions read after the pose (the packed map and footprint).
+        args: what both functions read after the pose: the packed map and footprint, then the margin (m) the
+            kernel was made for (see :meth:`CollisionChecker.kernel`).
     """
 
     pose_free: Any
@@ -45,8 +77,9 @@ class CollisionChecker(ABC):
         """Whether the robot at (x m, y m, yaw rad) is collision free."""
 
     @abstractmethod
-    def are_free(self, states: np.ndarray) -> np.ndarray:
-        """Vectorised test of an ``(N, 3)`` array of poses; returns an ``(N,)`` bool array. Not counted."""
+    def are_free(self, states: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        """Vectorised test of an ``(N, 3)`` array of poses with the footprint inflated by ``margin`` (m, see the
+        module doc); returns an ``(N,)`` bool array. Not counted."""
 
     def is_free(self, x: float, y: float, yaw: float) -> bool:
         """Counted and timed single-pose test; returns a Python ``bool``."""
@@ -60,8 +93,9 @@ class CollisionChecker(ABC):
         self.checks = 0
         self.check_time_s = 0.0
 
-    def kernel(self) -> CollisionKernel:
-        """The compiled form of this test, for native planners and the planning core's motion check.
+    def kernel(self, margin: float = 0.0) -> CollisionKernel:
+        """The compiled form of this test with the footprint inflated by ``margin`` (m), for native planners and
+        the planning core's motion check (which asks for :func:`motion_check_margin`).
 
         Every checker that plans must provide one; a checker used only to evaluate paths (``are_free``) need not.
         """

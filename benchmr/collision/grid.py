@@ -1,6 +1,9 @@
 """Exact collision kernels of occupancy grids: a point robot and any simple footprint polygon.
 
-The rules are those of :class:`benchmr.environments.grid.GridEnvironment` (see its module for the conventions).
+The rules are those of :class:`benchmr.environments.grid.GridEnvironment` (see its module for the conventions);
+this module reads a grid through the :class:`OccupancyGrid` protocol and imports nothing of the environments. With
+a margin m > 0 (see :mod:`benchmr.collision.base`) a pose is free iff the footprint (or the point) lies at least m
+inside the map box and at a distance of at least m from every occupied cell's closed square (exact).
 The vectorised tests (``are_free``) and the footprint's exact single-pose test are numba kernels over one packed
 float64 array (see :func:`_pack_model`); single-pose tests from Python first try a per-cell byte table in plain
 Python (a point's occupancy; a footprint's exact quick accept and reject), which is cheaper than a numba call.
@@ -11,17 +14,37 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from numba import njit
 from shapely.geometry import Point, Polygon
 
-from benchmr.collision.base import CollisionChecker, CollisionKernel
+from benchmr.collision.base import CollisionChecker, CollisionKernel, checked_margin
+from benchmr.collision.distance import point_box_distance, segment_box_distance
 from benchmr.geometry import as_path
 
-if TYPE_CHECKING:
-    from benchmr.environments.grid import GridEnvironment
+
+class OccupancyGrid(Protocol):
+    """What the grid checkers read of a grid (conventions of :mod:`benchmr.environments.grid`)."""
+
+    @property
+    def occupied(self) -> np.ndarray:
+        """``(H, W)`` bool, True for an obstacle; row 0 at y = 0."""
+
+    @property
+    def cell_size(self) -> float:
+        """Edge of a square cell (m)."""
+
+    @property
+    def width_cells(self) -> int: ...
+
+    @property
+    def height_cells(self) -> int: ...
+
+    @property
+    def distance_field_cells(self) -> np.ndarray:
+        """``(H, W)`` distance (cells) from each cell centre to the nearest occupied cell centre."""
 
 # Layout of the packed collision model (one contiguous float64 array), offsets into it:
 _WIDTH = 0  # W, cells
@@ -42,7 +65,7 @@ _HALF_DIAGONAL = math.sqrt(0.5)  # half the diagonal of a cell, in cells
 # ---------------------------------------------------------------------------------------------------------
 
 
-def _pack_model(grid: GridEnvironment, footprint: np.ndarray | None) -> np.ndarray:
+def _pack_model(grid: OccupancyGrid, footprint: np.ndarray | None) -> np.ndarray:
     """Pack a grid's cell distances and an optional body-frame footprint (m) into one float64 array."""
     cells = grid.distance_field_cells.ravel()
     if footprint is None:
@@ -91,7 +114,7 @@ class GridPointChecker(CollisionChecker):
     whole test. :meth:`are_free` is a numba loop with the same arithmetic, so both agree bit for bit.
     """
 
-    def __init__(self, grid: GridEnvironment) -> None:
+    def __init__(self, grid: OccupancyGrid) -> None:
         super().__init__()
         self.grid = grid
         self._model = _pack_model(grid, None)
@@ -107,12 +130,12 @@ class GridPointChecker(CollisionChecker):
             return not self._blocked[int(y * inverse) * self._stride + int(x * inverse)]
         return False
 
-    def are_free(self, states: np.ndarray) -> np.ndarray:
+    def are_free(self, states: np.ndarray, margin: float = 0.0) -> np.ndarray:
         path = np.require(as_path(states), dtype=np.float64, requirements=["C", "W"])
-        return _points_free(path, self._model)
+        return _points_free(path, self._model, checked_margin(margin))
 
-    def kernel(self) -> CollisionKernel:
-        return CollisionKernel(_point_pose_free, _points_free, (self._model,))
+    def kernel(self, margin: float = 0.0) -> CollisionKernel:
+        return CollisionKernel(_point_pose_free, _points_free, (self._model, checked_margin(margin)))
 
 
 #: codes of the footprint checker's per-cell table
@@ -132,7 +155,7 @@ class GridFootprintChecker(CollisionChecker):
     footprint. Both answers are exact; every other pose goes to the numba kernel.
     """
 
-    def __init__(self, grid: GridEnvironment, footprint: np.ndarray) -> None:
+    def __init__(self, grid: OccupancyGrid, footprint: np.ndarray) -> None:
         super().__init__()
         vertices = np.asarray(footprint, dtype=float)
         if vertices.ndim != 2 or vertices.shape[1] != 2 or len(vertices) < 3:
@@ -174,14 +197,14 @@ class GridFootprintChecker(CollisionChecker):
                 return math.isfinite(yaw)
             if code == _BLOCKED:
                 return False
-        return _footprint_free(x, y, yaw, self._model)
+        return _footprint_free(x, y, yaw, self._model, 0.0)
 
-    def are_free(self, states: np.ndarray) -> np.ndarray:
+    def are_free(self, states: np.ndarray, margin: float = 0.0) -> np.ndarray:
         path = np.require(as_path(states), dtype=np.float64, requirements=["C", "W"])
-        return _footprints_free(path, self._model)
+        return _footprints_free(path, self._model, checked_margin(margin))
 
-    def kernel(self) -> CollisionKernel:
-        return CollisionKernel(_footprint_free, _footprints_free, (self._model,))
+    def kernel(self, margin: float = 0.0) -> CollisionKernel:
+        return CollisionKernel(_footprint_free, _footprints_free, (self._model, checked_margin(margin)))
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -190,8 +213,9 @@ class GridFootprintChecker(CollisionChecker):
 
 
 @njit(cache=True)
-def _point_free(x: float, y: float, model: np.ndarray) -> bool:
-    """Whether the point (x m, y m) lies in the map on a free cell."""
+def _point_free(x: float, y: float, model: np.ndarray, margin: float) -> bool:
+    """Whether the point (x m, y m) lies in the map on a free cell; with ``margin`` (m) > 0, whether the disc of
+    that radius about it lies in the map box and at least ``margin`` from every occupied cell's square."""
     width = int(model[_WIDTH])
     height = int(model[_HEIGHT])
     cell_size = model[_CELL_SIZE]
@@ -201,20 +225,37 @@ def _point_free(x: float, y: float, model: np.ndarray) -> bool:
     i = min(int(x * inverse), width - 1)
     j = min(int(y * inverse), height - 1)
     offset = _HEADER + 2 * int(model[_VERTICES])
-    return model[offset + j * width + i] != 0.0
+    d = model[offset + j * width + i]
+    if d == 0.0:
+        return False
+    if margin == 0.0:
+        return True
+    m = margin * inverse  # cells
+    px = x * inverse
+    py = y * inverse
+    if not (px >= m and py >= m and px <= width - m and py <= height - m):
+        return False
+    # any point of an occupied square is within the half-diagonal of its centre
+    if d - math.hypot(px - (i + 0.5), py - (j + 0.5)) - _HALF_DIAGONAL >= m:
+        return True
+    for jj in range(max(math.floor(py - m), 0), min(math.ceil(py + m) - 1, height - 1) + 1):
+        for ii in range(max(math.floor(px - m), 0), min(math.ceil(px + m) - 1, width - 1) + 1):
+            if model[offset + jj * width + ii] == 0.0 and point_box_distance(px, py, ii, jj, ii + 1.0, jj + 1.0) < m:
+                return False
+    return True
 
 
 @njit(cache=True)
-def _point_pose_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
+def _point_pose_free(x: float, y: float, yaw: float, model: np.ndarray, margin: float) -> bool:
     """:func:`_point_free` with the kernel signature (the heading does not matter for a point)."""
-    return _point_free(x, y, model)
+    return _point_free(x, y, model, margin)
 
 
 @njit(cache=True)
-def _points_free(states: np.ndarray, model: np.ndarray) -> np.ndarray:
+def _points_free(states: np.ndarray, model: np.ndarray, margin: float) -> np.ndarray:
     result = np.empty(states.shape[0], dtype=np.bool_)
     for n in range(states.shape[0]):
-        result[n] = _point_free(states[n, 0], states[n, 1], model)
+        result[n] = _point_free(states[n, 0], states[n, 1], model, margin)
     return result
 
 
@@ -251,17 +292,20 @@ def _segment_meets_open_box(
 
 
 @njit(cache=True)
-def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
-    """Whether the footprint at (x m, y m, yaw rad) is inside the map and meets no occupied cell's interior.
+def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray, margin: float) -> bool:
+    """Whether the footprint at (x m, y m, yaw rad) is inside the map and meets no occupied cell's interior; with
+    ``margin`` (m) > 0, whether it lies at least ``margin`` inside the map box and from every occupied square.
 
     Exact for any simple polygon: its interior meets an open cell square iff one of its edges meets the open
-    square, or the square's centre lies inside it.
+    square, or the square's centre lies inside it; its distance to a square is its edges' least distance to it
+    when the interiors do not meet.
     """
     width = int(model[_WIDTH])
     height = int(model[_HEIGHT])
     count = int(model[_VERTICES])
     cells = _HEADER + 2 * count
     inv = 1.0 / model[_CELL_SIZE]
+    m = margin * inv  # cells
     px = x * inv
     py = y * inv
     c = math.cos(yaw)
@@ -276,7 +320,7 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
         by = model[_HEADER + 2 * k + 1]
         u = px + c * bx - s * by
         v = py + s * bx + c * by
-        if not (u >= 0.0 and v >= 0.0 and u <= width and v <= height):
+        if not (u >= m and v >= m and u <= width - m and v <= height - m):
             return False
         u_min = min(u_min, u)
         u_max = max(u_max, u)
@@ -292,12 +336,12 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
                 return False
         else:
             offset = math.hypot(px - (i + 0.5), py - (j + 0.5))
-            if d - offset - _HALF_DIAGONAL >= model[_RADIUS]:
+            if d - offset - _HALF_DIAGONAL >= model[_RADIUS] + m:
                 return True
-    i_low = max(math.floor(u_min), 0)
-    i_high = min(math.ceil(u_max) - 1, width - 1)
-    j_low = max(math.floor(v_min), 0)
-    j_high = min(math.ceil(v_max) - 1, height - 1)
+    i_low = max(math.floor(u_min - m), 0)
+    i_high = min(math.ceil(u_max + m) - 1, width - 1)
+    j_low = max(math.floor(v_min - m), 0)
+    j_high = min(math.ceil(v_max + m) - 1, height - 1)
     for j in range(j_low, j_high + 1):
         for i in range(i_low, i_high + 1):
             if model[cells + j * width + i] != 0.0:
@@ -316,6 +360,8 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
                 bv = py + s * bx + c * by
                 if _segment_meets_open_box(au, av, bu, bv, i, j, i + 1.0, j + 1.0):
                     return False
+                if m > 0.0 and segment_box_distance(au, av, bu, bv, i, j, i + 1.0, j + 1.0) < m:
+                    return False
                 if (av > cy) != (bv > cy) and cx < au + (cy - av) * (bu - au) / (bv - av):
                     inside = not inside
                 au = bu
@@ -326,8 +372,8 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray) -> bool:
 
 
 @njit(cache=True)
-def _footprints_free(states: np.ndarray, model: np.ndarray) -> np.ndarray:
+def _footprints_free(states: np.ndarray, model: np.ndarray, margin: float) -> np.ndarray:
     result = np.empty(states.shape[0], dtype=np.bool_)
     for n in range(states.shape[0]):
-        result[n] = _footprint_free(states[n, 0], states[n, 1], states[n, 2], model)
+        result[n] = _footprint_free(states[n, 0], states[n, 1], states[n, 2], model, margin)
     return result

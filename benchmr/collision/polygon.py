@@ -9,6 +9,10 @@ of its cell's reference point plus the signed crossings of the segment between t
 point test reads one cell, and a footprint test reads only the cells under the footprint's bounding box; a box of
 cells without edges is decided from one winding number. The kernels are numba functions over a few packed arrays
 (see :class:`PolygonIndex`); :meth:`PolygonCollisionChecker.kernel` hands them to compiled callers.
+
+With a margin m > 0 (see :mod:`benchmr.collision.base`) a pose is free iff the footprint (or the point) lies at
+least m inside the bounds box and more than m from every obstacle (exact: the least distance between the
+footprint's and the obstacles' edges, when neither contains the other).
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from benchmr.collision.base import CollisionChecker, CollisionKernel
+from benchmr.collision.base import CollisionChecker, CollisionKernel, checked_margin
+from benchmr.collision.distance import point_segment_distance, segment_segment_distance
 from benchmr.environments.base import Bounds
 from benchmr.geometry import as_path
 
@@ -136,10 +141,25 @@ def _point_free(
     cell_start: np.ndarray,
     cell_edges: np.ndarray,
     winding: np.ndarray,
+    margin: float,
 ) -> bool:
-    if not (header[_BX0] <= px <= header[_BX1] and header[_BY0] <= py <= header[_BY1]):
+    m = margin
+    if not (header[_BX0] + m <= px <= header[_BX1] - m and header[_BY0] + m <= py <= header[_BY1] - m):
         return False
-    return _winding_at(px, py, header, edges, cell_start, cell_edges, winding) <= 0
+    if _winding_at(px, py, header, edges, cell_start, cell_edges, winding) > 0:
+        return False
+    if m == 0.0:
+        return True
+    x0, y0, cell = header[_X0], header[_Y0], header[_CELL]
+    nx, ny = int(header[_NX]), int(header[_NY])
+    for j in range(_cell_of(py - m, y0, cell, ny), _cell_of(py + m, y0, cell, ny) + 1):
+        for i in range(_cell_of(px - m, x0, cell, nx), _cell_of(px + m, x0, cell, nx) + 1):
+            c = j * nx + i
+            for k in range(cell_start[c], cell_start[c + 1]):
+                e = cell_edges[k]
+                if point_segment_distance(px, py, edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]) <= m:
+                    return False
+    return True
 
 
 @njit(cache=True)
@@ -151,18 +171,23 @@ def _footprint_free(
     cell_start: np.ndarray,
     cell_edges: np.ndarray,
     winding: np.ndarray,
+    margin: float,
 ) -> bool:
-    """Whether the polygon (xs, ys) (world frame, m) lies in the bounds and meets no obstacle."""
+    """Whether the polygon (xs, ys) (world frame, m) lies in the bounds and meets no obstacle; with ``margin``
+    (m) > 0, whether it lies at least that far inside the bounds and more than that from every obstacle."""
     n = xs.shape[0]
+    m = margin
     x_min, x_max, y_min, y_max = xs[0], xs[0], ys[0], ys[0]
     for k in range(n):
         x, y = xs[k], ys[k]
-        if not (header[_BX0] <= x <= header[_BX1] and header[_BY0] <= y <= header[_BY1]):
+        if not (header[_BX0] + m <= x <= header[_BX1] - m and header[_BY0] + m <= y <= header[_BY1] - m):
             return False
         x_min, x_max = min(x_min, x), max(x_max, x)
         y_min, y_max = min(y_min, y), max(y_max, y)
     x0, y0, cell = header[_X0], header[_Y0], header[_CELL]
     nx, ny = int(header[_NX]), int(header[_NY])
+    # the footprint's box grown by the margin: an edge within the margin has a point in it
+    x_min, x_max, y_min, y_max = x_min - m, x_max + m, y_min - m, y_max + m
     i0, i1 = _cell_of(x_min, x0, cell, nx), _cell_of(x_max, x0, cell, nx)
     j0, j1 = _cell_of(y_min, y0, cell, ny), _cell_of(y_max, y0, cell, ny)
     any_edges = False
@@ -185,11 +210,14 @@ def _footprint_free(
                 ax, ay, bx, by = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
                 if max(ax, bx) < x_min or min(ax, bx) > x_max or max(ay, by) < y_min or min(ay, by) > y_max:
                     continue
-                m = n - 1
+                p = n - 1
                 for q in range(n):
-                    if _segments_meet(ax, ay, bx, by, xs[m], ys[m], xs[q], ys[q]):
+                    if m == 0.0:
+                        if _segments_meet(ax, ay, bx, by, xs[p], ys[p], xs[q], ys[q]):
+                            return False
+                    elif segment_segment_distance(ax, ay, bx, by, xs[p], ys[p], xs[q], ys[q]) <= m:
                         return False
-                    m = q
+                    p = q
                 # an obstacle lying wholly inside the footprint has its vertices inside it
                 if x_min <= ax <= x_max and y_min <= ay <= y_max and _inside_polygon(ax, ay, xs, ys):
                     return False
@@ -206,6 +234,7 @@ def _poses_free(
     cell_start: np.ndarray,
     cell_edges: np.ndarray,
     winding: np.ndarray,
+    margin: float,
 ) -> np.ndarray:
     """Vectorised test of (N, 3) poses; an empty ``footprint`` (0 rows) means a point robot."""
     count = states.shape[0]
@@ -219,13 +248,13 @@ def _poses_free(
             result[s] = False
             continue
         if n == 0:
-            result[s] = _point_free(x, y, header, edges, cell_start, cell_edges, winding)
+            result[s] = _point_free(x, y, header, edges, cell_start, cell_edges, winding, margin)
             continue
         c, sn = math.cos(yaw), math.sin(yaw)
         for k in range(n):
             xs[k] = x + c * footprint[k, 0] - sn * footprint[k, 1]
             ys[k] = y + sn * footprint[k, 0] + c * footprint[k, 1]
-        result[s] = _footprint_free(xs, ys, header, edges, cell_start, cell_edges, winding)
+        result[s] = _footprint_free(xs, ys, header, edges, cell_start, cell_edges, winding, margin)
     return result
 
 
@@ -240,19 +269,20 @@ def _pose_free(
     cell_start: np.ndarray,
     cell_edges: np.ndarray,
     winding: np.ndarray,
+    margin: float,
 ) -> bool:
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(yaw)):
         return False
     n = footprint.shape[0]
     if n == 0:
-        return _point_free(x, y, header, edges, cell_start, cell_edges, winding)
+        return _point_free(x, y, header, edges, cell_start, cell_edges, winding, margin)
     c, sn = math.cos(yaw), math.sin(yaw)
     xs = np.empty(n)
     ys = np.empty(n)
     for k in range(n):
         xs[k] = x + c * footprint[k, 0] - sn * footprint[k, 1]
         ys[k] = y + sn * footprint[k, 0] + c * footprint[k, 1]
-    return _footprint_free(xs, ys, header, edges, cell_start, cell_edges, winding)
+    return _footprint_free(xs, ys, header, edges, cell_start, cell_edges, winding, margin)
 
 
 @njit(cache=True, inline="always")
@@ -427,13 +457,13 @@ class PolygonCollisionChecker(CollisionChecker):
         self._footprint = np.ascontiguousarray(shape)
 
     def _is_free(self, x: float, y: float, yaw: float) -> bool:
-        return _pose_free(float(x), float(y), float(yaw), self._footprint, *self._arrays)
+        return _pose_free(float(x), float(y), float(yaw), self._footprint, *self._arrays, 0.0)
 
-    def are_free(self, states: np.ndarray) -> np.ndarray:
+    def are_free(self, states: np.ndarray, margin: float = 0.0) -> np.ndarray:
         poses = as_path(states)
         if len(poses) == 0:
             return np.zeros(0, dtype=bool)
-        return _poses_free(poses, self._footprint, *self._arrays)
+        return _poses_free(poses, self._footprint, *self._arrays, checked_margin(margin))
 
-    def kernel(self) -> CollisionKernel:
-        return CollisionKernel(_pose_free, _poses_free, (self._footprint, *self._arrays))
+    def kernel(self, margin: float = 0.0) -> CollisionKernel:
+        return CollisionKernel(_pose_free, _poses_free, (self._footprint, *self._arrays, checked_margin(margin)))

@@ -1,11 +1,15 @@
 """The one motion check of a problem: the steer function's curve between two poses, sampled with the
-rotation-aware spacing of the dense re-check, each pose tested for collision; counted and timed.
+rotation-aware spacing of the dense re-check, each pose tested for collision with an inflated footprint; counted
+and timed.
 
 Spacing rule (shared with :meth:`benchmr.steering.base.SteerFunction.curve` and the dense re-check): consecutive
-poses differ by at most ``step`` metres of position change plus ``rotation_radius`` (the footprint's
-circumscribed radius, m) × heading change (rad), so no point of the robot moves more than ``step`` between two
-tested poses. The start pose of a motion is taken as valid (the planner tested it when it added it), as OMPL's
-motion validators do; every other pose of the curve is tested, in order, up to the first collision.
+poses differ by at most ``step`` metres of arc length plus ``rotation_radius`` (the footprint's circumscribed
+radius, m) × heading change (rad), so no point of the robot moves more than ``step`` between two tested poses.
+Margin rule (:mod:`benchmr.collision.base`): every pose of the curve, the start and the end included, is tested
+with the footprint inflated by ``margin`` = :func:`~benchmr.collision.base.motion_check_margin` (half the step,
+which covers the robot between the tested poses, plus the dense re-check's own half step), in order, up to the
+first collision. So a motion called free has no point of any intermediate pose within the re-check's margin of an
+obstacle, and the dense re-check of a path made of such motions passes.
 
 Every backend counts the same things here: ``steer_calls`` (one per curve computed), ``steer_time_s``,
 ``collision_checks`` (one per pose tested) and ``collision_time_s``. Native planners call
@@ -22,7 +26,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from benchmr.collision.base import CollisionChecker
+from benchmr.collision.base import CollisionChecker, CollisionKernel, motion_check_margin
 from benchmr.steering.base import CompiledSteer, SteerFunction
 
 
@@ -47,7 +51,7 @@ class Counters:
 
 
 @cache
-def first_collision_kernel(pose_free: Any) -> Any:
+def first_collision_kernel(pose_free: Any) -> Any:  # a numba dispatcher is hashable
     """A compiled ``(poses f8[:, >=3], start, args) -> index`` of the first colliding pose from ``start`` on, or −1.
 
     One specialisation per collision kernel, compiled once per process (the parent compiles it before forking
@@ -67,12 +71,13 @@ def first_collision_kernel(pose_free: Any) -> Any:
 @njit
 def compiled_motion_free(sample: Any, steer_params: np.ndarray, pose_free: Any, collision_args: tuple,
                          a: np.ndarray, b: np.ndarray, step: float, rotation_radius: float) -> tuple[bool, int]:
-    """The motion check for compiled callers: ``(free, poses tested)`` for the curve a→b (see the module doc)."""
+    """The motion check for compiled callers: ``(free, poses tested)`` for the curve a→b (see the module doc);
+    ``collision_args`` are those of the kernel made for the motion margin (``checker.kernel(margin)``)."""
     poses = sample(a, b, step, rotation_radius, steer_params)
-    for i in range(1, poses.shape[0]):
+    for i in range(poses.shape[0]):
         if not pose_free(poses[i, 0], poses[i, 1], poses[i, 2], *collision_args):
-            return False, i
-    return True, poses.shape[0] - 1
+            return False, i + 1
+    return True, poses.shape[0]
 
 
 class MotionChecker:
@@ -84,21 +89,26 @@ class MotionChecker:
         checker: the collision test; its compiled kernel tests the poses when it has one.
         step: the largest rotation-aware step between tested poses (m).
         rotation_radius: the footprint's circumscribed radius (m); 0 for a point robot.
+        dense_check_step: the dense re-check's step (m); the margin is
+            ``motion_check_margin(step, dense_check_step)`` (with 0, half the step: the curve itself is free).
     """
 
-    def __init__(self, steer: SteerFunction, checker: CollisionChecker, step: float, rotation_radius: float) -> None:
+    def __init__(self, steer: SteerFunction, checker: CollisionChecker, step: float, rotation_radius: float,
+                 dense_check_step: float = 0.0) -> None:
         if not step > 0:
             raise ValueError(f"motion check: step must be > 0 m, got {step!r}")
         self.steer = steer
         self.checker = checker
         self.step = float(step)
         self.rotation_radius = float(rotation_radius)
+        self.margin = motion_check_margin(self.step, dense_check_step)
         self.counters = Counters()
         self._steer_kernel = steer.kernel() if isinstance(steer, CompiledSteer) else None
+        self.kernel: CollisionKernel | None
         try:
-            kernel = checker.kernel()
+            self.kernel = kernel = checker.kernel(self.margin)
         except NotImplementedError:
-            kernel = None
+            self.kernel = kernel = None
         self._collision_args = kernel.args if kernel is not None else None
         self._first_collision = first_collision_kernel(kernel.pose_free) if kernel is not None else None
 
@@ -129,17 +139,18 @@ class MotionChecker:
         return poses
 
     def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """Whether the steer function's curve from pose ``a`` (assumed free) to pose ``b`` is collision free."""
+        """Whether the steer function's curve from pose ``a`` to pose ``b`` is free with the margin: every
+        pose, ``a`` and ``b`` included, is tested (see the module doc)."""
         poses = self.curve(a, b)
         started = time.perf_counter()
         if self._first_collision is not None:
-            first = self._first_collision(poses, 1, self._collision_args)
-            tested = len(poses) - 1 if first < 0 else first
+            first = self._first_collision(poses, 0, self._collision_args)
+            tested = len(poses) if first < 0 else first + 1
         else:
-            free = self.checker.are_free(np.ascontiguousarray(poses[:, :3]))
-            blocked = np.flatnonzero(~free[1:])
-            first = int(blocked[0]) + 1 if len(blocked) else -1
-            tested = len(poses) - 1
+            free = self.checker.are_free(np.ascontiguousarray(poses[:, :3]), self.margin)
+            blocked = np.flatnonzero(~free)
+            first = int(blocked[0]) if len(blocked) else -1
+            tested = len(poses)
         counters = self.counters
         counters.collision_time_s += time.perf_counter() - started
         counters.collision_checks += tested

@@ -26,7 +26,8 @@ class Problem:
         motion_check_step: spacing (m) of collision checks along each motion during planning, rotation-aware
             (see :mod:`benchmr.core.motion`).
         seed: the run's seed.
-        motion: the one counted motion check (built from the fields above).
+        motion: the one counted motion check (built from the fields above; its margin covers the curves between
+            its tested poses and the dense re-check's margin, see :mod:`benchmr.core.motion`).
     """
 
     scenario: Scenario
@@ -39,7 +40,8 @@ class Problem:
     motion: MotionChecker = field(init=False)
 
     def __post_init__(self) -> None:
-        self.motion = MotionChecker(self.steer, self.checker, self.motion_check_step, self.rotation_radius)
+        self.motion = MotionChecker(self.steer, self.checker, self.motion_check_step, self.rotation_radius,
+                                    self.scenario.environment.dense_check_step)
         self.objective.bind(self.scenario.environment)
 
     @property

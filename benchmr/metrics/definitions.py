@@ -95,7 +95,9 @@ METRICS: tuple[Metric, ...] = (
            "the path ends within the goal tolerance, in position and in heading",
            "outcome", False),
     Metric("collision_free", "bool", "", "collision-free",
-           "every pose of the path re-checked densely (at most 0.1 cell apart) is free",
+           "no point of the robot at any pose along the path touches an obstacle: the poses, at most 0.1 cell "
+           "of motion apart, re-checked with the footprint inflated by half that (the record's "
+           "scenario.collision_margin), which covers every pose between them",
            "outcome", False),
     Metric("path_length", "number", "m", "path length (m)",
            "sum of the distances between consecutive evaluated states",

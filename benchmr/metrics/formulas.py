@@ -23,9 +23,13 @@ Keys (unit), with the Bench-MR field each one reproduces:
 - ``exact`` (bool): the last state lies within ``scenario.goal_tolerance`` of the goal, in position and in
   heading (:meth:`Scenario.reaches_goal`); False when the path is not found. Bench-MR tests position only,
   within 0.01. ``None`` without a scenario.
-- ``collision_free`` (bool): every pose of ``dense_states`` (or, if not given, of the states densified with
-  straight segments to ``environment.dense_check_step``, see :func:`densify_straight`) is free; False when
-  the path is not found (Bench-MR's default ``path_collides`` is true). ``None`` without a scenario.
+- ``collision_free`` (bool): no point of the robot at any pose along the path touches an obstacle or leaves
+  the bounds, a guarantee rather than a sample: every pose of ``dense_states`` (or, if not given, of the states;
+  either way densified with straight segments so that no point of the robot moves more than
+  ``environment.dense_check_step`` between neighbours, see :func:`densify_straight`) is free with the
+  footprint inflated by :func:`collision_margin` (half that step, which covers every pose between the tested
+  ones; :mod:`benchmr.collision.base`). False when the path is not found (Bench-MR's default ``path_collides``
+  is true). ``None`` without a scenario.
 - ``mean_clearance``, ``min_clearance``, ``max_clearance`` (m): statistics of ``environment.clearance`` at
   the (x, y) of every state (``*_clearing_distance``). ``None`` without a scenario, for an empty path, or
   when the environment reports no finite clearance.
@@ -49,6 +53,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from benchmr.collision.base import sweep_margin
 from benchmr.geometry import as_path, wrap_angles
 from benchmr.metrics.definitions import names
 
@@ -99,12 +104,12 @@ def evaluate(states: object, scenario: Scenario | None = None, *,
 
     result["exact"] = found and scenario.reaches_goal(path[-1])
     if found:
-        if dense_states is None:
-            checked = densify_straight(path, scenario.environment.dense_check_step,
-                                       rotation_radius=scenario.robot.circumscribed_radius)
-        else:
-            checked = _finite_path(dense_states, "dense_states")
-        result["collision_free"] = bool(np.all(scenario.collision_checker.are_free(checked)))
+        step = scenario.environment.dense_check_step
+        given = path if dense_states is None else _finite_path(dense_states, "dense_states")
+        # a no-op on curves sampled at the step (their chords are shorter than their arcs); elsewhere, straight
+        checked = densify_straight(given, step, rotation_radius=scenario.robot.circumscribed_radius)
+        free = scenario.collision_checker.are_free(checked, margin=collision_margin(scenario))
+        result["collision_free"] = bool(np.all(free))
     else:
         result["collision_free"] = False
     if len(path) > 0:
@@ -113,6 +118,11 @@ def evaluate(states: object, scenario: Scenario | None = None, *,
                            ("max_clearance", np.max(clearance))):
             result[key] = float(value) if math.isfinite(value) else None
     return result
+
+
+def collision_margin(scenario: Scenario) -> float:
+    """The margin (m) of the ``collision_free`` re-check: half the environment's dense re-check step."""
+    return sweep_margin(scenario.environment.dense_check_step)
 
 
 def curvature_triples(xy: np.ndarray, spacing: float = TRIPLE_SPACING) -> tuple[float, float]:

@@ -244,7 +244,7 @@ class NativeRRT(Planner):
         assert isinstance(problem.steer, CompiledSteer)
         scenario = problem.scenario
         steer = problem.steer.kernel()
-        collision = problem.checker.kernel()
+        collision = problem.checker.kernel(problem.motion.margin)  # the motion check's margin (its only use)
         box = scenario.environment.bounds
         bounds = np.array([box.x_min, box.y_min, box.x_max, box.y_max], dtype=float)
         extension = self.extension(problem)

@@ -114,10 +114,11 @@ class DiscChecker(CollisionChecker):
     def _is_free(self, x: float, y: float, yaw: float) -> bool:
         return bool(self.are_free(np.array([[x, y, yaw]]))[0])
 
-    def are_free(self, states: np.ndarray) -> np.ndarray:
+    def are_free(self, states: np.ndarray, margin: float = 0.0) -> np.ndarray:
         states = np.asarray(states, dtype=float)
-        inside = (states[:, 0] >= 0) & (states[:, 0] <= 10) & (states[:, 1] >= 0) & (states[:, 1] <= 10)
-        return inside & (self.world.clearance(states[:, :2]) > 0)
+        x, y = states[:, 0], states[:, 1]
+        inside = (x >= margin) & (x <= 10 - margin) & (y >= margin) & (y <= 10 - margin)
+        return inside & (self.world.clearance(states[:, :2]) > margin)
 
 
 class DiscWorld(Environment):
