@@ -91,7 +91,7 @@ def test_a_checker_without_a_kernel_falls_back_to_its_batched_test() -> None:
     checker = grid.collision_checker(point_robot())
 
     class PythonOnly(type(checker)):  # type: ignore[misc]
-        def kernel(self):  # type: ignore[no-untyped-def]
+        def kernel(self, margin=0.0):  # type: ignore[no-untyped-def]
             raise NotImplementedError
 
     python_only = PythonOnly(grid)
