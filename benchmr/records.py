@@ -56,7 +56,10 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "time_limit": ("number", "s; the planner's time budget"),
     "components": ("object", "for each of env, robot, planner, steer, smoother, objective: {name, params}"),
     "scenario": ("object", "start, goal ([x m, y m, yaw rad]), goal_tolerance, environment summary, "
-                 "reference_length (m or null), motion_check_step (m), dense_check_step (m)"),
+                 "reference_length (m or null), motion_check_step (m), dense_check_step (m), collision_margin "
+                 "(m: the collision_free re-check's footprint inflation, half dense_check_step; absent in older "
+                 "records, which re-checked the poses alone), motion_check_margin (m: the planners' motion "
+                 "check's, half motion_check_step plus collision_margin)"),
     "metrics": ("object", "{raw: metric block, smoothed: metric block or null when no smoother ran}"),
     "planner_parameters": ("object", "the planner's effective parameters, as the planner reports them"),
     "progress": ("list", "anytime progress: [{time (s since the solve started), best_cost}] for optimizing planners"),

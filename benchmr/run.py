@@ -35,6 +35,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from benchmr import metrics
 from benchmr.backends.base import Backend
+from benchmr.collision.base import motion_check_margin, sweep_margin
 from benchmr.components import GROUPS, ConfigError, build, prepare
 from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
@@ -627,7 +628,8 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     status, message = _status(plan, record["metrics"]["raw"])
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
-        message += f"; the path collides when re-checked densely (poses at most {step:g} m apart)"
+        message += (f"; the path collides when re-checked densely (poses at most {step:g} m apart, footprint "
+                    f"inflated by {sweep_margin(step):g} m)")
     if smoothed is not None and smoothed.message:
         message = f"{message}; smoother: {smoothed.message}" if message else f"smoother: {smoothed.message}"
     return record, status, message
@@ -736,7 +738,14 @@ def _scenario_summary(scenario: Scenario, cfg: DictConfig | Mapping[str, Any]) -
         "reference_length": environment.reference_length,
         "motion_check_step": _safe_step(cfg, scenario),
         "dense_check_step": environment.dense_check_step,
+        "collision_margin": sweep_margin(environment.dense_check_step),
+        "motion_check_margin": _safe_margin(cfg, scenario),
     }
+
+
+def _safe_margin(cfg: DictConfig | Mapping[str, Any], scenario: Scenario) -> float | None:
+    step = _safe_step(cfg, scenario)
+    return None if step is None else motion_check_margin(step, scenario.environment.dense_check_step)
 
 
 def _safe_step(cfg: DictConfig | Mapping[str, Any], scenario: Scenario) -> float | None:

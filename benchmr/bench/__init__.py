@@ -9,6 +9,7 @@
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
     benchmr-bench propagation env=random_indoor robot=car        # forward-propagation steps per second per model
     benchmr-bench sweep planner=rrt control.runs=50 ...          # a sweep against its ideal, overhead, resume
+    benchmr-bench verdict --count 2100                           # collision_free against an exact swept area
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -28,20 +29,22 @@ from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
+from benchmr.bench.verdict import bench_verdict
 from benchmr.records import machine_provenance
 
 #: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
 #: module of this package with its function, listed here
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
-    "collision": lambda a: bench_collision(a.overrides, a.count),
+    "collision": lambda a: bench_collision(a.overrides, a.count or 200_000),
     "rrt": lambda a: bench_rrt(a.overrides, a.runs),
     "steer": lambda a: bench_steer(a.count),
     "rrt_star_checks": lambda a: bench_rrt_star_checks(a.overrides, a.runs),
     "isolation": lambda a: bench_isolation(a.runs * 10),
     "lattice": lambda a: bench_lattice(a.overrides, a.runs),
     "load": lambda a: bench_load(a.overrides),
-    "propagation": lambda a: bench_propagation(a.overrides, a.count),
+    "propagation": lambda a: bench_propagation(a.overrides, a.count or 200_000),
     "sweep": lambda a: bench_sweep(a.overrides, a.workers),
+    "verdict": lambda a: bench_verdict(a.overrides, a.count or 2100),
 }
 
 
@@ -50,7 +53,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("what", choices=sorted(BENCHES))
     parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr")
-    parser.add_argument("--count", type=int, default=200_000, help="poses for 'collision'")
+    parser.add_argument("--count", type=int, default=None,
+                        help="poses for 'collision' and 'propagation' (200000), paths for 'verdict' (2100)")
     parser.add_argument("--runs", type=int, default=30, help="seeds for 'rrt', attempts for 'isolation'")
     parser.add_argument("--workers", type=int, default=None, help="workers for 'sweep' (default: one per core)")
     arguments = parser.parse_args(argv)
