@@ -52,8 +52,8 @@ ROBOTS = ("point", "car")
 #: a kept path's swept area comes this close (m) to an obstacle (or collides)
 NEAR = 0.3
 #: spacing of the exact test's poses, as a fraction of the dense re-check's step: the hull of two poses h apart
-#: misses the true swept area by at most h²κ/8 (κ: the curvature of a vertex's path), under 1e-4 m here
-REFERENCE_FRACTION = 0.1
+#: misses the true swept area by at most about h²κ/8 (κ: the curvature of a point's path), under 1e-4 m here
+REFERENCE_FRACTION = 0.25
 
 
 @dataclass
@@ -101,9 +101,8 @@ class Case:
         self.grid = isinstance(environment, GridEnvironment)
 
     # -- the exact test ------------------------------------------------------------------------------------
-    def hulls(self, waypoints: np.ndarray, fraction: float = REFERENCE_FRACTION) -> np.ndarray:
-        """The convex hulls of the footprint at consecutive poses of the curve, sampled ``fraction`` × the dense
-        re-check's step apart."""
+    def corners(self, waypoints: np.ndarray, fraction: float) -> np.ndarray:
+        """``(P, K, 2)`` footprint vertices (m) at the curve's poses, ``fraction`` × the re-check's step apart."""
         robot = self.scenario.robot
         step = fraction * self.scenario.environment.dense_check_step
         poses = self.steer.densify(waypoints, step, robot.circumscribed_radius)[:, :3]
@@ -111,9 +110,21 @@ class Case:
         c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
         xs = poses[:, 0:1] + c * shape[None, :, 0] - s * shape[None, :, 1]
         ys = poses[:, 1:2] + s * shape[None, :, 0] + c * shape[None, :, 1]
-        corners = np.stack([xs, ys], axis=-1)  # (P, K, 2)
-        pairs = np.concatenate([corners[:-1], corners[1:]], axis=1) if len(poses) > 1 else corners
+        return np.stack([xs, ys], axis=-1)
+
+    def hulls(self, waypoints: np.ndarray) -> np.ndarray:
+        """The convex hulls of the footprint at consecutive poses of the curve, densely sampled: the exact
+        test's swept area (up to :data:`REFERENCE_FRACTION`'s error)."""
+        corners = self.corners(waypoints, REFERENCE_FRACTION)
+        pairs = np.concatenate([corners[:-1], corners[1:]], axis=1) if len(corners) > 1 else corners
         return shapely.convex_hull(shapely.multipoints(pairs))
+
+    def shapes(self, waypoints: np.ndarray) -> np.ndarray:
+        """The footprint (or the point) at the curve's poses, at the re-check's step: a quick look."""
+        corners = self.corners(waypoints, 1.0)
+        if self.scenario.robot.footprint is None:
+            return shapely.points(corners[:, 0, :])
+        return shapely.polygons(corners)
 
     def distance(self, hulls: np.ndarray) -> float:
         """Least distance (m) from the swept area to an obstacle."""
@@ -145,30 +156,30 @@ class Case:
         """Waypoints of a path grazing an obstacle, or ``None`` if no free path was drawn or an end is not free."""
         for _ in range(10):
             path = self._path()
-            hulls = self.hulls(path, 1.0)  # a coarse look, to place the path
-            if len(hulls) and not self.collides(hulls):
-                return self._graze(path, hulls)
+            shapes = self.shapes(path)  # a quick look, to place the path
+            if len(shapes) and not self.collides(shapes):
+                return self._graze(path, shapes)
         return None
 
     def _path(self) -> np.ndarray:
-        """Two or three waypoints passing near a random obstacle point."""
+        """Two or three waypoints passing beside a random obstacle point, the end ahead of the start (curves
+        without loops: a loop of a curvature-bounded curve seldom misses every obstacle)."""
         g = self.generator
         obstacle = self._obstacles[int(g.integers(len(self._obstacles)))]
         ring = np.asarray(obstacle.exterior.coords)[:-1]
         k = int(g.integers(len(ring)))
         target = ring[k] + g.uniform(0.0, 1.0) * (ring[(k + 1) % len(ring)] - ring[k]) * (0.0 if self.grid else 1.0)
         robot = self.scenario.robot
-        reach = g.uniform(0.5, 3.0)
-        direction = g.uniform(-math.pi, math.pi)
-        heading = direction + g.normal(0.0, 0.4)
-        offset = g.normal(0.0, 0.3 + 0.5 * robot.circumscribed_radius, 2)
-        middle = target + offset
-        a = np.array([*(middle - reach * np.array([math.cos(direction), math.sin(direction)])), heading])
-        b = np.array([*(middle + reach * np.array([math.cos(direction), math.sin(direction)])),
-                      heading + g.normal(0.0, 0.5)])
+        reach = g.uniform(1.0, 3.0) + 0.5 * robot.turning_radius
+        heading = g.uniform(-math.pi, math.pi)
+        ahead = np.array([math.cos(heading), math.sin(heading)])
+        side = (robot.circumscribed_radius + g.uniform(0.2, 1.5)) * g.choice([-1.0, 1.0])
+        middle = target + side * np.array([-ahead[1], ahead[0]])
+        a = np.array([*(middle - reach * ahead), heading + g.normal(0.0, 0.15)])
+        b = np.array([*(middle + reach * ahead), heading + g.normal(0.0, 0.15)])
         waypoints = [a, b]
         if g.random() < 0.3:
-            waypoints.insert(1, np.array([*middle, heading + g.normal(0.0, 0.3)]))
+            waypoints.insert(1, np.array([*middle, heading + g.normal(0.0, 0.1)]))
         path = np.array(waypoints)
         path[:, 2] = (path[:, 2] + math.pi) % (2.0 * math.pi) - math.pi
         return path
@@ -181,7 +192,7 @@ class Case:
         environment = self.scenario.environment
         scale = (environment.dense_check_step if g.random() < 0.5
                  else motion_check_margin(0.5 * environment.resolution, environment.dense_check_step))
-        clearance = scale * g.uniform(-0.5, 2.0)
+        clearance = scale * g.uniform(-1.0, 2.0)
         if distance > 0.0:
             path[:, :2] += towards * (distance - clearance) / distance
         checker = self.scenario.collision_checker
