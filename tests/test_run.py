@@ -30,6 +30,10 @@ def test_one_run_writes_a_valid_record(compose_run: Composer, tmp_path: Path) ->
     waypoints = np.array(record["paths"]["raw"]["waypoints"])
     np.testing.assert_allclose(waypoints[0], record["scenario"]["start"], atol=1e-6)
     assert record["provenance"]["isolation_time"] is not None
+    scenario = record["scenario"]  # the margins of the re-check and of the motion check (benchmr.collision.base)
+    assert scenario["collision_margin"] == pytest.approx(0.5 * scenario["dense_check_step"])
+    assert scenario["motion_check_margin"] == pytest.approx(0.5 * scenario["motion_check_step"]
+                                                            + scenario["collision_margin"])
 
 
 def test_same_seed_same_path(compose_run: Composer, tmp_path: Path) -> None:

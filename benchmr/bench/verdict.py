@@ -248,7 +248,12 @@ def cases(overrides: Sequence[str] = (), seed: int = 0) -> list[Case]:
     return built
 
 
-def bench_verdict(overrides: Sequence[str] = (), count: int = 2100, seed: int = 0) -> Tally:
+def bench_verdict(overrides: Sequence[str] = (), count: int = 2100, seed: int = 0) -> None:
+    """Print the tally of ``count`` near-obstacle paths spread over every case."""
+    tally_cases(overrides, count, seed)
+
+
+def tally_cases(overrides: Sequence[str] = (), count: int = 2100, seed: int = 0) -> Tally:
     """Print the tally of ``count`` near-obstacle paths spread over every case, and return the total."""
     built = cases(overrides, seed)
     per_case = max(1, math.ceil(count / len(built)))

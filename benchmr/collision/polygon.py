@@ -438,7 +438,7 @@ class PolygonIndex:
         return cls(header, edges, cell_start, cell_edges, winding)
 
     @property
-    def arrays(self) -> tuple[np.ndarray, ...]:
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         return self.header, self.edges, self.cell_start, self.cell_edges, self.winding
 
     def occupied_edges_per_cell(self) -> float:
