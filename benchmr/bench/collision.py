@@ -44,7 +44,8 @@ def bench_motion(scenario: Scenario, cfg: DictConfig, choices: dict[str, str], c
     """The planning core's motion check as OMPL's bridge calls it: random motions of up to 3 m from free poses."""
     steer = build(cfg.steer, "steer", choices["steer"])
     step = float(cfg.motion_check_step or scenario.environment.motion_check_step)
-    motion = MotionChecker(steer, scenario.collision_checker, step, scenario.robot.circumscribed_radius)
+    motion = MotionChecker(steer, scenario.collision_checker, step, scenario.robot.circumscribed_radius,
+                           scenario.environment.dense_check_step)  # the planners' margin
     poses = random_poses(scenario, count, seed=1)
     starts = poses[scenario.collision_checker.are_free(poses)][: max(1, count // 50)]
     generator = np.random.default_rng(2)
