@@ -32,15 +32,21 @@ import orjson
 
 from benchmr.metrics.definitions import MetricMapping
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 #: the keys of ``paths.raw`` and ``paths.smoothed``
-PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls")
+PATH_FIELDS = ("kind", "waypoints", "trajectory", "directions", "controls", "edges")
+#: the keys of one entry of ``paths.*.edges`` (see :func:`benchmr.core.path.edge_records`)
+EDGE_FIELDS = ("steer", "start", "end", "distance", "word", "parameters", "pieces")
 #: path kinds (:mod:`benchmr.core.path`); null when there is no path
 PATH_KINDS = ("waypoints", "trajectory")
 RECORD_FILE = "record.json"
+#: the folder of a sweep (or of a run's output folder) that keeps the records reruns replaced (never read as
+#: current results)
+SUPERSEDED = "superseded"
 
-#: every status a run can end with
-STATUSES = ("solved", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
+#: every status a run can end with; ``solved``: the raw path reaches the goal and passes the dense re-check;
+#: ``colliding``: it reaches the goal but the re-check finds a collision (not a success)
+STATUSES = ("solved", "colliding", "approximate", "failed", "timeout", "crashed", "invalid_scenario", "error")
 
 #: the metrics of one path variant (``metrics.raw`` and ``metrics.smoothed``): name -> (type, meaning), derived
 #: from :data:`benchmr.metrics.definitions.METRICS` whenever it is read (units and more: see there)
@@ -49,7 +55,8 @@ METRIC_BLOCK: Mapping[str, tuple[str, str]] = MetricMapping(lambda m: (m.schema_
 #: the top-level record fields: dotted name -> (type, unit and meaning)
 RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "schema_version": ("int", "the schema version of this record (see SCHEMA_VERSION)"),
-    "run_id": ("str", "hex digest of the resolved run configuration, seed included; same config, same id"),
+    "run_id": ("str", "hex digest of the resolved run configuration (seed included) and of the chosen option's "
+               "name in each group; same config and names, same id"),
     "status": ("str", "one of " + ", ".join(STATUSES)),
     "message": ("str", "what happened, in words (why a run failed, was refused or crashed)"),
     "seed": ("int", "the run's seed (environment generation and planner sampling)"),
@@ -69,9 +76,19 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
               "empty, directions +1/-1 per pose); poses as [[x m, y m, yaw rad], ...]; controls: for a forward-"
               "propagated trajectory the control sequence that drives it, [[u_1, ..., u_m, duration s], ...] in "
               "the model's units (steer=kinematic_car: v m/s, δ rad; kinematic_single_track: a m/s², δ̇ rad/s), "
-              "else empty; kind null and empty lists when there is no path"),
+              "else empty; kind null and empty lists when there is no path; edges: for kind 'waypoints' the curve "
+              "of each edge between the exact (unrounded) waypoints, as the motion check sampled it: [{steer, "
+              "start, end (poses), distance (m, the steer function's), word (e.g. Reeds-Shepp 'L+R-S-L-', or "
+              "null), parameters (turning_radius m, kappa 1/m, sigma 1/m^2, ...), pieces}], a piece either {type "
+              "L|S|R|clothoid, length (m, negative in reverse), curvature (1/m at its start, + left), sharpness "
+              "(1/m^2)} or {type poses, ends: [[x, y, yaw], ...]} (blends through each end: position straight, "
+              "heading along its shortest arc); "
+              "edges null when the steer function does not describe its curves, for trajectories and when there is "
+              "no path: then trajectory is the authoritative path"),
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
-                   "ISO 8601), wall time of the whole run (s), isolation overhead (s)"),
+                   "ISO 8601), wall time of the whole run (s), isolation overhead (s); inputs: {benchmr: digest "
+                   "of benchmr's code, files: {file: digest} of the data files and plug-in modules the run read} "
+                   "(absent in records written before benchmr stored it)"),
     "config": ("object", "the resolved configuration that ran"),
 }
 
@@ -83,10 +100,20 @@ class RecordError(ValueError):
     """A record that does not match the schema."""
 
 
-def run_id(config: Mapping[str, Any]) -> str:
-    """A stable identity of a run: the SHA-256 of its resolved configuration (seed included), 16 hex digits."""
-    canonical = json.dumps(to_plain(config), sort_keys=True, separators=(",", ":"))
+def run_id(config: Mapping[str, Any], choices: Mapping[str, str] | None = None) -> str:
+    """A stable identity of a run: the SHA-256 (16 hex digits) of its resolved configuration (seed included) and
+    of the chosen option's name in each group (``choices``), so that two options with the same resolved config
+    (``myrrt.yaml`` made of ``defaults: [rrt]``) are two runs. Without ``choices``: the config's alone, the id that
+    records written before the names counted have (:func:`legacy_run_id`)."""
+    plain = to_plain(config)
+    identity = plain if not choices else {"choices": {str(k): str(v) for k, v in choices.items()}, "config": plain}
+    canonical = json.dumps(identity, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+def legacy_run_id(config: Mapping[str, Any]) -> str:
+    """The run id that benchmr gave a run before the option names were part of it (its config's hash alone)."""
+    return run_id(config)
 
 
 def to_plain(value: Any) -> Any:
@@ -186,14 +213,15 @@ Rows = list[list[float]] | np.ndarray
 
 
 def path_record(kind: str | None = None, waypoints: Rows | None = None, trajectory: Rows | None = None,
-                directions: list[float] | np.ndarray | None = None, controls: Rows | None = None) -> dict[str, Any]:
-    """One entry of ``paths`` (rows, see :func:`path_rows`, or arrays, see :func:`path_array`); no arguments:
-    no path."""
+                directions: list[float] | np.ndarray | None = None, controls: Rows | None = None,
+                edges: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """One entry of ``paths`` (rows, see :func:`path_rows`, or arrays, see :func:`path_array`; ``edges``: see
+    :func:`benchmr.core.path.edge_records`, None when not known); no arguments: no path."""
     def given(value: Any) -> Any:
         return [] if value is None else value
 
     return {"kind": kind, "waypoints": given(waypoints), "trajectory": given(trajectory),
-            "directions": given(directions), "controls": given(controls)}
+            "directions": given(directions), "controls": given(controls), "edges": edges}
 
 
 def _upgrade_1(record: dict[str, Any]) -> dict[str, Any]:
@@ -217,8 +245,29 @@ def _upgrade_2(record: dict[str, Any]) -> dict[str, Any]:
     return record
 
 
+def _add_edges(record: dict[str, Any]) -> dict[str, Any]:
+    """Paths gained ``edges``; a record written before stored no curves (null: its trajectory is authoritative)."""
+    for variant in ("raw", "smoothed"):
+        path = record.get("paths", {}).get(variant)
+        if isinstance(path, dict):
+            path.setdefault("edges", None)
+    return record
+
+
+def _upgrade_3(record: dict[str, Any]) -> dict[str, Any]:
+    """Schema 3 -> 4: status ``colliding`` split off ``solved``: a solved run whose raw path failed the dense
+    re-check (``metrics.raw.collision_free`` false) becomes ``colliding`` (its message already says that the path
+    collides when re-checked)."""
+    raw = record.get("metrics", {}).get("raw")
+    if record.get("status") == "solved" and isinstance(raw, dict) and raw.get("collision_free") is False:
+        record["status"] = "colliding"
+    _add_edges(record)  # paths gained edges in schema 4: a record written before stored no curves
+    record["schema_version"] = 4
+    return record
+
+
 #: schema version -> the function that lifts such a record one version up (old sweeps stay readable)
-UPGRADES = {1: _upgrade_1, 2: _upgrade_2}
+UPGRADES = {1: _upgrade_1, 2: _upgrade_2, 3: _upgrade_3}
 
 
 _TYPE_CHECKS = {
@@ -273,6 +322,10 @@ def validate_record(record: Mapping[str, Any]) -> None:
             raise RecordError(f"paths.{variant} should be an object with {', '.join(PATH_FIELDS)}")
         if path["kind"] not in (None, *PATH_KINDS):
             raise RecordError(f"paths.{variant}.kind {path['kind']!r} is not null or one of {PATH_KINDS}")
+        edges = path["edges"]
+        if edges is not None and not (isinstance(edges, list)
+                                      and all(isinstance(e, dict) and set(e) == set(EDGE_FIELDS) for e in edges)):
+            raise RecordError(f"paths.{variant}.edges should be null or a list of {{{', '.join(EDGE_FIELDS)}}}")
     for entry in record["progress"]:
         if not (isinstance(entry, dict) and set(entry) == {"time", "best_cost"}):
             raise RecordError(f"progress entries must be {{time, best_cost}}, got {entry!r}")
@@ -304,14 +357,19 @@ def machine_provenance() -> dict[str, Any]:
     }
 
 
-def provenance(start_time: datetime, wall_time: float, isolation_time: float | None) -> dict[str, Any]:
-    """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601."""
-    return {
+def provenance(start_time: datetime, wall_time: float, isolation_time: float | None,
+               inputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601; ``inputs``: the digests of what
+    the run read besides its config (:func:`benchmr.inputs.run_inputs`), kept as ``inputs`` when given."""
+    block = {
         **machine_provenance(),
         "start_time": start_time.astimezone(UTC).isoformat(timespec="milliseconds"),
         "wall_time": wall_time,
         "isolation_time": isolation_time,
     }
+    if inputs is not None:
+        block["inputs"] = dict(inputs)
+    return block
 
 
 def _git_revision() -> str | None:

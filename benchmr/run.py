@@ -39,9 +39,18 @@ from benchmr.collision.base import motion_check_margin, sweep_margin
 from benchmr.components import GROUPS, ConfigError, build, prepare
 from benchmr.core.motion import Counters, MotionChecker
 from benchmr.core.path import Path as PlannedPath
-from benchmr.core.path import Trajectory, WaypointPath
+from benchmr.core.path import Trajectory, WaypointPath, edge_records
 from benchmr.geometry import Pose
-from benchmr.isolation import ExpectedError, Runner, mark_planned, run_isolated, send_note
+from benchmr.inputs import run_inputs
+from benchmr.isolation import (
+    ExpectedError,
+    Runner,
+    capped_memory_limit,
+    inherited_memory_limit,
+    mark_planned,
+    run_isolated,
+    send_note,
+)
 from benchmr.objectives.base import Objective
 from benchmr.planners.base import Planner, PlanResult, Problem
 from benchmr.records import (
@@ -92,6 +101,8 @@ class PathVariant:
     counters: Counters | None
     smoothing_time: float | None = None
     message: str = ""
+    #: the record's time fields (``collision_time``, ``steer_time``) that were not measured: null, never 0.0
+    unmeasured: tuple[str, ...] = ()
 
     @property
     def waypoints(self) -> np.ndarray:
@@ -220,12 +231,14 @@ def _copied(value: Any) -> Any:
 
 
 def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
-        identity: dict[str, Any] | None = None, runner: Runner | None = None) -> dict[str, Any]:
+        identity: dict[str, Any] | None = None, runner: Runner | None = None,
+        inputs: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run one benchmark run and write its record into ``output_dir``; return the record.
 
     Never raises for a failing planner, an invalid scenario, a bad value or a bad component: those end as a
     record with the matching status. ``choices`` maps each group to the chosen option's name (the YAML file name).
-    ``identity`` is :func:`identity_config` of ``cfg`` when the caller has it already.
+    ``identity`` is :func:`identity_config` of ``cfg`` and ``inputs`` its :func:`~benchmr.inputs.run_inputs`
+    (kept in the record's ``provenance.inputs``) when the caller has them already.
 
     Without ``runner`` (or for a component from outside benchmr), the parent composes the scenario (cached while
     it does not change) and the steer function and warms the compiled kernels; the planner, smoother and objective
@@ -237,6 +250,7 @@ def run(cfg: DictConfig, choices: dict[str, str], output_dir: Path,
     clock = time.perf_counter()
     config = identity_config(cfg) if identity is None else identity
     record = _skeleton(config, choices)
+    record["provenance"]["inputs"] = run_inputs(config) if inputs is None else inputs
     try:
         limits = run_limits(config)  # the resolved plain config: ~10x faster to read than the DictConfig
     except ConfigError as exc:
@@ -422,14 +436,21 @@ def run_limits(cfg: DictConfig | Mapping[str, Any]) -> RunLimits:
     _number(cfg, "motion_check_step", "a positive length in metres, or null", allow_null=True)
     _number(cfg, "goal_tolerance.position", "a positive distance in metres")
     _number(cfg, "goal_tolerance.heading", "a positive angle in radians")
-    memory = None if memory_gib is None else int(memory_gib * 2**30)
+    memory = None if memory_gib is None else capped_memory_limit(int(memory_gib * 2**30))
     return RunLimits(time_limit=time_limit, seed=seed, hard_limit_s=time_limit * (1 + fraction) + grace,
                      post_limit_s=post, memory_limit=memory)
 
 
 def default_memory_limit_gib(workers: int | None = None) -> float:
     """A memory limit per run below the memory each worker has (GiB): 80 % of the machine's memory divided by
-    the workers running on it (``BENCHMR_SWEEP_WORKERS``, at most the cores), or of a Slurm job's memory."""
+    the workers running on it (``BENCHMR_SWEEP_WORKERS``, at most the cores), or of a Slurm job's memory; never
+    above the hard limit this process inherited (``ulimit -Hv``: a run could not be given more)."""
+    automatic = _automatic_memory_limit_gib(workers)
+    hard = inherited_memory_limit()
+    return automatic if hard is None else min(automatic, math.floor(10 * hard / 2**30) / 10)
+
+
+def _automatic_memory_limit_gib(workers: int | None) -> float:
     slurm = os.environ.get("SLURM_MEM_PER_NODE") or os.environ.get("SLURM_MEM_PER_CPU")
     if slurm and slurm.isdigit():  # MiB allocated to this cluster job (per CPU: this job runs on one)
         return round(0.8 * int(slurm) / 1024, 1)
@@ -534,6 +555,7 @@ def _warm_evaluation(scenario: Scenario, steer: SteerFunction) -> None:
     with contextlib.suppress(Exception):  # the run's own evaluation reports any problem
         for kind in (WaypointPath, Trajectory):
             _evaluate(_variant(kind(poses), scenario, steer, None), scenario, plan)
+        edge_records(steer, poses)  # the record's edges: the steer function's word functions, called from Python
 
 
 def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Scenario, steer: SteerFunction,
@@ -564,7 +586,7 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
     if violation is not None:
         raise ExpectedError(f"planner {choices.get('planner', components.planner.name)!r} returned an invalid "
                             f"result: {violation}")
-    raw = _variant(plan.path, scenario, steer, _plan_counters(plan))
+    raw = _variant(plan.path, scenario, steer, *_plan_counters(plan))
     smoothed = None
     if len(plan.waypoints) >= 2 and components.smoother.name != "none":
         problem.reset_counters()
@@ -573,7 +595,7 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
         smoothed = _variant(kind(result.waypoints), scenario, steer, result.counters)
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
-    record, status, message = _evaluated(plan, raw, smoothed, scenario)
+    record, status, message = _evaluated(plan, raw, smoothed, scenario, steer)
     return ChildResult(record=record, status=status, message=message, elapsed_s=time.perf_counter() - clock)
 
 
@@ -613,8 +635,8 @@ def plan_violation(plan: object) -> str | None:
     return None
 
 
-def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
-               scenario: Scenario) -> tuple[dict[str, Any], str, str]:
+def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None, scenario: Scenario,
+               steer: SteerFunction) -> tuple[dict[str, Any], str, str]:
     """The record's metrics, parameters, progress and paths, with the run's status and message."""
     record: dict[str, Any] = {"metrics": {"raw": _evaluate(raw, scenario, plan), "smoothed": None}}
     if smoothed is not None:
@@ -623,30 +645,40 @@ def _evaluated(plan: PlanResult, raw: PathVariant, smoothed: PathVariant | None,
     if plan.nearest_metric is not None:
         record["planner_parameters"]["nearest_metric"] = plan.nearest_metric
     record["progress"] = [{"time": float(t), "best_cost": float(c)} for t, c in plan.progress]
-    record["paths"] = {"raw": _path_record(raw, plan.controls),
-                       "smoothed": _path_record(smoothed) if smoothed else path_record()}
+    record["paths"] = {"raw": _path_record(raw, steer, plan.controls),
+                       "smoothed": _path_record(smoothed, steer) if smoothed else path_record()}
     status, message = _status(plan, record["metrics"]["raw"])
     if record["metrics"]["raw"]["found"] and record["metrics"]["raw"]["collision_free"] is False:
         step = scenario.environment.dense_check_step
         message += (f"; the path collides when re-checked densely (poses at most {step:g} m apart, footprint "
                     f"inflated by {sweep_margin(step):g} m)")
-    if smoothed is not None and smoothed.message:
-        message = f"{message}; smoother: {smoothed.message}" if message else f"smoother: {smoothed.message}"
+    notes = [smoothed.message] if smoothed is not None and smoothed.message else []
+    block = record["metrics"]["smoothed"]
+    if block is not None and block["found"] and block["collision_free"] is False:
+        notes.append("the smoothed path collides when re-checked densely (a smoothed path that is not a success)")
+    if notes:
+        note = "smoother: " + "; ".join(notes)
+        message = f"{message}; {note}" if message else note
     return record, status, message
 
 
-def _plan_counters(plan: PlanResult) -> Counters | None:
+def _plan_counters(plan: PlanResult) -> tuple[Counters | None, tuple[str, ...]]:
+    """The planner's counters, and the record's time fields it did not measure (None times stay null)."""
     if plan.collision_checks is None:
-        return None
+        return None, ()
     measured = plan.steer_calls is not None
+    unmeasured = tuple(key for key, value in (("collision_time", plan.collision_time_s),
+                                              ("steer_time", plan.steer_time_s)) if value is None)
     return Counters(plan.collision_checks, plan.collision_time_s or 0.0, plan.steer_calls or 0,
-                    plan.steer_time_s or 0.0, measured)
+                    plan.steer_time_s or 0.0, measured), unmeasured
 
 
-def _variant(path: PlannedPath, scenario: Scenario, steer: SteerFunction, counters: Counters | None) -> PathVariant:
+def _variant(path: PlannedPath, scenario: Scenario, steer: SteerFunction, counters: Counters | None,
+             unmeasured: tuple[str, ...] = ()) -> PathVariant:
     environment = scenario.environment
     dense = path.densify(steer, environment.dense_check_step, scenario.robot.circumscribed_radius)
-    return PathVariant(path=path, trajectory=path.evaluation_states(steer), dense=dense, counters=counters)
+    return PathVariant(path=path, trajectory=path.evaluation_states(steer), dense=dense, counters=counters,
+                       unmeasured=unmeasured)
 
 
 def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dict[str, Any]:
@@ -660,11 +692,13 @@ def _evaluate(variant: PathVariant, scenario: Scenario, plan: PlanResult) -> dic
         block.update(collision_checks=counters.collision_checks, collision_time=counters.collision_time_s)
         if counters.steer_measured:
             block.update(steer_calls=counters.steer_calls, steer_time=counters.steer_time_s)
+        block.update(dict.fromkeys(variant.unmeasured))
     return {key: to_plain(block[key]) for key in empty_metrics()}
 
 
-def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> dict[str, Any]:
-    """One entry of the record's ``paths``; ``controls``: a forward-propagated path's [u1, u2, duration s] rows."""
+def _path_record(variant: PathVariant, steer: SteerFunction, controls: np.ndarray | None = None) -> dict[str, Any]:
+    """One entry of the record's ``paths``; ``controls``: a forward-propagated path's [u1, u2, duration s] rows; a
+    waypoint path's ``edges`` are its curves between the exact waypoints, as the motion check sampled them."""
     path = variant.path
     if len(path.poses) == 0:
         return path_record()
@@ -672,14 +706,17 @@ def _path_record(variant: PathVariant, controls: np.ndarray | None = None) -> di
         assert path.directions is not None
         rows = path_array(controls) if controls is not None and len(controls) else None
         return path_record("trajectory", None, path_array(variant.trajectory), path.directions, rows)
-    return path_record("waypoints", path_array(path.waypoints), path_array(variant.trajectory))
+    return path_record("waypoints", path_array(path.waypoints), path_array(variant.trajectory),
+                       edges=edge_records(steer, path.waypoints))
 
 
 def _status(plan: PlanResult, raw: dict[str, Any]) -> tuple[str, str]:
+    """The run's status from the raw path's metric block: ``solved`` only for an exact path that passes the dense
+    re-check; an exact path that fails it is ``colliding`` (the smoothed path does not change the status)."""
     if not raw["found"]:
         return "failed", plan.message or "no path found within the time limit"
     if raw["exact"]:
-        return "solved", plan.message
+        return ("solved" if raw["collision_free"] is not False else "colliding"), plan.message
     return "approximate", plan.message or "the path does not reach the goal within the goal tolerance"
 
 
@@ -699,7 +736,7 @@ def _skeleton(config: dict[str, Any], choices: dict[str, str]) -> dict[str, Any]
         components[group] = {"name": choices.get(group, target or "unknown"), "target": target, "params": params}
     return {
         "schema_version": SCHEMA_VERSION,
-        "run_id": run_id(config),
+        "run_id": run_id(config, choices),
         "status": "error",
         "message": "",
         "seed": _as_number(config.get("seed"), int),
@@ -761,7 +798,8 @@ def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path,
         record["metrics"]["raw"]["planning_time"] = planning_time
     record["status"] = status
     record["message"] = message
-    record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time)
+    record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time,
+                                      record["provenance"].get("inputs"))
     paths = record.pop("paths")  # rounded arrays or rows (see path_array): spare them the recursive conversion
     plain = to_plain(record)
     plain["paths"] = paths

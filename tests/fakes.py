@@ -6,7 +6,10 @@ import ctypes
 import os
 import time
 
+import numpy as np
+
 from benchmr.planners.base import Planner, PlanResult, Problem
+from benchmr.smoothers.base import Smoother, SmoothResult
 
 
 class CrashingPlanner(Planner):
@@ -57,6 +60,37 @@ class ArcPlanner(Planner):
         poses = np.column_stack([cx + 5.0 * np.sin(yaw - angles), cy - 5.0 * np.cos(yaw - angles), yaw - angles])
         poses[:, 2] = (poses[:, 2] + math.pi) % (2 * math.pi) - math.pi
         return PlanResult("approximate", Trajectory(poses, -np.ones(len(poses))), planning_time_s=0.001)
+
+
+class StraightThroughWallsPlanner(Planner):
+    """Returns the straight start→goal segment as a dense trajectory and claims it exact, whatever lies between:
+    a planner that ignores obstacles (the benchmark's re-check must catch it)."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import numpy as np
+
+        from benchmr.core.path import Trajectory
+
+        start, goal = np.asarray(problem.scenario.start, float), np.asarray(problem.scenario.goal, float)
+        fractions = np.linspace(0.0, 1.0, 200)[:, None]
+        poses = start + fractions * (goal - start)
+        poses[:-1, 2] = start[2]
+        poses[-1] = goal
+        return PlanResult("exact", Trajectory(poses, np.ones(len(poses))), planning_time_s=0.001, cost=None)
+
+
+class StraightThroughWallsSmoother(Smoother):
+    """"Smooths" any path into the straight segment from its first to its last pose, whatever lies between."""
+
+    name = "straight_smoother"
+    returns_trajectory = True
+
+    def smooth(self, waypoints: np.ndarray, problem: Problem) -> SmoothResult:
+        fractions = np.linspace(0.0, 1.0, 200)[:, None]
+        poses = waypoints[0] + fractions * (waypoints[-1] - waypoints[0])
+        poses[:-1, 2] = waypoints[0, 2]
+        poses[-1] = waypoints[-1]
+        return SmoothResult(poses, smoothing_time_s=0.001)
 
 
 class SegfaultingConstructorPlanner(Planner):
@@ -165,3 +199,39 @@ class SleepingPlanner(Planner):
     def solve(self, problem: Problem) -> PlanResult:
         time.sleep(self.duration_s)
         return PlanResult("failed", planning_time_s=self.duration_s)
+
+
+class UntimedPlanner(ArcPlanner):
+    """Counts its collision checks and steer calls but measures neither time (both ``None``)."""
+
+    def solve(self, problem: Problem) -> PlanResult:
+        import dataclasses
+
+        result = super().solve(problem)
+        return dataclasses.replace(result, collision_checks=200, collision_time_s=None, steer_calls=10,
+                                   steer_time_s=None)
+
+
+def daemonise(tag: str) -> None:
+    """Start ``sleep 612.<tag>`` as a daemon: in its own session (``setsid``), its shell gone, so that it belongs
+    to no process group of the run and its parent is whatever subreaper adopts it."""
+    import subprocess
+
+    subprocess.run(["setsid", "sh", "-c", f"sleep 612.{tag} >/dev/null 2>&1 &"], check=True)
+
+
+class DaemonisingPlanner(Planner):
+    """Daemonises a ``sleep`` (:func:`daemonise`), then returns (``then="return"``), ignores its time limit
+    (``"hang"``) or dies from a segmentation fault (``"crash"``)."""
+
+    def __init__(self, tag: str, then: str = "return") -> None:
+        self.tag = tag
+        self.then = then
+
+    def solve(self, problem: Problem) -> PlanResult:
+        daemonise(self.tag)
+        if self.then == "hang":
+            time.sleep(3600)
+        elif self.then == "crash":
+            ctypes.string_at(0)
+        return PlanResult("failed", planning_time_s=0.0)

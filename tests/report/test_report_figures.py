@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import logging
+import math
 import subprocess
 import sys
 import warnings
@@ -33,9 +34,9 @@ from benchmr.report.figures import (
     success_shares,
     tidy_value_axis,
     time_split_table,
-    unsolved_quantiles,
 )
 from benchmr.report.figures.common import parameter_label, parameter_unit
+from benchmr.report.statistics import wilson_interval
 from benchmr.report.table import collect, variant_view
 from report.report_records import make_record
 
@@ -123,12 +124,32 @@ def test_time_split_says_where_steering_is_not_measured(data: ReportData) -> Non
     assert table.loc["rrt", "runs"] == 6 and table.loc["rrt_star", "runs"] == 6
     # rrt: planning 0.01 * seed (mean 0.02 s), collision checks 30 %, steering 10 %, measured
     assert table.loc["rrt", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.006, 0.002, 0.012])
-    assert table.loc["rrt_star", ["collision", "steering", "rest"]].tolist() == pytest.approx([0.3, 0.0, 0.7])
-    assert table["steering_measured"].tolist() == [True, False]
+    star = table.loc["rrt_star"]  # steering not measured: NaN, not 0; it stays in the rest
+    assert star["collision"] == pytest.approx(0.3) and np.isnan(star["steering"]) and star["rest"] == pytest.approx(0.7)
+    assert table["steering_measured"].tolist() == [True, False] and table["collision_measured"].all()
     figure = FIGURES["time_split"](data)
     assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["rrt", "rrt_star *"]
-    assert "* steering time not measured" in figure.legends[0].get_title().get_text()
-    assert data.notes == ["time_split: steering time not measured (counted in the rest) for: rrt_star"]
+    assert "* a part is not measured" in figure.legends[0].get_title().get_text()
+    assert [t.get_text() for t in figure.axes[1].texts] == ["not measured: steering"]
+    assert data.notes == ["time_split: steering time not measured (inside the hatched rest) for: rrt_star"]
+
+
+def test_time_split_marks_an_unmeasured_collision_time_instead_of_drawing_zero(data: ReportData) -> None:
+    runs = data.runs.copy()
+    runs.loc[runs["planner"] == "rrt_star", "collision_time"] = None  # as lattice planners recorded 0.0 before
+    subset = _subset(data, runs)
+    table = time_split_table(variant_view(runs, "raw")).set_index("label")
+    assert np.isnan(table.loc["rrt_star", "collision"]) and table.loc["rrt_star", "rest"] == pytest.approx(1.0)
+    assert not table.loc["rrt_star", "collision_measured"]
+    figure = FIGURES["time_split"](subset)
+    relative = figure.axes[1]
+    assert [t.get_text() for t in relative.texts] == ["not measured: collision checking, steering"]
+    # rrt_star's bar (y = 1) is one hatched segment over 100 %: no collision segment, not even of width 0
+    star = [bar for bar in relative.patches if abs(bar.get_y() + bar.get_height() / 2 - 1) < 1e-9]
+    assert len(star) == 1 and star[0].get_hatch() and star[0].get_width() == pytest.approx(100.0)
+    rrt = [bar for bar in relative.patches if abs(bar.get_y() + bar.get_height() / 2) < 1e-9]
+    assert [bar.get_width() for bar in rrt] == pytest.approx([30.0, 10.0, 60.0]) and not any(b.get_hatch() for b in rrt)
+    assert any(note.startswith("time_split: collision checking time not measured") for note in subset.notes)
 
 
 def test_paths_draw_the_rebuilt_map_and_cache_it(data: ReportData) -> None:
@@ -153,7 +174,7 @@ def test_paths_without_a_rebuildable_map_are_drawn_with_a_note(tmp_path: Path) -
     assert len(figure.axes[0].lines) >= 2  # the raw and the smoothed path
 
 
-def test_anytime_solution_times_and_costs_over_the_solved_runs(data: ReportData) -> None:
+def test_anytime_solution_times_count_successes_only(data: ReportData) -> None:
     raw = variant_view(data.runs, "raw")
     progress = data.progress[data.progress["seed"] != 3]  # two of six rrt_star runs lose their progress
     curves = anytime_curves(raw, progress)
@@ -161,18 +182,27 @@ def test_anytime_solution_times_and_costs_over_the_solved_runs(data: ReportData)
     # a log grid from half the first solution (rrt, 0.01 s) to the time limit
     assert curve.runs == 6 and curve.grid[0] == pytest.approx(0.005) and curve.grid[-1] == pytest.approx(1.0)
     assert np.all(np.diff(np.log(curve.grid)) == pytest.approx(np.log(200) / 199))
-    # solved from the first progress entry (0.1 s); without progress, from the planning time (1 s) when exact
+    # solved from the first progress entry (0.1 s); without progress, from the planning time (1 s); the
+    # approximate run (ratio 0.2, seed 2) never, though it has progress
     assert curve.solved[curve.grid < 0.1].max() == 0
-    assert curve.solved[(curve.grid >= 0.1) & (curve.grid < 1.0)] == pytest.approx(400 / 6)
-    assert curve.solved[-1] == 100
-    # six scenarios: costs over each scenario's best final cost, quantiles over the runs solved by then only
+    assert curve.solved[(curve.grid >= 0.1) & (curve.grid < 1.0)] == pytest.approx(300 / 6)
+    assert curve.solved[-1] == pytest.approx(500 / 6)
+    low, high = wilson_interval(5, 6)
+    assert curve.solved_low[-1] == pytest.approx(100 * low) and curve.solved_high[-1] == pytest.approx(100 * high)
+    rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times; its colliding run
+    assert not rrt.has_cost and np.isnan(rrt.median).all()  # (ratio 0.1, seed 1) is never solved
+    assert rrt.solved[rrt.grid < 0.01].max() == 0 and rrt.solved[-1] == pytest.approx(400 / 6)
+    assert rrt.solved[(rrt.grid >= 0.01) & (rrt.grid < 0.02)] == pytest.approx(100 / 6)  # seed 1 of ratio 0.2 only
+
+
+def test_anytime_median_is_over_all_runs(data: ReportData) -> None:
+    raw = variant_view(data.runs, "raw")
+    curve = anytime_curves(raw, data.progress)["rrt_star"]
+    # six scenarios: costs over each scenario's best final cost; the approximate run counts as +inf throughout
     at = int(np.searchsorted(curve.grid, 0.3))
-    assert curve.median[at] == pytest.approx((71 / 51 + 72 / 52) / 2)
-    assert curve.low[at] == pytest.approx(72 / 52) and curve.high[at] == pytest.approx(71 / 51)
-    assert curve.median[-1] == pytest.approx(1.0) and np.isnan(curve.median[0])
-    rrt = curves["rrt"]  # no anytime progress: its solved share only, from its planning times
-    assert not rrt.has_cost and np.isnan(rrt.median).all()
-    assert rrt.solved[rrt.grid < 0.01].max() == 0 and rrt.solved[-1] == pytest.approx(500 / 6)
+    assert curve.median[at] == pytest.approx((72 / 52 + 71 / 51) / 2)  # the 3rd and 4th of 6, none infinite
+    assert curve.low[at] == pytest.approx(73 / 53) and curve.high[at] == math.inf  # ranks 1 and 6 of 6 (95 %)
+    assert curve.median[-1] == pytest.approx(1.0) and np.isnan(curve.median[0]) and np.isnan(curve.low[0])
 
 
 def test_anytime_of_one_scenario_keeps_the_costs(data: ReportData) -> None:
@@ -190,16 +220,6 @@ def test_anytime_legend_and_titles_state_n_per_panel(data: ReportData) -> None:
     assert figure.axes[0].get_title().endswith("n = 6 runs per planner")
     assert figure.axes[0].get_xscale() == "log" and figure.axes[1].get_xlabel() == "time (s, log scale)"
     assert [t.get_text() for t in figure.legends[0].get_texts()] == ["rrt", "rrt_star"]
-
-
-def test_unsolved_quantiles_are_exact_next_to_infinity() -> None:
-    values = np.array([[1.0, 2.0, 3.0, np.inf, np.inf], [1.0, 2.0, 3.0, 4.0, 5.0]]).T
-    low, median, high = unsolved_quantiles(values, (0.25, 0.5, 0.75))
-    np.testing.assert_array_equal(low, [2.0, 2.0])
-    np.testing.assert_array_equal(median, [3.0, 3.0])  # np.quantile gives NaN here (inf * 0)
-    assert np.isnan(high[0]) and high[1] == 4.0
-    (middle,) = unsolved_quantiles(np.array([[1.0], [2.0], [np.inf], [np.inf]]), (0.5,))
-    assert np.isnan(middle[0])  # halfway to an unsolved run
 
 
 def test_success_shares(data: ReportData) -> None:
@@ -226,7 +246,7 @@ def test_metric_vs_parameter_draws_the_means_and_deviations(data: ReportData) ->
     table = parameter_table(variant_view(data.runs, "raw"), "env.obstacle_ratio").set_index(
         ["planner", "env.obstacle_ratio"]
     )
-    assert table.loc[("rrt", 0.2), "runs"] == 3 and table.loc[("rrt", 0.2), "exact_share"] == pytest.approx(200 / 3)
+    assert table.loc[("rrt", 0.2), "runs"] == 3 and table.loc[("rrt", 0.2), "success_share"] == pytest.approx(200 / 3)
     assert table.loc[("rrt", 0.2), "path_length_mean"] == pytest.approx(61.5)  # seeds 1 and 2; seed 3 failed
     assert table.loc[("rrt_star", 0.2), "path_length_mean"] == pytest.approx(52.0)  # seeds 1 and 3 exact
     assert table.loc[("rrt_star", 0.2), "path_length_std"] == pytest.approx(np.std([51, 53], ddof=1))
@@ -247,8 +267,10 @@ def test_metric_vs_parameter_clips_the_lower_bar_at_zero(data: ReportData) -> No
     row = table.loc[("rrt", 0.2)]
     assert row["cusps_mean"] == pytest.approx(0.5) and row["cusps_std"] == pytest.approx(2**-0.5)
     assert row["cusps_low"] == 0.0 and row["cusps_high"] == pytest.approx(0.5 + 2**-0.5)
-    # at ratio 0.1 (cusps 1, 0, 1) the bar stays above 0 and is not clipped
-    assert table.loc[("rrt", 0.1), "cusps_low"] == pytest.approx(2 / 3 - np.std([1, 0, 1], ddof=1))
+    # at ratio 0.1 (seed 1 collides: not a success; lengths 62, 63 of seeds 2, 3) the bar stays above 0
+    row = table.loc[("rrt", 0.1)]
+    assert row["runs"] == 3 and row["success_share"] == pytest.approx(200 / 3)
+    assert row["path_length_low"] == pytest.approx(62.5 - np.std([62, 63], ddof=1))
     assert (table[[f"{m}_low" for m in ("cusps", "path_length", "normalized_curvature")]] >= 0).all().all()
     figure = FIGURES["metric_vs_parameter"](data)
     cusps = figure.axes[3]
@@ -289,8 +311,8 @@ def test_metric_vs_parameter_has_a_row_per_steer_function(data: ReportData) -> N
 
 def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
     steers = data.runs.assign(steer=np.where(data.runs["seed"] == 1, "reeds_shepp", "dubins"))
-    # reeds_shepp (seed 1): no progress at all; dubins: two of four rrt_star runs keep theirs (drawn over them)
-    progress = data.progress[data.progress["seed"] == 2]
+    # reeds_shepp (seed 1): no progress at all; dubins: three of four rrt_star runs succeed with progress
+    progress = data.progress[data.progress["seed"] != 1]
     subset = _subset(data, steers, progress)
     figure = FIGURES["anytime"](subset)
     dubins, reeds_shepp = figure.axes[0], figure.axes[1]
@@ -302,21 +324,26 @@ def test_anytime_says_why_a_panel_has_no_cost_curve(data: ReportData) -> None:
     figure = FIGURES["anytime"](solved)
     assert not figure.axes[0].texts and len(figure.axes[0].get_yticks()) > 0
     assert not any("no cost curve" in note for note in solved.notes)
+    few = _subset(data, steers, data.progress[data.progress["seed"] == 2])  # dubins: one of four runs has a cost
+    figure = FIGURES["anytime"](few)
+    assert next(t.get_text() for t in figure.axes[0].texts).startswith("no median cost: at every time, half")
 
 
 def test_reference_ratio_notes_paths_shorter_than_the_grid_optimum(data: ReportData) -> None:
     figure = FIGURES["reference_ratio"](data)  # reference 45 m, every path longer
-    # the approximate rrt_star path (ratio 0.2, seed 2) and its smoothed one are not compared
+    # the approximate rrt_star path (ratio 0.2, seed 2) and its smoothed one, the colliding raw rrt path (ratio
+    # 0.1, seed 1) are not compared
     assert data.notes == [
-        "reference_ratio: exact paths only; 2 approximate path(s) left out (they stop short of the goal)"
+        "reference_ratio: successful paths only; 2 approximate path(s) (they stop short of the goal) and 1 "
+        "colliding path(s) left out"
     ]
     assert figure.get_supxlabel() == ""
     runs = data.runs.assign(reference_ratio=data.runs["path_length"] / 55.0)
     shorter = _subset(data, runs)
     figure = FIGURES["reference_ratio"](shorter)
-    # below 55 m: the five exact rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 10 + 10 paths
+    # below 55 m: the five exact rrt_star raw paths (51-53 m) and their smoothed ones (46-48 m); of 9 + 10 paths
     _, note = shorter.notes
-    assert note.startswith("reference_ratio: 10 of 20 paths are shorter than the reference")
+    assert note.startswith("reference_ratio: 10 of 19 paths are shorter than the reference")
     assert "8-connected grid optimum of the Moving AI .scen file" in note and "~8 %" in note
     # 46-48 m smoothed paths are 13-16 % shorter than 55 m: more than any-angle paths can be
     assert note.endswith("; 5 by more than that, which the grid metric does not explain")
@@ -462,9 +489,11 @@ def test_distributions_compare_exact_paths_and_say_what_surprises(data: ReportDa
     from benchmr.report.figures.distributions import _distribution_rows
 
     rows = _distribution_rows(data.runs, ["raw"])
-    assert len(rows) == 10 and rows["exact"].all()  # 12 runs: one without a path, one approximate (rrt_star)
+    # 12 runs: one without a path, one approximate (rrt_star), one colliding (rrt)
+    assert len(rows) == 9 and rows["exact"].all() and rows["collision_free"].all()
     figure = FIGURES["distributions"](data)
     assert any("1 approximate path(s) left out (rrt_star 1)" in note for note in data.notes)
+    assert any("1 colliding raw path(s) left out (rrt 1)" in note for note in data.notes)
     curvature = next(ax for ax in figure.axes if ax.get_ylabel() == "max curvature (1/m)")
     assert "cusp" in curvature.get_title() and "Bench-MR" in curvature.get_title()
     bounds = [line.get_ydata()[0] for line in curvature.lines if line.get_linestyle() == "--"]
