@@ -80,7 +80,8 @@ class Environment(ABC):
 
     @property
     def dense_check_step(self) -> float:
-        """Spacing (m) of the dense re-check of every reported path: a tenth of a cell."""
+        """Spacing (m) of the dense re-check of every reported path: a tenth of a cell; its margin (the footprint's
+        inflation, :func:`benchmr.collision.base.sweep_margin`) is half of it."""
         return 0.1 * self.resolution
 
     @abstractmethod

@@ -122,9 +122,10 @@ class GridEnvironment(Environment):
     def motion_check_step(self) -> float:
         """Default spacing (m) of the planners' motion checks on grids: a tenth of a cell.
 
-        At half a cell, a motion passing a single occupied cell can clip its corner between two checks: on
-        50 × 50 random outdoor grids (point robot, Reeds-Shepp, 20 seeds) only 35 % of RRT's and RRT*'s paths
-        survived the dense re-check; at a tenth of a cell 95 % did (``motion_check_step=0.5`` to compare).
+        The motion check's margin is half of it plus the re-check's (:func:`benchmr.collision.base.
+        motion_check_margin`): 0.1 cell here, 0.3 cell at half a cell, so the spacing keeps narrow passages open.
+        (Before the margin, at half a cell only 35 % of RRT's and RRT*'s paths on 50 × 50 random outdoor grids
+        survived the dense re-check, 95 % at a tenth of a cell.)
         """
         return 0.1 * self.cell_size
 
