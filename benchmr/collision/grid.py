@@ -346,6 +346,8 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray, margin: f
         for i in range(i_low, i_high + 1):
             if model[cells + j * width + i] != 0.0:
                 continue
+            if point_box_distance(px, py, i, j, i + 1.0, j + 1.0) > model[_RADIUS] + m:
+                continue  # the footprint lies within its circumscribed radius of the pose
             cx = i + 0.5
             cy = j + 0.5
             inside = False
@@ -360,7 +362,8 @@ def _footprint_free(x: float, y: float, yaw: float, model: np.ndarray, margin: f
                 bv = py + s * bx + c * by
                 if _segment_meets_open_box(au, av, bu, bv, i, j, i + 1.0, j + 1.0):
                     return False
-                if m > 0.0 and segment_box_distance(au, av, bu, bv, i, j, i + 1.0, j + 1.0) < m:
+                if (m > 0.0 and min(au, bu) - m < i + 1.0 and max(au, bu) + m > i and min(av, bv) - m < j + 1.0
+                        and max(av, bv) + m > j and segment_box_distance(au, av, bu, bv, i, j, i + 1.0, j + 1.0) < m):
                     return False
                 if (av > cy) != (bv > cy) and cx < au + (cy - av) * (bu - au) / (bv - av):
                     inside = not inside
