@@ -50,6 +50,9 @@ COMPOSITION_SECONDS = 30.0
 SHARED_HYDRA_KEYS = ("hydra.sweeper.params", "hydra.sweeper.report", "hydra.sweeper.split",
                      "hydra.sweeper.max_batch_size", "hydra.sweeper.resume")
 
+#: keys that name a file to write or a folder to read: only the command line (or the user's config.yaml) sets them
+COMMAND_LINE_KEYS = ("show.output",)  # control.data_dirs: refused with its own message (benchmr.app)
+
 #: the resolvers a shared config file may use: they read only the config itself
 SHARED_RESOLVERS = frozenset({"oc.select", "oc.dict.keys", "oc.dict.values"})
 
@@ -204,6 +207,7 @@ def check_shared(cfg: DictConfig | ListConfig, package: str | None, name: str) -
         for key, value in placed.items():
             if str(key) == "hydra" or str(key).startswith("hydra."):
                 _check_hydra(value, str(key), name)
+        _check_command_line_keys(placed, name)
     for where, text in _strings(plain, ()):
         _check_resolvers(text, where, name)
 
@@ -231,12 +235,26 @@ def _check_hydra(value: Any, key: str, name: str) -> None:
                         f"set only {', '.join(SHARED_HYDRA_KEYS)}); give other hydra settings on the command line")
 
 
+def _check_command_line_keys(placed: dict[str, Any], name: str) -> None:
+    """Refuse a :data:`COMMAND_LINE_KEYS` key set (to anything but null or empty) by a shared file."""
+    for dotted in COMMAND_LINE_KEYS:
+        value: Any = placed
+        for part in dotted.split("."):
+            value = value.get(part) if isinstance(value, dict) else None
+        if value not in (None, [], ""):
+            raise RefusedConfig(f"{name}: {dotted}: refused in a shared config file (it names a file to write or a "
+                                "folder to read); give it on the command line")
+
+
 def _check_params(value: Any, key: str, name: str) -> None:
     """The sweep's parameters are overrides of each job: they may not reach ``hydra`` either."""
     if not isinstance(value, dict):
         return
     for parameter in map(str, value):
         bare = parameter.lstrip("+~")
+        if bare in COMMAND_LINE_KEYS:
+            raise RefusedConfig(f"{name}: {key}.{parameter}: refused: the sweep's parameters of a shared config file "
+                                "may not name a file to write or a folder to read; give it on the command line")
         if bare == "hydra" or bare.startswith(("hydra.", "hydra/")) or "@" in bare:
             raise RefusedConfig(f"{name}: {key}.{parameter}: refused: the sweep's parameters of a shared config file "
                                 "may not set hydra keys or groups, nor move a config to another package (@)")

@@ -109,6 +109,7 @@ def test_an_experiment_file_cannot_set_hydra_callbacks(paper: Path, route: str) 
 
 
 @pytest.mark.parametrize(("key", "body"), [
+    ("show.output", "show: {output: '{canary}'}"),
     ("hydra.sweep", "hydra: {sweep: {subdir: ../../..}}"),
     ("hydra.output_subdir", "hydra: {output_subdir: ../..}"),
     ("hydra.job_logging", "hydra: {job_logging: {version: 1, handlers: {f: {class: logging.FileHandler, "
@@ -298,6 +299,8 @@ def test_shared_files_keep_the_sweeps_hydra_keys_and_plain_interpolations() -> N
     ("a: '${${b}.env:HOME}'\nb: oc", None, "the resolver"),
     ("hydra: {sweeper: {params: {seed: '1,${oc.env:HOME}'}}}", "_global_", r"the resolver \$\{oc.env"),
     ("defaults: [{sub: '${oc.env:X}'}]", None, "an interpolation"),
+    ("show: {output: /home/user/.bashrc}", "_global_", "show.output: refused"),
+    ("hydra: {sweeper: {params: {show.output: 'a.png,/etc/x'}}}", "_global_", "may not name a file to write"),
 ])
 def test_shared_files_refusals(text: str, package: str | None, match: str) -> None:
     with pytest.raises(RefusedConfig, match=match.replace("+", r"\+")):
