@@ -25,6 +25,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
+from benchmr.cli import answer_help_and_version, config_errors_exit_2, hydra_error_line, import_from_working_directory
 from benchmr.components import CONF_DIR, GROUPS, ConfigError
 from benchmr.data_files import DATA_DIRS_KEY, command_line_data_dirs, read_data_dirs
 from benchmr.isolation import Runner
@@ -236,11 +237,14 @@ def _sweep_progress(runs_per_job: int, skipped: bool = False) -> str:
 
 
 def progress_text(marks: bytes, total: int, started: float) -> str:
-    """``[done/total runs, elapsed, ETA]`` from the progress file's bytes (the ETA uses the runs that ran)."""
+    """``[done/total runs, elapsed, ETA]`` from the progress file's bytes (the ETA uses the runs that ran, and is
+    left out until one has)."""
     done, ran = len(marks), marks.count(b".")
     total = max(done, total)
     elapsed = time.time() - started
-    eta = elapsed / ran * (total - done) if ran else 0.0
+    if not ran:  # no run has ended yet (or only skipped ones): nothing to estimate from
+        return f"[{done}/{total} runs, {_clock(elapsed)} elapsed]"
+    eta = elapsed / ran * (total - done)
     return f"[{done}/{total} runs, {_clock(elapsed)} elapsed, ETA {_clock(eta)}]"
 
 
@@ -328,16 +332,14 @@ _watching = False
 
 
 def _error_line(exc: Exception) -> str:
-    """One line for a configuration error (OmegaConf's messages span several lines)."""
-    lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
-    key = getattr(exc, "full_key", None)
-    text = lines[0] if lines else type(exc).__name__
-    return f"{key}: {text}" if key and not text.startswith(str(key)) else text
+    """One line for a configuration error (OmegaConf's and Hydra's messages span several lines)."""
+    return hydra_error_line(exc)
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def _hydra_main(cfg: DictConfig, claim: Claim | None = None) -> Any:
     hydra_cfg = HydraConfig.get()
+    import_from_working_directory(hydra_cfg.runtime.cwd)  # a sweep's worker, a cluster job: the user's folder
     choices = {group: str(hydra_cfg.runtime.choices.get(group)) for group in GROUPS}
     output_dir = Path(hydra_cfg.runtime.output_dir)
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
@@ -370,6 +372,8 @@ def _terminate(signum: int, frame: object) -> None:
 def main() -> None:
     """Console entry point. A multirun without ``hydra.sweep.dir`` gets a stable folder (see default_sweep_dir)."""
     arguments = sys.argv[1:]
+    answer_help_and_version("benchmr", "", arguments, hydra_help=True)
+    import_from_working_directory()
     multirun = any(a in ("-m", "--multirun") for a in arguments)
     if multirun and not any(a.startswith("hydra.sweep.dir=") for a in arguments):
         # beside the other overrides, so that Hydra's argument parser reads it with them
@@ -382,7 +386,8 @@ def main() -> None:
         raise SystemExit(2)
     signal.signal(signal.SIGTERM, _terminate)
     try:
-        _hydra_main()
+        with config_errors_exit_2("benchmr"):
+            _hydra_main()
     except KeyboardInterrupt:
         print("\nbenchmr: interrupted. Every finished run's record is kept; run the same command again to resume.",
               file=sys.stderr)

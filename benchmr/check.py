@@ -306,10 +306,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     from hydra import compose, initialize_config_dir
     from hydra.errors import HydraException
 
+    from benchmr.cli import answer_help_and_version, hydra_error_line, import_from_working_directory
     from benchmr.components import CONF_DIR, GROUPS, ConfigError
     from benchmr.data_files import read_data_dirs
 
     overrides = list(sys.argv[1:] if argv is None else argv)
+    answer_help_and_version("benchmr-check", "usage: benchmr-check [GROUP=NAME ...] [OVERRIDES ...]\n\n" + __doc__,
+                            overrides)
+    import_from_working_directory()
     refused = read_data_dirs(overrides)
     if refused is not None:
         print(f"benchmr-check: {refused}", file=sys.stderr)
@@ -322,7 +326,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         choices = {group: str(cfg.hydra.runtime.choices[group]) for group in GROUPS}
         findings = check_config(cfg, choices, groups)
     except (HydraException, ConfigError, ValueError) as error:
-        print(f"benchmr-check: {error}", file=sys.stderr)
+        print(f"benchmr-check: {hydra_error_line(error)}", file=sys.stderr)
         return 2
     for finding in findings:
         print(finding.line())

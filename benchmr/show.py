@@ -127,12 +127,16 @@ def main() -> None:
     """Console entry point ``benchmr-show``."""
     import sys
 
+    from benchmr.cli import answer_help_and_version, config_errors_exit_2, import_from_working_directory
     from benchmr.data_files import read_data_dirs
 
+    answer_help_and_version("benchmr-show", "usage: benchmr-show [OVERRIDES ...]\n\n" + __doc__, sys.argv[1:])
+    import_from_working_directory()
     refused = read_data_dirs(sys.argv[1:])
     if refused is not None:
         raise SystemExit(f"benchmr-show: {refused}")
-    _hydra_main()
+    with config_errors_exit_2("benchmr-show"):
+        _hydra_main()
 
 
 if __name__ == "__main__":

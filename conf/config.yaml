@@ -10,6 +10,7 @@ defaults:
   - objective: path_length
   - override hydra/sweeper: benchmr
   - override hydra/launcher: benchmr
+  - override hydra/job_logging: none   # no app.log: benchmr logs nothing through logging (records and lines)
   - _self_
 
 seed: 0                    # drives the environment generator (env.seed) and the planner's sampling

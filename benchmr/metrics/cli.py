@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from benchmr.cli import add_version
 from benchmr.collision.grid import GridPointChecker
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
@@ -67,6 +68,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument("file", type=Path, help="the JSON file holding the path (units: metres, radians)")
+    add_version(parser)
     try:
         arguments = parser.parse_args(argv)
     except SystemExit as stop:

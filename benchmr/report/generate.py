@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from benchmr.cli import add_version
 from benchmr.records import RecordError
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
@@ -188,6 +189,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
     )
+    add_version(parser)
     arguments = parser.parse_args(argv)
     if len(arguments.sweep_dirs) > 2:
         parser.error("give one sweep folder, or two to compare")

@@ -1,7 +1,8 @@
 """The ``benchmr`` sweeper: Hydra's basic cartesian sweeper, made cheap to start and resumable.
 
 - It does not compose every job's config up front (Hydra's basic sweeper does, at about 16 configs a second):
-  only the first job is validated, so a typo still fails at once.
+  it composes one job per swept value (the first job, and one holding each further value), so a typo in any
+  value fails at once, before the first run, with one line and exit 2.
 - It skips jobs that a previous invocation finished: a finished job leaves a marker in its folder with a
   fingerprint of the job's overrides and of every config file; a job whose marker matches is not launched.
   Inside a job, each run is skipped when its record (same run id) exists, so a sweep killed half-way loses
@@ -33,6 +34,7 @@ from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.utils import JobReturn, JobStatus
+from hydra.errors import HydraException
 from omegaconf import OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
@@ -128,6 +130,19 @@ class SweepLock:
             self.descriptor = None
 
 
+def _covering_jobs(jobs: list[list[str]]) -> list[list[str]]:
+    """The jobs to compose before the first run, so that every value of every swept axis is composed once: the
+    first job, then each job that holds an override not seen yet (``planner=rrt,rtt``: the job with ``rtt``).
+    One composition per swept value (a 5 × 4 sweep: at most 8), not one per job."""
+    seen: set[str] = set()
+    chosen = []
+    for job in jobs:
+        if not seen.issuperset(job):
+            chosen.append(job)
+            seen.update(job)
+    return chosen
+
+
 class ProgressBar:
     """One updating line on a terminal: the sweep's progress read from its ``.progress`` file."""
 
@@ -217,7 +232,8 @@ class BenchmrSweeper(BasicSweeper):
                             "they have ended")
         expected: dict[tuple[str, ...], list[Path]] = {}
         if todo:
-            self._validate_first(todo[0])
+            for job in _covering_jobs(todo):
+                self._validate_first(job)
             seeds = {tuple(job): self._job_seeds(job, parser) for job in todo}
             for job in todo:
                 folder = self._job_dir(sweep_dir, job, parser)
@@ -314,8 +330,9 @@ class BenchmrSweeper(BasicSweeper):
         return f" ({'; '.join(parts)})" if parts else ""
 
     def _validate_first(self, job: list[str]) -> None:
-        """Compose and resolve the first job: a typo, an interpolation error or an unknown key ends here with one
-        line, before anything runs."""
+        """Compose and resolve a job (see :func:`_covering_jobs`: the first, and one for each further value of a
+        swept axis): a typo, an interpolation error or an unknown key ends here with one line, exit 2, before
+        anything runs."""
         assert self.config is not None and self.hydra_context is not None
         from benchmr.app import _error_line, job_seeds, known_keys_violation
 
@@ -328,7 +345,7 @@ class BenchmrSweeper(BasicSweeper):
             if violation is not None:
                 raise ConfigError(violation)
             job_seeds(cfg)
-        except (ConfigError, OmegaConfBaseException) as exc:
+        except (ConfigError, OmegaConfBaseException, HydraException) as exc:
             print(f"benchmr: {_error_line(exc)}", file=sys.stderr)
             raise SystemExit(2) from None
 
