@@ -44,8 +44,13 @@ class Scenario:
         for label, pose in (("start", self.start), ("goal", self.goal)):
             if not all(math.isfinite(v) for v in pose):
                 return f"{label} pose {tuple(pose)} is not finite"
+            where = f"({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f})"
+            box = self.environment.bounds
+            if not (box.x_min <= pose.x <= box.x_max and box.y_min <= pose.y <= box.y_max):
+                note = self.environment.frame_note
+                return (f"{label} pose {where} is outside the map: its bounds are x {box.x_min:.3f}..{box.x_max:.3f} "
+                        f"m, y {box.y_min:.3f}..{box.y_max:.3f} m" + (f" ({note})" if note else ""))
             if not self.collision_checker.is_free(pose.x, pose.y, pose.yaw):
-                where = f"({pose.x:.3f}, {pose.y:.3f}, {pose.yaw:.3f})"
                 return f"{label} pose {where} is in collision or outside the map for robot {self.robot.name!r}"
         return None
 

@@ -3,6 +3,10 @@ and one clear error for each kind of malformed file."""
 
 from __future__ import annotations
 
+import json
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +16,7 @@ from omegaconf import OmegaConf
 
 from benchmr.components import CONF_DIR, build
 from benchmr.data_files import DATA_DIR
-from benchmr.svg import load_svg_footprint, load_svg_polygons, parse_path_data, parse_transform
+from benchmr.svg import FLATTEN_TOLERANCE, load_svg_footprint, load_svg_polygons, parse_path_data, parse_transform
 
 FIXTURES = Path(__file__).parent / "data" / "svg"
 SHIPPED = DATA_DIR / "polygon_mazes"
@@ -161,8 +165,8 @@ def test_parse_path_data_keeps_svg_coordinates() -> None:
         ("no_obstacles.svg", "no obstacle found"),
         ("not_xml.svg", "not a readable XML file"),
         ("not_svg.svg", "expected <svg>"),
-        ("curve.svg", "<path id='rounded_corner'>: curve command 'C' is not supported"),
-        ("circle.svg", "<circle id='pillar'>: <circle> is not supported"),
+        ("line.svg", "<line id='guide'>: a <line> has no area"),
+        ("use_missing.svg", "<use id='ghost'>: a <use> of an element that the file does not hold"),
         ("degenerate.svg", "<path id='just_a_line'>: a shape needs at least 3 distinct vertices"),
         ("bad_transform.svg", "<g id='layer'>: unknown transform 'shear'"),
     ],
@@ -180,3 +184,117 @@ def test_missing_file(tmp_path: Path) -> None:
     missing = tmp_path / "nowhere.svg"
     with pytest.raises(FileNotFoundError, match=r"nowhere\.svg"):
         load_svg_polygons(missing)
+
+
+# --- curves, arcs, circles, ellipses, <use>: a drawing as Inkscape saves it ----------------------------------
+
+INKSCAPE = FIXTURES / "inkscape_world.svg"  # mm, one layer translated by (2, 3), a hidden layer, a text
+
+
+def boundary_distance(polygon: np.ndarray, dense: np.ndarray) -> float:
+    """Hausdorff distance (m) between a polygon's boundary and a densely sampled reference curve."""
+    return float(shapely.hausdorff_distance(shapely.LinearRing(polygon), shapely.LinearRing(dense), densify=0.01))
+
+
+def cubic(p0: tuple[float, float], p1: tuple[float, float], p2: tuple[float, float], p3: tuple[float, float],
+          count: int = 2000) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, count)[:, None]
+    a, b, c, d = (np.array(p) for p in (p0, p1, p2, p3))
+    return (1 - t) ** 3 * a + 3 * (1 - t) ** 2 * t * b + 3 * (1 - t) * t**2 * c + t**3 * d
+
+
+def ellipse(cx: float, cy: float, rx: float, ry: float, angle_deg: float = 0.0, count: int = 4000) -> np.ndarray:
+    t = np.linspace(0.0, 2 * np.pi, count, endpoint=False)
+    x, y = rx * np.cos(t), ry * np.sin(t)
+    c, s = np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))
+    return np.column_stack([cx + c * x - s * y, cy + s * x + c * y])
+
+
+def world(points: np.ndarray) -> np.ndarray:
+    return points * [1.0, -1.0]
+
+
+def test_an_inkscape_drawing_loads_every_shape_within_the_tolerance() -> None:
+    wall, pillar, post, bush, crate = load_svg_polygons(INKSCAPE)  # not the hidden layer's rect, not the text
+    # the wall: a relative cubic ``c`` from (12, 3) via (14, 3), (15, 4) to (15, 6) after the layer's translate
+    curve = cubic((12, 3), (14, 3), (15, 4), (15, 6))
+    dense_wall = world(np.vstack([[[2, 3]], curve, [[15, 10], [2, 10]]]))
+    assert boundary_distance(wall, dense_wall) <= FLATTEN_TOLERANCE + 1e-9
+    # the pillar: Inkscape's circle as a path of four ``A`` arcs (implicit repeats), centre (22, 8), r 2
+    radii = np.hypot(*(pillar - [22.0, -8.0]).T)
+    np.testing.assert_allclose(radii, 2.0, atol=1e-9)  # vertices on the circle
+    assert boundary_distance(pillar, world(ellipse(22, 8, 2, 2))) <= FLATTEN_TOLERANCE + 1e-9
+    # the post: a <circle>, centre (32, 18), r 1.5; inscribed, so its area is a little under pi r^2
+    assert boundary_distance(post, world(ellipse(32, 18, 1.5, 1.5))) <= FLATTEN_TOLERANCE + 1e-9
+    assert np.pi * (1.5 - FLATTEN_TOLERANCE) ** 2 < shapely.Polygon(post).area < np.pi * 1.5**2
+    # the bush: an <ellipse> rotated by 30 degrees about its centre (12, 23)
+    assert boundary_distance(bush, world(ellipse(12, 23, 3, 1, 30.0))) <= FLATTEN_TOLERANCE + 1e-9
+    # the crate: a <use> of a <defs> rect at x=25, y=20, inside the layer
+    assert_same_ring(crate, [(27, -23), (29, -23), (29, -25), (27, -25)])
+    for polygon in (wall, pillar, post, bush, crate):
+        assert shapely.Polygon(polygon).is_valid and _signed_area(polygon) > 0
+
+
+def test_a_finer_tolerance_gives_more_vertices_and_a_closer_outline() -> None:
+    coarse = load_svg_polygons(INKSCAPE, tolerance=0.1)[2]
+    fine = load_svg_polygons(INKSCAPE, tolerance=0.001)[2]
+    reference = world(ellipse(32, 18, 1.5, 1.5))
+    assert len(fine) > 2 * len(coarse)
+    assert boundary_distance(coarse, reference) <= 0.1 + 1e-9
+    assert boundary_distance(fine, reference) <= 0.001 + 1e-9
+    # the tolerance holds after a scaling transform too (flattened in the element's units, scaled by 10)
+    with pytest.raises(ValueError, match="tolerance must be a positive number"):
+        load_svg_polygons(INKSCAPE, tolerance=0.0)
+
+
+def test_the_tolerance_is_in_the_drawing_after_its_transforms(tmp_path: Path) -> None:
+    scaled = tmp_path / "scaled.svg"
+    scaled.write_text('<svg xmlns="http://www.w3.org/2000/svg"><g transform="scale(10)">'
+                      '<circle id="c" cx="0" cy="0" r="1"/></g></svg>')
+    (circle,) = load_svg_polygons(scaled)
+    assert boundary_distance(circle, world(ellipse(0, 0, 10, 10))) <= FLATTEN_TOLERANCE + 1e-9
+
+
+def test_curves_and_arcs_in_path_data() -> None:
+    (quarter,) = parse_path_data("M 1 0 A 1 1 0 0 1 0 1 L 0 0 z", tolerance=1e-3)
+    np.testing.assert_allclose(np.hypot(*quarter[:-1].T), 1.0, atol=1e-9)  # the arc's points, then the centre
+    assert len(quarter) > 10
+    (s_bend,) = parse_path_data("M 0 0 C 1 1 2 -1 3 0 S 5 1 6 0 Q 7 -1 8 0 T 10 0 V 2 H 0 z")
+    assert s_bend[0].tolist() == [0.0, 0.0] and [10.0, 2.0] in s_bend.tolist()
+
+
+def test_the_former_curve_and_circle_fixtures_now_load() -> None:
+    straight, rounded = load_svg_polygons(FIXTURES / "curve.svg")
+    assert len(straight) == 3 and len(rounded) > 5
+    (pillar,) = load_svg_polygons(FIXTURES / "circle.svg")
+    np.testing.assert_allclose(np.hypot(*(pillar - [5.0, -5.0]).T), 1.0, atol=1e-9)
+
+
+def _benchmr(folder: Path, *overrides: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-c", "from benchmr.app import main; main()", *overrides],
+                          capture_output=True, text=True, cwd=folder, timeout=300, check=False)
+
+
+WORLD = ["env=parking1", "env.source=inkscape_world.svg", "env.poses=[]", "robot=point", "planner=native_rrt",
+         "steer=linear", "time_limit=30", "hydra.run.dir=run"]  # native RRT stops at its first solution
+
+
+def test_an_inkscape_world_plans(tmp_path: Path) -> None:
+    shutil.copy(INKSCAPE, tmp_path)
+    result = _benchmr(tmp_path, *WORLD, "env.start=[5,-15,0]", "env.goal=[33,-8,0]")
+    assert result.returncode == 0, result.stdout + result.stderr
+    record = json.loads((tmp_path / "run" / "record.json").read_text())
+    assert record["status"] == "solved", record["message"]
+
+
+def test_a_start_outside_the_map_says_its_bounds_and_the_flipped_y(tmp_path: Path) -> None:
+    shutil.copy(INKSCAPE, tmp_path)
+    # (5, 15): the SVG's coordinates, y not negated
+    result = _benchmr(tmp_path, *WORLD, "env.start=[5,15,0]", "env.goal=[33,-8,0]")
+    record = json.loads((tmp_path / "run" / "record.json").read_text())
+    assert record["status"] == "invalid_scenario"
+    message = record["message"]
+    assert "start pose (5.000, 15.000, 0.000) is outside the map" in message, message
+    assert "x 1.000..34.500 m, y -26.000..-2.000 m" in message  # the obstacles' box, widened by margin=1
+    assert "y is flipped" in message and "bounding box of the SVG's obstacles" in message
+    assert "(x, -y) in the world" in message, result.stderr

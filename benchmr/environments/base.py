@@ -62,6 +62,9 @@ class Environment(ABC):
     kind: str = "abstract"
     #: a known optimal path length (m) for the default start/goal, e.g. from a Moving AI scenario file
     reference_length: float | None = None
+    #: how the world's frame relates to its source file, said when a pose lies outside the bounds (e.g. an SVG's
+    #: flipped y); empty when there is nothing to add
+    frame_note: str = ""
 
     @property
     @abstractmethod

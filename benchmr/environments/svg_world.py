@@ -100,6 +100,7 @@ class SvgWorld(PolygonEnvironment):
                 )
             chosen = pairs[int(scenario)]
         box = parse_bounds(bounds, f"{where}: bounds")
+        self.bounds_given = box is not None
         if box is None:
             vertices = np.vstack(obstacles)
             lo, hi = vertices.min(axis=0) - margin, vertices.max(axis=0) + margin
@@ -119,6 +120,15 @@ class SvgWorld(PolygonEnvironment):
         self.scaling = float(scaling)
         self.margin = float(margin)
         self.poses = pairs
+
+    @property
+    def frame_note(self) -> str:  # type: ignore[override]
+        """The bounds' origin and the flipped y axis, for "outside the map" messages."""
+        origin = "the bounds given" if self.bounds_given else \
+            f"the bounding box of the SVG's obstacles, widened by margin={self.margin:g} m"
+        factor = "" if self.scaling == 1.0 else f"{self.scaling:g}·"
+        return (f"{origin}; y is flipped: a point drawn at (x, y) in the SVG (y down) is at "
+                f"({factor}x, -{factor}y) in the world (y up)")
 
     @property
     def parameters(self) -> dict[str, Any]:
