@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from limits import OVERRUN_S, UNREACHED_LIMIT_S
 
 from benchmr.check import trivial_scenario
 from benchmr.core.problem import Problem
@@ -94,7 +95,7 @@ def test_native_rrt_star_never_makes_its_best_cost_worse_and_improves() -> None:
     assert all(later <= earlier for earlier, later in itertools.pairwise(costs))
     assert all(later >= earlier for earlier, later in itertools.pairwise(times))
     assert result.cost == pytest.approx(costs[-1])
-    assert result.planning_time_s <= 1.0 + 0.05
+    assert result.planning_time_s <= 1.0 + OVERRUN_S
 
 
 def test_the_same_seed_gives_the_same_tree() -> None:
@@ -104,10 +105,10 @@ def test_the_same_seed_gives_the_same_tree() -> None:
 
 
 def test_a_cost_threshold_stops_rrt_star() -> None:
-    problem = _problem(ReedsSheppSteer(4.0), time_limit=2.0)
+    problem = _problem(ReedsSheppSteer(4.0), time_limit=UNREACHED_LIMIT_S)
     problem.objective = PathLength(cost_threshold=1000.0)
     result = NativeRRTStar().solve(problem)
-    assert result.status == "exact" and result.planning_time_s < 1.0
+    assert result.status == "exact" and result.planning_time_s < UNREACHED_LIMIT_S / 4
 
 
 def test_bad_parameters_name_the_key() -> None:

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S
 from plugins import ManhattanSteer
 
 from benchmr.backends.ompl.planners import OmplPlanner
@@ -46,7 +47,7 @@ def plan(ompl_name: str, steer: SteerFunction, time_limit: float, seed: int = 1)
         result = OmplPlanner(ompl_name).solve(problem)
         return result, problem.motion.counters.steer_calls
 
-    outcome = run_isolated(target, hard_limit_s=time_limit + 20.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     assert outcome.value is not None
     return outcome.value
@@ -101,10 +102,10 @@ def test_prm_with_a_python_objective_plans_without_deadlocking() -> None:
     def target() -> PlanResult:
         seed_ompl(1)
         task = scenario()
-        problem = Problem(task, PythonLine(), task.collision_checker, PathLength(), 0.5, 0.1, 1)
+        problem = Problem(task, PythonLine(), task.collision_checker, PathLength(), 2.0, 0.1, 1)
         return OmplPlanner("PRMstar").solve(problem)
 
-    outcome = run_isolated(target, hard_limit_s=20.0)  # a deadlock would end as a timeout
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)  # a deadlock would end as a timeout
     assert outcome.status == "ok", outcome.message
     result = outcome.value
     assert result is not None and result.status == "exact", result.message

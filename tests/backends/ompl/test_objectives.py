@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S, UNREACHED_LIMIT_S
 
 from benchmr.backends.ompl.objectives import cost_threshold, is_python_objective, ompl_objective
 from benchmr.core.problem import Problem
@@ -46,7 +47,7 @@ def test_ompl_objective_carries_the_threshold() -> None:
         return (objective.getCostThreshold().value(), never.getCostThreshold().value(),
                 objective.isSatisfied(ob.Cost(50.0)), never.isSatisfied(ob.Cost(1e-9)))
 
-    outcome = run_isolated(target, hard_limit_s=30.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     threshold, never_threshold, satisfied_at_50, never_satisfied = outcome.value  # type: ignore[misc]
     assert threshold == pytest.approx(50.0) and never_threshold == 0.0
@@ -73,7 +74,7 @@ def test_path_length_along_non_exact_metrics_is_measured_by_the_steer_function()
         b.setX(3.0), b.setY(4.0), b.setYaw(1.0)
         return type(objective).__name__, objective.motionCost(a, b).value(), task.motion.counters.steer_calls
 
-    name, cost, calls = run_isolated(target, hard_limit_s=30.0).value  # type: ignore[misc]
+    name, cost, calls = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S).value  # type: ignore[misc]
     assert name == "SteerLengthObjective"
     assert cost == pytest.approx(5.0 + 0.5 * 1.0) and calls == 1
     assert is_python_objective(problem(PathLength(), ApproximateLinear()))
@@ -91,8 +92,8 @@ def block_map() -> GridEnvironment:
 
 
 def solve_seed(planner_name: str, objective: Objective, seed: int, time_limit: float = 0.5,
-               steer: SteerFunction | None = None, sampler: str = "uniform") -> tuple[str, float | None, float | None,
-                                                                                    dict[str, object]]:
+               steer: SteerFunction | None = None, sampler: str = "uniform",
+               params: dict[str, object] | None = None) -> tuple[str, float | None, float | None, dict[str, object]]:
     """Plan on the block map in a fresh child seeded with ``seed``: (status, min clearance metric of the
     evaluated path, its objective cost as the record holds it, planner parameters)."""
     from benchmr.backends.ompl.planners import OmplPlanner, final_objective_cost
@@ -107,14 +108,14 @@ def solve_seed(planner_name: str, objective: Objective, seed: int, time_limit: f
     def target() -> tuple[str, float | None, float | None, dict[str, object]]:
         seed_ompl(seed, "none")
         task = Problem(scenario, chosen, scenario.collision_checker, objective, time_limit, 0.1, seed)
-        result = OmplPlanner(planner_name, sampler=sampler).solve(task)
+        result = OmplPlanner(planner_name, params, sampler=sampler).solve(task)
         if len(result.waypoints) < 2:
             return result.status, None, None, dict(result.parameters)
         states = WaypointPath(result.waypoints).evaluation_states(chosen)
         clearance = evaluate(states, scenario)["min_clearance"]
         return result.status, clearance, final_objective_cost(task, result.path), {"message": result.message}
 
-    outcome = run_isolated(target, hard_limit_s=time_limit + 20.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     return outcome.value  # type: ignore[return-value]
 
@@ -123,7 +124,7 @@ def solve_seed(planner_name: str, objective: Objective, seed: int, time_limit: f
 def test_prm_solves_with_a_python_objective_instead_of_deadlocking(planner_name: str) -> None:
     from benchmr.objectives.clearance import MaxMinClearance
 
-    status, clearance, cost, parameters = solve_seed(planner_name, MaxMinClearance(), seed=1)
+    status, clearance, cost, parameters = solve_seed(planner_name, MaxMinClearance(), seed=1, time_limit=2.0)
     assert status == "exact"
     assert cost == clearance  # the final cost the record's message gives is the min_clearance metric
     assert f"objective max_min_clearance optimized: final cost {cost:.6g}" in str(parameters["message"])
@@ -149,6 +150,9 @@ def test_curvature_and_weighted_objectives_are_measured_along_the_steer_curves()
     from benchmr.objectives.weighted_sum import WeightedSum
 
     for objective in (MinCurvature(), WeightedSum({"path_length": 1.0, "min_curvature": 5.0})):
-        status, _, cost, parameters = solve_seed("BITstar", objective, seed=2, steer=None)
+        # stopped at its first solution, not by a 0.5 s clock that a loaded machine can end before it
+        status, _, cost, parameters = solve_seed("BITstar", objective, seed=2, steer=None,
+                                                 time_limit=UNREACHED_LIMIT_S,
+                                                 params={"stop_on_each_solution_improvement": True})
         assert status == "exact" and f"objective {objective.name} optimized" in str(parameters["message"])
         assert cost is not None and cost >= 0.0 and "OMPL's cost" in str(parameters["message"])

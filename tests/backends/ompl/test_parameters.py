@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
+from limits import CHILD_HARD_LIMIT_S
 
 from benchmr.backends.ompl.parameters import DECLARED_PARAMETERS
 from benchmr.backends.ompl.planners import OMPL_PLANNERS, generate_parameter_table, parse_settings
@@ -13,7 +14,7 @@ from benchmr.isolation import run_isolated
 
 
 def in_child(target: Any) -> Any:
-    outcome = run_isolated(target, hard_limit_s=30.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     return outcome.value
 

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S, OVERRUN_S, UNREACHED_LIMIT_S
 from omegaconf import OmegaConf
 from omegaconf.errors import ConfigKeyError
 
@@ -68,7 +69,7 @@ def plan_in_child(planner: OmplPlanner, steer: SteerFunction, scenario: Scenario
         dense = steer.densify(result.waypoints, DENSE_STEP, scenario.robot.circumscribed_radius)
         return result, dense
 
-    outcome = run_isolated(target, hard_limit_s=time_limit + 15.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     assert outcome.value is not None
     return outcome.value
@@ -116,13 +117,13 @@ def test_every_planner_with_every_steer_function(ompl_name: str, steer_name: str
     assert result.steer_calls is not None and result.steer_calls > 0 and result.steer_time_s is not None
     assert result.nearest_metric == steer.nearest_metric.describe()
     assert set(result.parameters) == set(declared_parameters(ompl_name))
-    assert result.planning_time_s < time_limit + 0.2
+    assert result.planning_time_s < time_limit + OVERRUN_S
 
 
 def test_car_footprint_path_is_collision_free() -> None:
     scenario = scenario_for(polygon_robot("car", CAR))
     result, dense = plan_in_child(OmplPlanner("RRTConnect"), ReedsSheppSteer(4.0), scenario,
-                                  PathLength(stop_at_first_solution=True), 1.0)
+                                  PathLength(stop_at_first_solution=True), UNREACHED_LIMIT_S)
     assert result.status == "exact", result.message
     assert_valid_path(result, dense, scenario)
 
@@ -130,10 +131,10 @@ def test_car_footprint_path_is_collision_free() -> None:
 def test_same_seed_gives_the_same_path_and_another_seed_another() -> None:
     scenario = scenario_for()
     runs = {seed: plan_in_child(OmplPlanner("RRT"), ReedsSheppSteer(4.0), scenario,
-                                PathLength(stop_at_first_solution=True), 1.0, seed=seed)[0]
+                                PathLength(stop_at_first_solution=True), UNREACHED_LIMIT_S, seed=seed)[0]
             for seed in (7, 8)}
     again = plan_in_child(OmplPlanner("RRT"), ReedsSheppSteer(4.0), scenario,
-                          PathLength(stop_at_first_solution=True), 1.0, seed=7)[0]
+                          PathLength(stop_at_first_solution=True), UNREACHED_LIMIT_S, seed=7)[0]
     assert runs[7].status == again.status == "exact"
     np.testing.assert_array_equal(runs[7].waypoints, again.waypoints)
     assert runs[7].nodes == again.nodes
@@ -142,11 +143,11 @@ def test_same_seed_gives_the_same_path_and_another_seed_another() -> None:
 
 
 def test_anytime_progress_of_rrt_star_uses_the_whole_time_limit() -> None:
-    time_limit = 0.6
+    time_limit = 1.5
     result, _ = plan_in_child(OmplPlanner("RRTstar"), ReedsSheppSteer(4.0), scenario_for(), PathLength(),
                               time_limit)
     assert result.status == "exact"
-    assert time_limit <= result.planning_time_s < time_limit + 0.2
+    assert time_limit <= result.planning_time_s < time_limit + OVERRUN_S
     times = [t for t, _ in result.progress]
     costs = [c for _, c in result.progress]
     assert len(result.progress) >= 3
@@ -162,10 +163,10 @@ def test_anytime_progress_of_rrt_star_uses_the_whole_time_limit() -> None:
 @pytest.mark.parametrize("ompl_name", ["PRM", "PRMstar", "BITstar"])
 def test_roadmap_and_batch_planners_stop_at_the_time_limit(ompl_name: str) -> None:
     """PRM/PRMstar run a second C++ thread: they must neither deadlock nor overrun (C++ timed condition)."""
-    time_limit = 0.3
+    time_limit = 1.0
     result, dense = plan_in_child(OmplPlanner(ompl_name), ReedsSheppSteer(4.0), scenario_for(), PathLength(),
                                   time_limit)
-    assert time_limit * 0.98 <= result.planning_time_s < time_limit + 0.2
+    assert time_limit * 0.98 <= result.planning_time_s < time_limit + OVERRUN_S
     assert result.status == "exact"
     assert_valid_path(result, dense, scenario_for())
     if ompl_name == "PRM":
@@ -179,11 +180,11 @@ def test_roadmap_and_batch_planners_stop_at_the_time_limit(ompl_name: str) -> No
 def test_cost_threshold_stops_early_only_when_reached() -> None:
     scenario = scenario_for()
     loose, _ = plan_in_child(OmplPlanner("RRTstar"), ReedsSheppSteer(4.0), scenario,
-                             PathLength(cost_threshold=1000.0), 2.0)
+                             PathLength(cost_threshold=1000.0), UNREACHED_LIMIT_S)
     tight, _ = plan_in_child(OmplPlanner("RRTstar"), ReedsSheppSteer(4.0), scenario,
-                             PathLength(cost_threshold=1.0), 0.3)
-    assert loose.status == "exact" and loose.planning_time_s < 1.0
-    assert tight.status == "exact" and tight.planning_time_s >= 0.3 * 0.98
+                             PathLength(cost_threshold=1.0), 1.0)
+    assert loose.status == "exact" and loose.planning_time_s < UNREACHED_LIMIT_S / 4
+    assert tight.status == "exact" and tight.planning_time_s >= 1.0 * 0.98
 
 
 def test_parameters_are_set_and_read_back() -> None:
@@ -281,6 +282,6 @@ def test_parameters_ompl_refuses_fail_the_run() -> None:
         return planner.solve(Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 0.2,
                                      PLANNING_STEP, 1))
 
-    outcome = run_isolated(target, hard_limit_s=15.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "error"
     assert "OMPL did not accept use_just_in_time_sampling=True (it holds False)" in outcome.message

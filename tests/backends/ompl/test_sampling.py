@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S
 
 from benchmr.backends.ompl import OMPL
 from benchmr.backends.ompl.planners import OmplPlanner
@@ -45,7 +46,7 @@ def plan(ompl_name: str, seed: int) -> tuple[str, np.ndarray, str]:
         result = OmplPlanner(ompl_name, sampler="halton").solve(problem)
         return result.status, result.waypoints, result.message
 
-    outcome = run_isolated(target, hard_limit_s=20.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     return outcome.value  # type: ignore[return-value]
 

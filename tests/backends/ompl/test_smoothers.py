@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S
 from omegaconf import OmegaConf
 
 from benchmr.backends.ompl.planners import OmplPlanner
@@ -80,7 +81,7 @@ def smooth_in_child(steer: SteerFunction, smoothers: list[Smoother], scenario: S
             }
         return out
 
-    outcome = run_isolated(target, hard_limit_s=60.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     assert outcome.value is not None
     return outcome.value

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from limits import CHILD_HARD_LIMIT_S
 from omegaconf import OmegaConf
 
 from benchmr.backends.ompl.steering import ompl_yaw, state_space
@@ -33,7 +34,7 @@ STEERS: dict[str, Callable[[], SteerFunction]] = {
 
 
 def in_child(target: Callable[[], Any]) -> Any:
-    outcome = run_isolated(target, hard_limit_s=30.0)
+    outcome = run_isolated(target, hard_limit_s=CHILD_HARD_LIMIT_S)
     assert outcome.status == "ok", outcome.message
     return outcome.value
 
