@@ -109,11 +109,11 @@ def config_errors_exit_2(program: str) -> Iterator[None]:
             error = exc
             return original(lambda: _reraise(error))
 
-    utils.run_and_report = run_and_report
+    setattr(utils, "run_and_report", run_and_report)  # noqa: B010 (read by name inside Hydra's _run_hydra)
     try:
         yield
     finally:
-        utils.run_and_report = original
+        setattr(utils, "run_and_report", original)  # noqa: B010
 
 
 def _reraise(exc: BaseException) -> NoReturn:
