@@ -28,7 +28,7 @@ from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
-from benchmr.cli import add_version
+from benchmr.cli import add_version, import_from_working_directory
 from benchmr.records import machine_provenance
 
 #: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
@@ -56,6 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=None, help="workers for 'sweep' (default: one per core)")
     add_version(parser)
     arguments = parser.parse_args(argv)
+    import_from_working_directory()  # the benches' overrides may name a plug-in of the working directory
     machine = machine_provenance()
     print(f"# {machine['cpu_model']}, host {machine['host']}, Python {machine['python_version']}, "
           f"OMPL {machine['ompl_version']}, benchmr {machine['benchmr_version']}")
