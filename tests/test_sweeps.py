@@ -127,6 +127,6 @@ def test_submitit_local_smoke(tmp_path: Path) -> None:
 
 def test_unknown_experiment_lists_the_shipped_ones(tmp_path: Path) -> None:
     result = benchmr("-m", "+sweep=nosuch", cwd=tmp_path)
-    assert result.returncode != 0
-    assert "Available options in 'sweep'" in result.stderr
+    assert result.returncode == 2  # a composition error: one line (benchmr.cli), as the README says
+    assert "Could not find 'sweep/nosuch' (available: " in result.stderr and len(result.stderr.splitlines()) == 1
     assert all(name in result.stderr for name in SWEEP_FILES)
