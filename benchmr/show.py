@@ -126,15 +126,19 @@ def _hydra_main(cfg: DictConfig) -> None:
 
 def main() -> None:
     """Console entry point ``benchmr-show``."""
+    from benchmr.cli import answer_help_and_version, config_errors_exit_2, import_from_working_directory
     from benchmr.data_files import read_data_dirs
     from benchmr.trust import RefusedConfig
 
+    answer_help_and_version("benchmr-show", "usage: benchmr-show [OVERRIDES ...]\n\n" + __doc__, sys.argv[1:])
+    import_from_working_directory()
     refused = read_data_dirs(sys.argv[1:])
     if refused is not None:
         print(f"benchmr-show: {refused}", file=sys.stderr)
         raise SystemExit(2)
     try:
-        _hydra_main()
+        with config_errors_exit_2("benchmr-show"):
+            _hydra_main()
     except RefusedConfig as exc:
         print(f"benchmr-show: {exc}", file=sys.stderr)
         raise SystemExit(2) from None
