@@ -13,7 +13,12 @@ left out):
   ``solution_clearance``, ``correct_solution``, ``graph_states``, ``simplification_time``,
   ``simplified_solution_length``, ``simplified_correct_solution``) and benchmr's other metrics as extra columns
   under their own names (``cusps``, ``max_curvature``, ``aol``, ...), with ``seed`` and ``run_id``;
-* **progress** rows are the anytime best costs (``time``, ``best_cost``).
+* **progress** rows are the anytime best costs (``time``, ``best_cost``) sampled as OMPL's benchmark samples them:
+  on a regular period (:func:`progress_period`: OMPL's ``Request::timeBetweenUpdates``, 0.05 s, or time_limit/50
+  when that is shorter), at every multiple of it up to the first one at or after the run's end, each the best
+  cost found by then (a step function of the records' improvements; before the first solution no row, where OMPL
+  writes +inf). benchmr's records keep one row per improvement, at irregular times; Planner Arena's Progress tab
+  smooths the rows with loess, which fails on those ("There are other near singularities as well").
 
 ``solved`` is OMPL's: the planner returned a solution, exact or approximate (``approximate_solution`` tells them
 apart), except that a **colliding** run (an exact path that fails benchmr's dense re-check) is not solved: its
@@ -61,6 +66,37 @@ STATUS_VALUES = {
 }
 
 Value = float | int | str | None
+
+#: OMPL's progress sampling period (s): ``ompl::tools::Benchmark::Request::timeBetweenUpdates``'s default
+OMPL_UPDATE_PERIOD = 0.05
+#: the fewest progress samples of a run that plans to its time limit (a shorter period than OMPL's below 2.5 s)
+MIN_PROGRESS_SAMPLES = 50
+
+
+def progress_period(time_limit: float) -> float:
+    """The progress sampling period (s) for a time limit (s): OMPL's 0.05 s, or ``time_limit / 50`` if shorter."""
+    return min(OMPL_UPDATE_PERIOD, time_limit / MIN_PROGRESS_SAMPLES)
+
+
+def regular_progress(
+    times: Sequence[float], costs: Sequence[float], period: float, end: float
+) -> list[tuple[float, float]]:
+    """The best cost at each multiple of ``period`` (s) up to the first one at or after ``end`` (s, the run's
+    planning time, so that the final cost has a sample), from a run's improvements (``times`` in s, ascending, and
+    their ``costs``): the last cost found at or before each sample time; no sample before the first improvement."""
+    if not len(times):
+        return []
+    end = max(float(end), float(times[-1])) if math.isfinite(float(end)) else float(times[-1])
+    samples: list[tuple[float, float]] = []
+    step, improvement = 1, 0
+    while (step - 1) * period < end * (1 - 1e-12):  # to the first multiple at or after the end: the final cost
+        time = step * period
+        while improvement < len(times) and times[improvement] <= time * (1 + 1e-12):
+            improvement += 1
+        if improvement:
+            samples.append((round(time, 9), float(costs[improvement - 1])))
+        step += 1
+    return samples
 
 
 @dataclass(frozen=True)
@@ -220,7 +256,12 @@ def experiments(runs: pd.DataFrame, progress: pd.DataFrame) -> list[ArenaExperim
                 entry.progress.append(
                     []
                     if steps is None
-                    else list(zip(steps["time"].astype(float), steps["best_cost"].astype(float), strict=True))
+                    else regular_progress(
+                        steps["time"].astype(float).tolist(),
+                        steps["best_cost"].astype(float).tolist(),
+                        progress_period(float(values["time_limit"])),
+                        _number(row, "planning_time") or float(values["time_limit"]),
+                    )
                 )
             planners.append(entry)
         name = ",".join(

@@ -7,10 +7,11 @@ from __future__ import annotations
 import sqlite3
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
-from benchmr.report.plannerarena import STATUS_VALUES, experiments, write_database, write_log
+from benchmr.report.plannerarena import STATUS_VALUES, experiments, progress_period, write_database, write_log
 from benchmr.report.table import collect
 
 FIXTURE = Path(__file__).resolve().parents[1] / "data" / "records"
@@ -50,6 +51,23 @@ def test_the_database_equals_ompls_reading_of_the_log(databases: tuple[Path, Pat
         assert mine[name] == reference[name], name
 
 
+def _check_regular_progress(progress: pd.DataFrame, table: pd.DataFrame, experiments_table: pd.DataFrame) -> None:
+    """Each run's progress rows: every multiple of its experiment's period from the first improvement to the first
+    at or after the end of planning, the last one the records' final best cost (the records' times are irregular)."""
+    recorded = collect(FIXTURE)[1].sort_values("time").groupby("run_id")
+    limits = experiments_table.set_index("id")["timelimit"]
+    sampled = progress.merge(table[["id", "run_id", "experimentid", "time"]], left_on="runid", right_on="id",
+                             suffixes=("", "_planning"))  # fmt: skip
+    assert set(sampled["run_id"]) == set(recorded.groups)
+    for run_id, rows in sampled.groupby("run_id"):
+        period = progress_period(float(limits[rows["experimentid"].iloc[0]]))
+        steps = np.round(rows["time"].to_numpy() / period)
+        first, end = recorded.get_group(run_id)["time"].min(), rows["time_planning"].iloc[0]
+        assert np.allclose(rows["time"], steps * period)
+        assert steps.tolist() == list(range(int(np.ceil(first / period - 1e-9)), int(np.ceil(end / period - 1e-9)) + 1))
+        assert rows["best_cost"].iloc[-1] == pytest.approx(recorded.get_group(run_id)["best_cost"].iloc[-1])
+
+
 def test_runs_carry_the_records_values(databases: tuple[Path, Path, pd.DataFrame]) -> None:
     ours, _, runs = databases
     with sqlite3.connect(ours) as connection:
@@ -87,5 +105,6 @@ def test_runs_carry_the_records_values(databases: tuple[Path, Path, pd.DataFrame
         smoothed.loc[outdoor["run_id"], "path_length"].tolist()
     )
     assert table.loc[~table["planner"].str.endswith("+shortcut"), "simplification_time"].isna().all()
-    assert len(progress) == 15 and progress["best_cost"].notna().all()
+    assert progress["best_cost"].notna().all()
+    _check_regular_progress(progress, table, experiments_table)
     assert dict(enums)[6] == "Exact solution" and dict(enums)[5] == "Approximate solution"
