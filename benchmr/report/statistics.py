@@ -175,7 +175,7 @@ def compare(rows: pd.DataFrame, metric: str, a: Any, b: Any, group: tuple[str, .
     if len(pairs) >= MIN_PAIRS:
         test = "wilcoxon"
         x, y = _rankable(pairs["a"].to_numpy(), pairs["b"].to_numpy())
-        p = float(stats.wilcoxon(x, y).pvalue) if np.any(x != y) else 1.0  # all differences zero: no evidence
+        p = signed_rank_p(x - y) if np.any(x != y) else 1.0  # all differences zero: no evidence
     elif len(values_a) >= 2 and len(values_b) >= 2:
         test = "mann-whitney"
         x, y = _rankable(values_a, values_b)
@@ -196,6 +196,31 @@ def compare(rows: pd.DataFrame, metric: str, a: Any, b: Any, group: tuple[str, .
         by=by,
         group_keys=tuple(group_keys),
     )
+
+
+#: the most pairs whose sign flips scipy's Wilcoxon test enumerates exactly when differences tie or are zero
+EXACT_PERMUTATION_PAIRS = 13
+
+
+def signed_rank_p(differences: np.ndarray) -> float:
+    """Wilcoxon's signed-rank test's two-sided p-value of paired ``differences``, as ``scipy.stats.wilcoxon``'s
+    default (zero differences dropped): with ties or zeros among up to :data:`EXACT_PERMUTATION_PAIRS` pairs, the
+    same exact permutation test of the signs, with the statistic vectorized (scipy's own call evaluates it once per
+    sign pattern in Python: a second per comparison); otherwise scipy's test."""
+    d = np.asarray(differences, dtype=float)
+    nonzero = d[d != 0]
+    tied = len(np.unique(np.abs(nonzero))) < len(nonzero) or len(nonzero) < len(d)
+    if not tied or len(d) > EXACT_PERMUTATION_PAIRS:
+        return float(stats.wilcoxon(d).pvalue)
+    ranks = np.zeros_like(d)
+    ranks[d != 0] = stats.rankdata(np.abs(nonzero))
+
+    def positive_rank_sum(sample: np.ndarray, axis: int = -1) -> np.ndarray:
+        return np.sum(np.where(np.moveaxis(sample, axis, -1) > 0, ranks, 0.0), axis=-1)
+
+    result = stats.permutation_test((d,), positive_rank_sum, permutation_type="samples", vectorized=True,
+                                    alternative="two-sided")
+    return float(result.pvalue)
 
 
 def _rankable(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

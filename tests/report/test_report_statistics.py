@@ -134,3 +134,16 @@ def test_nemenyi_critical_difference_matches_demsars_table() -> None:
     # Demšar (2006), Table 5(a): q_0.05 = 2.343 (k = 3), 2.569 (4), 2.728 (5); CD = q sqrt(k (k + 1) / (6 N))
     for k, q in ((3, 2.343), (4, 2.569), (5, 2.728)):
         assert nemenyi_critical_difference(k, 10) == pytest.approx(q * math.sqrt(k * (k + 1) / 60), rel=1e-3)
+
+
+def test_signed_rank_p_is_scipys_wilcoxon_with_ties_and_zeros() -> None:
+    from benchmr.report.statistics import signed_rank_p
+
+    generator = np.random.default_rng(1)
+    for n in (6, 9, 13, 14, 20):  # exact permutations up to 13 pairs, scipy's own test above
+        for trial in range(10):
+            d = np.round(generator.normal(0.3, 1.0, n), 1)
+            d[0] = 0.0 if trial % 2 else d[0]
+            d[1] = d[2]  # a tie
+            assert signed_rank_p(d) == pytest.approx(float(stats.wilcoxon(d).pvalue), rel=1e-12)
+    assert signed_rank_p(np.arange(1.0, 9.0)) == pytest.approx(float(stats.wilcoxon(np.arange(1.0, 9.0)).pvalue))
