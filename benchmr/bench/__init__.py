@@ -9,6 +9,7 @@
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
     benchmr-bench propagation env=random_indoor robot=car        # forward-propagation steps per second per model
     benchmr-bench sweep planner=rrt control.runs=50 ...          # a sweep against its ideal, overhead, resume
+    benchmr-bench report outputs/sweeps/quickstart --runs 3      # benchmr-report's time, and where it goes
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -24,11 +25,14 @@ from benchmr.bench.isolation import bench_isolation
 from benchmr.bench.lattice import bench_lattice
 from benchmr.bench.load import bench_load
 from benchmr.bench.propagation import bench_propagation
+from benchmr.bench.report import bench_report
 from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
 from benchmr.records import machine_provenance
+
+RUNS_DEFAULT = 30
 
 #: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
 #: module of this package with its function, listed here
@@ -42,16 +46,24 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "load": lambda a: bench_load(a.overrides),
     "propagation": lambda a: bench_propagation(a.overrides, a.count),
     "sweep": lambda a: bench_sweep(a.overrides, a.workers),
+    "report": lambda a: _report(a),
 }
+
+
+def _report(arguments: argparse.Namespace) -> None:
+    if len(arguments.overrides) != 1:
+        raise SystemExit("benchmr-bench report: give one sweep folder (benchmr-bench report SWEEP_DIR)")
+    bench_report(arguments.overrides[0], arguments.runs if arguments.runs != RUNS_DEFAULT else 3)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="benchmr-bench", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("what", choices=sorted(BENCHES))
-    parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr")
+    parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr ('report': the sweep folder)")
     parser.add_argument("--count", type=int, default=200_000, help="poses for 'collision'")
-    parser.add_argument("--runs", type=int, default=30, help="seeds for 'rrt', attempts for 'isolation'")
+    parser.add_argument("--runs", type=int, default=RUNS_DEFAULT,
+                        help="seeds for 'rrt', attempts for 'isolation', tries for 'report' (default there: 3)")
     parser.add_argument("--workers", type=int, default=None, help="workers for 'sweep' (default: one per core)")
     arguments = parser.parse_args(argv)
     machine = machine_provenance()

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import argparse
+import multiprocessing
+import os
 import sys
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
 from benchmr.records import RecordError
-from benchmr.report.figures import FIGURES, FigureSkipped, ReportData, save_figure
+from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
 from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
 from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
@@ -18,6 +23,8 @@ from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex
 #: report items that are tables, not figures (a sweep file may list them beside the figures)
 TABLES = ("summary",)
 INDEX_FILE = "index.md"
+#: where the report says what it is doing (one line per step: read, computed, drew); ``None``: quiet
+Progress = Callable[[str], None] | None
 
 
 def report_items(figures: Sequence[str] | None) -> list[str]:
@@ -35,7 +42,12 @@ def report_items(figures: Sequence[str] | None) -> list[str]:
 
 
 def generate_report(
-    sweep_dir: str | Path, figures: Sequence[str] | None = None, output: str | Path | None = None
+    sweep_dir: str | Path,
+    figures: Sequence[str] | None = None,
+    output: str | Path | None = None,
+    width: float | None = None,
+    jobs: int | None = None,
+    progress: Progress = None,
 ) -> Path:
     """Read every record below ``sweep_dir`` and write the report; return the report folder.
 
@@ -44,37 +56,134 @@ def generate_report(
         figures: the figure (and table) names to produce (see ``FIGURES`` and ``TABLES``); ``None`` for all.
             A figure the data cannot support is left out and noted in ``index.md``.
         output: the report folder; ``<sweep_dir>/report`` by default.
+        width: the figures' width (inches; ``COLUMN_WIDTHS``: one or two IEEE columns); ``None``: their own.
+        jobs: processes drawing the figures (default: one per core; 1: in this process).
+        progress: called with one line per step (records read, summary computed, each figure drawn).
 
     Writes runs.parquet/csv, progress.parquet/csv, summary.md/tex, ``<figure>.png``/``.pdf``, index.md and
     index.html (one self-contained page, :mod:`benchmr.report.html`).
     """
-    return _generate(Path(sweep_dir), report_items(figures), output)[0]
+    return _generate(Path(sweep_dir), report_items(figures), output, width, jobs, progress)[0]
 
 
-def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[Path, Collection]:
+@dataclass(frozen=True)
+class Drawn:
+    """One figure's outcome: its notes and files, or why it was left out; the seconds drawing and writing took."""
+
+    name: str
+    notes: list[str]
+    paths: list[Path]
+    left_out: str | None
+    seconds: float
+
+
+def draw_figure(data: ReportData, name: str, folder: Path, width: float | None) -> Drawn:
+    """Draw the figure ``name`` from ``data`` and write it into ``folder`` (a left-out figure's files from an earlier
+    report of the sweep are removed)."""
+    started = time.perf_counter()
+    data.notes = []
+    try:
+        figure = FIGURES[name](data)
+    except FigureSkipped as skipped:
+        for stale in (folder / f"{name}.png", folder / f"{name}.pdf"):
+            stale.unlink(missing_ok=True)
+        return Drawn(name, [], [], str(skipped), time.perf_counter() - started)
+    paths = save_figure(figure, folder, name, width)
+    return Drawn(name, list(data.notes), paths, None, time.perf_counter() - started)
+
+
+#: what the forked drawing processes read (set before they start: the report's data is not pickled)
+_FORKED: tuple[ReportData, Path, float | None] | None = None
+
+
+def _draw_forked(name: str) -> Drawn:
+    assert _FORKED is not None
+    data, folder, width = _FORKED
+    return draw_figure(data, name, folder, width)
+
+
+def default_jobs() -> int:
+    """One drawing process per core this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+class FigureDrawing:
+    """The figures drawn while the caller computes the tables: by ``jobs`` forked processes (where the platform
+    forks), else in this process when :meth:`results` is iterated."""
+
+    def __init__(self, data: ReportData, names: list[str], folder: Path, width: float | None, jobs: int) -> None:
+        global _FORKED
+        self._data, self._names, self._folder, self._width = data, names, folder, width
+        forks = "fork" in multiprocessing.get_all_start_methods()
+        self._pool = None
+        if jobs > 1 and len(names) > 1 and forks:
+            _FORKED = (data, folder, width)
+            self._pool = ProcessPoolExecutor(min(jobs, len(names)), mp_context=multiprocessing.get_context("fork"))
+            self._futures = [self._pool.submit(_draw_forked, name) for name in names]
+
+    def results(self) -> Iterator[Drawn]:
+        """Each figure's outcome, as it is done."""
+        if self._pool is None:
+            for name in self._names:
+                yield draw_figure(self._data, name, self._folder, self._width)
+            return
+        try:
+            for future in as_completed(self._futures):
+                yield future.result()
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Stop the drawing processes (the figures not drawn yet are not)."""
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+
+
+def _generate(
+    root: Path,
+    items: list[str],
+    output: str | Path | None,
+    width: float | None = None,
+    jobs: int | None = None,
+    progress: Progress = None,
+) -> tuple[Path, Collection]:
+    started = time.perf_counter()
+
+    def say(text: str) -> None:
+        if progress is not None:
+            progress(f"{text} ({time.perf_counter() - started:.1f} s)")
+
     collection = collect_records(root)
+    say(f"read {collection.record_count} records")
     folder = Path(output) if output is not None else root / "report"
     folder.mkdir(parents=True, exist_ok=True)
     written = write_tables(collection.runs, collection.progress, folder)
-    if "summary" in items:
-        numbers = SummaryNumbers.of(collection.runs)
-        (folder / "summary.md").write_text(summary_markdown(collection.runs, numbers))
-        (folder / "summary.tex").write_text(summary_latex(collection.runs, numbers))
-        written += [folder / "summary.md", folder / "summary.tex"]
     data = ReportData(runs=collection.runs, progress=collection.progress, sweep_dir=root)
+    names = [item for item in items if item in FIGURES]
+    drawing = FigureDrawing(data, names, folder, width, default_jobs() if jobs is None else jobs)
+    outcomes: dict[str, Drawn] = {}
+    try:
+        if "summary" in items:  # while the figures are drawn
+            numbers = SummaryNumbers.of(collection.runs)
+            (folder / "summary.md").write_text(summary_markdown(collection.runs, numbers))
+            (folder / "summary.tex").write_text(summary_latex(collection.runs, numbers))
+            written += [folder / "summary.md", folder / "summary.tex"]
+            say("computed the summary and its tests")
+        for outcome in drawing.results():
+            outcomes[outcome.name] = outcome
+            say(f"drew {outcome.name} in {outcome.seconds:.1f} s" if outcome.left_out is None else
+                f"left out {outcome.name}: {outcome.left_out}")
+    finally:
+        drawing.close()
     drawn: dict[str, list[str]] = {}
     left_out: dict[str, str] = {}
-    for name in (item for item in items if item in FIGURES):
-        data.notes = []
-        try:
-            figure = FIGURES[name](data)
-        except FigureSkipped as skipped:
-            left_out[name] = str(skipped)
-            for stale in (folder / f"{name}.png", folder / f"{name}.pdf"):  # from an earlier report of this sweep
-                stale.unlink(missing_ok=True)
-            continue
-        written += save_figure(figure, folder, name)
-        drawn[name] = data.notes
+    for name in names:  # in the report's order
+        outcome = outcomes[name]
+        if outcome.left_out is None:
+            written += outcome.paths
+            drawn[name] = outcome.notes
+        else:
+            left_out[name] = outcome.left_out
     index = _index(root, collection, written, drawn, left_out)
     (folder / INDEX_FILE).write_text(index)
     summary = (folder / "summary.md").read_text() if "summary" in items else None
@@ -89,6 +198,7 @@ def _generate(root: Path, items: list[str], output: str | Path | None) -> tuple[
         files=[p for p in written if p.suffix in (".parquet", ".csv", ".md", ".tex")],
     )
     (folder / HTML_FILE).write_text(page)
+    say(f"wrote {folder / HTML_FILE}")
     return folder, collection
 
 
@@ -186,12 +296,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         "sweeps, both in one file",
     )
     parser.add_argument(
+        "--width",
+        choices=sorted(COLUMN_WIDTHS),
+        default=None,
+        help=f"figure width for a paper: one IEEE column ({COLUMN_WIDTHS['one']} in) or two "
+        f"({COLUMN_WIDTHS['two']} in); default: each figure's own",
+    )
+    parser.add_argument(
+        "--jobs", type=int, default=None, help="processes drawing the figures (default: one per core)"
+    )
+    parser.add_argument(
+        "--quiet", action="store_true", help="no progress lines (on stderr) while reading, computing, drawing"
+    )
+    parser.add_argument(
         "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
     )
     arguments = parser.parse_args(argv)
     if len(arguments.sweep_dirs) > 2:
         parser.error("give one sweep folder, or two to compare")
     figures = None if arguments.figures is None else arguments.figures.split(",")
+    if arguments.jobs is not None and arguments.jobs < 1:
+        parser.error(f"--jobs: expected a number of processes of 1 or more, got {arguments.jobs}")
+    progress: Progress = None if arguments.quiet else (lambda line: print(f"benchmr-report: {line}", file=sys.stderr,
+                                                                         flush=True))
     try:
         items = report_items(figures)
         if len(arguments.sweep_dirs) == 2:
@@ -202,7 +329,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             print((folder / COMPARE_FILE).read_text())
             found = list(collections)
         else:
-            folder, collection = _generate(arguments.sweep_dirs[0], items, arguments.output)
+            width = None if arguments.width is None else COLUMN_WIDTHS[arguments.width]
+            folder, collection = _generate(
+                arguments.sweep_dirs[0], items, arguments.output, width, arguments.jobs, progress
+            )
             print(console_summary(collection.runs))
             found = [collection]
     except (RecordError, ValueError, FileNotFoundError) as exc:

@@ -441,7 +441,8 @@ class BenchmrSweeper(BasicSweeper):
             return
         figures = OmegaConf.select(self.config, "report.figures")
         try:
-            report_dir = generate_report(sweep_dir, figures=None if figures is None else list(figures))
+            report_dir = generate_report(sweep_dir, figures=None if figures is None else list(figures),
+                                         progress=lambda line: print(f"[benchmr] report: {line}", flush=True))
             runs, _ = collect(sweep_dir)
         except Exception as exc:
             print(f"[benchmr] the report stage failed: {type(exc).__name__}: {exc}", file=sys.stderr)

@@ -26,6 +26,8 @@ from benchmr.report.figures.anytime import (
     step_values,
 )
 from benchmr.report.figures.common import (
+    COLUMN_WIDTHS,
+    FILE_SETTINGS,
     MAX_FACETS,
     PNG_DPI,
     Colour,
@@ -62,8 +64,10 @@ FIGURES: dict[str, FigureFunction] = {
 
 __all__ = [
     "ANY_ANGLE_RATIO",
+    "COLUMN_WIDTHS",
     "DISTRIBUTION_METRICS",
     "FIGURES",
+    "FILE_SETTINGS",
     "MAX_FACETS",
     "MAX_MAP_PANELS",
     "PARAMETER_METRICS",

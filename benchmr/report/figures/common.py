@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
-from matplotlib import colormaps
+from matplotlib import colormaps, rc_context
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator, ScalarFormatter
@@ -179,17 +179,39 @@ def choose_facet(rows: pd.DataFrame) -> tuple[str | None, list[str]]:
     return (varied[0] if varied else None), varied[1:]
 
 
-def save_figure(figure: Figure, folder: Path, name: str) -> list[Path]:
-    """Write ``figure`` as ``<name>.png`` (:data:`PNG_DPI`) and ``<name>.pdf`` into ``folder``; return the paths.
+#: figure widths of an IEEE paper (inches), by the name ``benchmr-report --width`` takes: one column, two columns
+COLUMN_WIDTHS = {"one": 3.5, "two": 7.16}
+#: the least a figure's height is scaled by when it is narrowed to a column (its panels keep room for their labels)
+MIN_HEIGHT_SCALE = 0.6
+#: matplotlib settings every figure file is written with (one place): TrueType (Type 42) fonts in PDF and
+#: PostScript, never Type 3 (which IEEE's PDF checker refuses)
+FILE_SETTINGS = {"pdf.fonttype": 42, "ps.fonttype": 42}
+
+
+def fit_width(figure: Figure, width: float) -> None:
+    """Set ``figure``'s width to ``width`` (inches), its height scaled with it (at most its own, at least
+    :data:`MIN_HEIGHT_SCALE` of it); the layout engine redistributes the panels, fonts keep their sizes."""
+    natural_width, natural_height = figure.get_size_inches()
+    scale = min(1.0, max(width / natural_width, MIN_HEIGHT_SCALE))
+    figure.set_size_inches(width, natural_height * scale)
+
+
+def save_figure(figure: Figure, folder: Path, name: str, width: float | None = None) -> list[Path]:
+    """Write ``figure`` as ``<name>.png`` (:data:`PNG_DPI`) and ``<name>.pdf`` into ``folder`` with
+    :data:`FILE_SETTINGS` (TrueType fonts); ``width`` (inches, e.g. a :data:`COLUMN_WIDTHS` value) resizes it
+    first. Return the paths.
 
     The layout is computed once, for the PNG; the PDF reuses it (the layout engine is switched off after the
     first save), which saves a third of the time of writing both.
     """
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
-    figure.savefig(paths[0], dpi=PNG_DPI)
-    figure.set_layout_engine("none")
-    figure.savefig(paths[1])
+    if width is not None:
+        fit_width(figure, width)
+    with rc_context(FILE_SETTINGS):
+        figure.savefig(paths[0], dpi=PNG_DPI)
+        figure.set_layout_engine("none")
+        figure.savefig(paths[1])
     return paths
 
 
