@@ -118,7 +118,7 @@ def success_figure(data: ReportData) -> Figure:
                 ax=ax,
             )
             for container, measure in zip(ax.containers, labels, strict=False):
-                ax.bar_label(container, fmt="%.0f", fontsize=7, padding=1)
+                ax.bar_label(container, fmt="%.0f", fontsize=6, padding=2, rotation=90)  # upright: would overlap
                 intervals = panel[panel["measure"] == measure].set_index("planner")
                 for bar, planner in zip(container, planners, strict=False):
                     if planner in intervals.index:
