@@ -19,9 +19,10 @@ from omegaconf import OmegaConf
 HTML_FILE = "index.html"
 
 _STYLE = """
-body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1200px; padding: 0 1em; color: #222; }
-table { border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0 1em; }
-th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; }
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1360px; padding: 0 1em; color: #222; }
+table { border-collapse: collapse; font-size: 0.72em; margin: 0.5em 0 1em; }
+span.interval { display: block; color: #555; }
+th, td { border: 1px solid #ccc; padding: 0.15em 0.3em; }
 td.number { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 div.wide { overflow-x: auto; }
 th { background: #f2f2f2; }
@@ -83,6 +84,15 @@ def _inline(text: str) -> str:
     return re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', escaped)
 
 
+def _number_cell(text: str) -> str:
+    """A number cell; a value with its interval (``52.71 [49.18, 56.33]``) on two lines, so the summary's table
+    stays narrow (fits a 1,400 px window)."""
+    interval = re.fullmatch(r"(\S+) (\[[^\]]*\])", text)
+    if interval is None:
+        return _inline(text)
+    return f'{_inline(interval.group(1))}<span class="interval">{_inline(interval.group(2))}</span>'
+
+
 def markdown_to_html(text: str) -> str:
     """The summary's Markdown (tables, lists, ``####`` headings, paragraphs; what :mod:`.tables` writes) as HTML."""
     out: list[str] = []
@@ -101,7 +111,8 @@ def markdown_to_html(text: str) -> str:
             out.append("<tbody>")
             for row in rows[2:]:
                 cells = [
-                    f'<td class="number">{_inline(c)}</td>' if k < len(right) and right[k] else f"<td>{_inline(c)}</td>"
+                    f'<td class="number">{_number_cell(c)}</td>' if k < len(right) and right[k] else
+                    f"<td>{_inline(c)}</td>"
                     for k, c in enumerate(row)
                 ]
                 out.append("<tr>" + "".join(cells) + "</tr>")

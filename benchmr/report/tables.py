@@ -437,9 +437,15 @@ def latex_escape(text: str) -> str:
     return "".join(replacements.get(ch, ch) for ch in text)
 
 
+#: opens a table's box: at its natural width, or shrunk to the text (column) width where it is wider (``\width`` is
+#: the natural width inside ``\resizebox``); needs graphicx
+LATEX_FIT_WIDTH = r"\resizebox{\ifdim\width>\linewidth\linewidth\else\width\fi}{!}{%"
+
+
 def _latex_table(headings: list[str], rows: list[list[str]], keys: list[str], caption: str) -> list[str]:
     lines = [
         f"% {caption}",
+        LATEX_FIT_WIDTH,
         r"\begin{tabular}{" + "l" * len(keys) + "r" * (len(headings) - len(keys)) + "}",
         r"\toprule",
         " & ".join(latex_escape(h) for h in headings) + r" \\",
@@ -453,7 +459,7 @@ def _latex_table(headings: list[str], rows: list[list[str]], keys: list[str], ca
         text = [latex_escape(c) for c in cells[: len(keys)]]
         text += [c if c == "–" else f"${latex_escape(c)}$" for c in cells[len(keys) :]]
         lines.append(" & ".join(text).replace("–", "--").replace("±", r"\pm") + r" \\")
-    return [*lines, r"\bottomrule", r"\end{tabular}"]
+    return [*lines, r"\bottomrule", r"\end{tabular}", "}"]
 
 
 def summary_latex(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:
@@ -461,7 +467,7 @@ def summary_latex(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> 
     intervals, the paper's mean ± std, and the pairwise comparisons (``numbers``: already computed)."""
     numbers = numbers or SummaryNumbers.of(runs)
     keys, stats = numbers.keys, numbers.stats
-    lines = [r"% benchmr summary: needs \usepackage{booktabs}"]
+    lines = [r"% benchmr summary: needs \usepackage{booktabs,graphicx}; each table fits the text width"]
     lines += _latex_table(_median_headings(keys), _median_rows(stats, keys), keys, MEDIAN_CAPTION)
     lines += [""]
     lines += _latex_table(_headings(keys), _mean_rows(stats, keys, " ± "), keys, SUMMARY_CAPTION)

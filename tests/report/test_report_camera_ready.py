@@ -3,6 +3,7 @@ them), the widths of one and two IEEE columns, and no text hidden behind a legen
 
 from __future__ import annotations
 
+import html
 import re
 import shutil
 import subprocess
@@ -129,3 +130,48 @@ def test_success_bar_values_do_not_overlap_when_every_bar_is_full(data: ReportDa
     figure = FIGURES["success"](full)
     save_figure(figure, tmp_path, "success")
     assert overlaps(figure) == []
+
+
+#: the page's table font (px: 0.72 of the browser's 16 px) and a generous mean character width (em)
+TABLE_FONT_PX = 16 * 0.72
+CHARACTER_EM = 0.6
+#: the widest a table may be: a 1,400 px window less the page's padding (2 em) and a scrollbar
+WINDOW_PX = 1400 - 2 * 16 - 20
+
+
+def table_widths(page: str) -> list[float]:
+    """An upper estimate of each table's width (px): per column the longest unbreakable line of a cell (a header
+    and a text cell wrap at spaces; a number cell does not, its interval is a line of its own), padding, border."""
+    widths = []
+    for table in re.findall(r"<table>(.*?)</table>", page, flags=re.S):
+        columns: dict[int, float] = {}
+        for row in re.findall(r"<tr>(.*?)</tr>", table, flags=re.S):
+            for k, (_tag, attributes, cell) in enumerate(re.findall(r"<(th|td)([^>]*)>(.*?)</\1>", row, flags=re.S)):
+                lines = [html.unescape(re.sub(r"<[^>]+>", "", part)) for part in cell.split('<span class="interval">')]
+                number = 'class="number"' in attributes
+                longest = max(len(word) for line in lines for word in ([line] if number else line.split() or [""]))
+                columns[k] = max(columns.get(k, 0.0), (longest * CHARACTER_EM + 0.6) * TABLE_FONT_PX + 1)
+        widths.append(sum(columns.values()))
+    return widths
+
+
+def test_the_summary_table_fits_a_1400_px_window(sweep: Path, tmp_path: Path) -> None:
+    folder = generate_report(sweep, figures=["summary"], output=tmp_path / "report")
+    page = (folder / "index.html").read_text()
+    assert "max-width: 1360px" in page and 'class="interval"' in page
+    widths = table_widths(page)
+    assert widths and max(widths) <= WINDOW_PX, widths
+
+
+def test_every_latex_table_is_shrunk_to_the_text_width_where_wider(sweep: Path) -> None:
+    from benchmr.report.tables import LATEX_FIT_WIDTH, summary_latex
+
+    runs, _ = collect(sweep)
+    lines = summary_latex(runs).splitlines()
+    assert "graphicx" in lines[0]
+    opening = [i for i, line in enumerate(lines) if line.startswith(r"\begin{tabular}")]
+    assert opening and all(lines[i - 1] == LATEX_FIT_WIDTH for i in opening)
+    closing = [i for i, line in enumerate(lines) if line == r"\end{tabular}"]
+    assert len(closing) == len(opening) and all(lines[i + 1] == "}" for i in closing)
+    text = "\n".join(lines)
+    assert text.count("{") == text.count("}")  # every box closed
