@@ -8,7 +8,7 @@ The heavy modules (pandas, matplotlib) load on first use, so importing :mod:`ben
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,12 +19,17 @@ __all__ = ["FIGURES", "collect", "console_summary", "generate_report", "main"]
 
 
 def generate_report(
-    sweep_dir: str | Path, figures: Sequence[str] | None = None, output: str | Path | None = None
+    sweep_dir: str | Path,
+    figures: Sequence[str] | None = None,
+    output: str | Path | None = None,
+    width: float | None = None,
+    jobs: int | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Path:
     """Write the report of the sweep in ``sweep_dir`` (see :func:`benchmr.report.generate.generate_report`)."""
     from benchmr.report.generate import generate_report as generate
 
-    return generate(sweep_dir, figures=figures, output=output)
+    return generate(sweep_dir, figures=figures, output=output, width=width, jobs=jobs, progress=progress)
 
 
 def collect(sweep_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:

@@ -185,7 +185,7 @@ COLUMN_WIDTHS = {"one": 3.5, "two": 7.16}
 MIN_HEIGHT_SCALE = 0.6
 #: matplotlib settings every figure file is written with (one place): TrueType (Type 42) fonts in PDF and
 #: PostScript, never Type 3 (which IEEE's PDF checker refuses)
-FILE_SETTINGS = {"pdf.fonttype": 42, "ps.fonttype": 42}
+FILE_SETTINGS: dict[Any, Any] = {"pdf.fonttype": 42, "ps.fonttype": 42}
 
 
 def fit_width(figure: Figure, width: float) -> None:

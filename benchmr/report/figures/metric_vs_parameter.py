@@ -68,7 +68,7 @@ def parameter_table(raw: pd.DataFrame, parameter: str, by: Sequence[str] = ("pla
 #: the columns ``metric_vs_parameter`` puts in separate rows of panels where they vary
 PARAMETER_FACETS = ("env", "robot", "steer")
 #: line styles of the path variants in ``metric_vs_parameter``: raw solid, smoothed dashed (one marker each)
-VARIANT_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"))
+VARIANT_STYLES: tuple[tuple[Any, str], ...] = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"))
 
 
 def _parameter_rows(data: ReportData, raw: pd.DataFrame) -> pd.DataFrame:
