@@ -160,8 +160,12 @@ def _generate(
     written = write_tables(collection.runs, collection.progress, folder)
     data = ReportData(runs=collection.runs, progress=collection.progress, sweep_dir=root)
     names = [item for item in items if item in FIGURES]
-    drawing = FigureDrawing(data, names, folder, width, default_jobs() if jobs is None else jobs)
-    outcomes: dict[str, Drawn] = {}
+    keys = {name: figure_key(collection.runs, collection.progress, name, width) for name in names}
+    outcomes: dict[str, Drawn] = reused_figures(folder, keys)
+    for name in outcomes:
+        say(f"kept {name}: its data, settings and code are unchanged")
+    drawing = FigureDrawing(data, [n for n in names if n not in outcomes], folder, width,
+                            default_jobs() if jobs is None else jobs)
     try:
         if "summary" in items:  # while the figures are drawn
             numbers = SummaryNumbers.of(collection.runs)
@@ -175,6 +179,7 @@ def _generate(
                 f"left out {outcome.name}: {outcome.left_out}")
     finally:
         drawing.close()
+    _remember_figures(folder, keys, outcomes)
     drawn: dict[str, list[str]] = {}
     left_out: dict[str, str] = {}
     for name in names:  # in the report's order
@@ -200,6 +205,55 @@ def _generate(
     (folder / HTML_FILE).write_text(page)
     say(f"wrote {folder / HTML_FILE}")
     return folder, collection
+
+
+#: the figures' keys and outcomes of the last report in a folder (a figure whose key is unchanged is not redrawn)
+FIGURE_KEYS_FILE = ".figures.json"
+
+
+def figure_key(runs: pd.DataFrame, progress: pd.DataFrame, name: str, width: float | None) -> str:
+    """What a figure is drawn from, as a hash: the runs and progress tables, its name and width, benchmr's version
+    and the report's code (every module of :mod:`benchmr.report`)."""
+    import hashlib
+
+    import benchmr
+
+    digest = hashlib.sha256(f"{name}|{width}|{getattr(benchmr, '__version__', '')}".encode())
+    for frame in (runs, progress):
+        digest.update(pd.util.hash_pandas_object(frame.astype(str), index=False).to_numpy().tobytes())
+        digest.update("|".join(map(str, frame.columns)).encode())
+    for module in sorted(Path(__file__).parent.rglob("*.py")):
+        digest.update(module.read_bytes())
+    return digest.hexdigest()
+
+
+def reused_figures(folder: Path, keys: dict[str, str]) -> dict[str, Drawn]:
+    """The figures of the last report in ``folder`` whose key is unchanged and whose files are all there."""
+    import json
+
+    try:
+        known = json.loads((folder / FIGURE_KEYS_FILE).read_text())
+    except (OSError, ValueError):
+        return {}
+    reused = {}
+    for name, key in keys.items():
+        entry = known.get(name) if isinstance(known, dict) else None
+        if not isinstance(entry, dict) or entry.get("key") != key:
+            continue
+        paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
+        if entry.get("left_out") is None and not all(path.is_file() for path in paths):
+            continue
+        reused[name] = Drawn(name, list(entry.get("notes", [])), [] if entry.get("left_out") else paths,
+                             entry.get("left_out"), 0.0)
+    return reused
+
+
+def _remember_figures(folder: Path, keys: dict[str, str], outcomes: dict[str, Drawn]) -> None:
+    import json
+
+    entries = {name: {"key": keys[name], "notes": outcome.notes, "left_out": outcome.left_out}
+               for name, outcome in outcomes.items() if name in keys}
+    (folder / FIGURE_KEYS_FILE).write_text(json.dumps(entries, indent=1))
 
 
 def _overview(root: Path, collection: Collection) -> list[str]:

@@ -77,6 +77,7 @@ def test_main_end_to_end(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     assert "rrt_star" in printed and f"report: {output / 'index.html'} (index.md beside it)" in printed
     assert sorted(p.name for p in output.iterdir()) == sorted(
         [
+            ".figures.json",  # the figures' keys: an unchanged figure is not redrawn
             "index.html",
             "index.md",
             "progress.csv",
@@ -120,3 +121,25 @@ def test_main_writes_the_planner_arena_database_and_ompl_logs(
         assert connection.execute("SELECT COUNT(*) FROM runs").fetchone() == (13,)
         assert connection.execute("SELECT COUNT(*) FROM runs WHERE status = 1").fetchone() == (1,)
     assert sorted(p.name for p in logs.iterdir()) == ["000.log", "001.log"]
+
+
+def test_a_second_report_keeps_unchanged_figures_and_redraws_changed_ones(sweep: Path, tmp_path: Path) -> None:
+    from benchmr.records import read_record, write_record
+
+    first: list[str] = []
+    folder = generate_report(sweep, figures=["success", "time_split"], output=tmp_path / "r", progress=first.append)
+    assert any(line.startswith("drew success") for line in first)
+    stamp = (folder / "success.png").stat().st_mtime_ns
+    again: list[str] = []
+    generate_report(sweep, figures=["success", "time_split"], output=tmp_path / "r", progress=again.append)
+    assert any(line.startswith("kept success") for line in again)
+    assert (folder / "success.png").stat().st_mtime_ns == stamp
+    generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=again.append)
+    assert any(line.startswith("drew success") for line in again)  # another width: redrawn
+    path = next(sweep.rglob("record.json"))
+    record = read_record(path)
+    record["seed"] = 99
+    write_record(record, path.parent)
+    changed: list[str] = []
+    generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=changed.append)
+    assert any(line.startswith("drew success") for line in changed)
