@@ -4,8 +4,9 @@
 
 prints, each with wall and CPU seconds (CPU of this process and its children, so the drawing processes count):
 
-- the whole command, ``benchmr-report SWEEP_DIR --output TMP --quiet`` in a fresh interpreter (the best of
-  ``--runs`` tries; the figures drawn by one process per core, as a user runs it) and once with ``--jobs 1``;
+- the whole command, ``benchmr-report SWEEP_DIR --output TMP --quiet`` in a fresh interpreter into a new report
+  folder (the best of ``--runs`` tries; the figures drawn by one process per core, as a user runs it), once with
+  ``--jobs 1``, and once more into that folder (the records unchanged: every figure kept, not redrawn);
 - its fixed cost: starting Python and importing the report (pandas, matplotlib, seaborn, scipy.stats);
 - in this process, one step at a time (one process): reading the records, the summary and its tests, and per
   figure building it and writing the PNG and the PDF.
@@ -65,12 +66,15 @@ def bench_report(sweep_dir: str, runs: int) -> None:
     if not sweep.is_dir():
         raise SystemExit(f"benchmr-bench report: no sweep folder {sweep}")
     with tempfile.TemporaryDirectory(prefix="benchmr-bench-report-") as folder:
-        command = ["-c", "from benchmr.report import main; raise SystemExit(main())", str(sweep), "--output",
-                   folder, "--quiet"]
-        tries = [_command(command) for _ in range(max(1, runs))]
+        def command(output: str) -> list[str]:  # a new report folder: every figure drawn
+            return ["-c", "from benchmr.report import main; raise SystemExit(main())", str(sweep), "--output",
+                    str(Path(folder) / output), "--quiet"]
+
+        tries = [_command(command(f"try-{k}")) for k in range(max(1, runs))]
         wall, cpu = min(tries)
         _line(f"benchmr-report ({default_jobs()} drawing processes, best of {len(tries)})", wall, cpu)
-        _line("benchmr-report --jobs 1", *_command([*command, "--jobs", "1"]))
+        _line("benchmr-report --jobs 1", *_command([*command("one-process"), "--jobs", "1"]))
+        _line("again, records unchanged (figures kept)", *_command(command("one-process")))
         _line("of which: Python and the report's imports", *_command(["-c", IMPORTS]))
         _steps(sweep, Path(folder))
 

@@ -23,6 +23,9 @@ from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex
 #: report items that are tables, not figures (a sweep file may list them beside the figures)
 TABLES = ("summary",)
 INDEX_FILE = "index.md"
+#: the figures that take longest to draw first (measured by ``benchmr-bench report``), so that the drawing
+#: processes finish together
+DRAWING_ORDER = ("anytime", "distributions", "critical_difference", "paths", "success", "time_split")
 #: where the report says what it is doing (one line per step: read, computed, drew); ``None``: quiet
 Progress = Callable[[str], None] | None
 
@@ -164,8 +167,9 @@ def _generate(
     outcomes: dict[str, Drawn] = reused_figures(folder, keys)
     for name in outcomes:
         say(f"kept {name}: its data, settings and code are unchanged")
-    drawing = FigureDrawing(data, [n for n in names if n not in outcomes], folder, width,
-                            default_jobs() if jobs is None else jobs)
+    to_draw = sorted((n for n in names if n not in outcomes), key=lambda n: DRAWING_ORDER.index(n)
+                     if n in DRAWING_ORDER else len(DRAWING_ORDER))
+    drawing = FigureDrawing(data, to_draw, folder, width, default_jobs() if jobs is None else jobs)
     try:
         if "summary" in items:  # while the figures are drawn
             numbers = SummaryNumbers.of(collection.runs)
