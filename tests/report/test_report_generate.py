@@ -113,8 +113,12 @@ def test_main_writes_the_planner_arena_database_and_ompl_logs(
     database, logs = tmp_path / "arena" / "sweep.db", tmp_path / "logs"
     arguments = [str(sweep), "--figures", "summary", "--output", str(tmp_path / "out")]
     assert main([*arguments, "--plannerarena", str(database), "--ompl-log", str(logs)]) == 0
-    printed = capsys.readouterr().out
+    captured = capsys.readouterr()
+    printed = captured.out
     assert f"Planner Arena database: {database}" in printed and f"OMPL benchmark logs: 2 in {logs}" in printed
+    progress = captured.err.splitlines()  # what it was doing, on stderr
+    assert progress[0].startswith("benchmr-report: read 13 records (") and progress[0].endswith(" s)")
+    assert any(line.startswith("benchmr-report: computed the summary and its tests") for line in progress)
     with sqlite3.connect(database) as connection:
         # two experiments (obstacle ratios 0.1 and 0.2), 12 counted runs and the invalid scenario
         assert connection.execute("SELECT COUNT(*) FROM experiments").fetchone() == (2,)
@@ -143,3 +147,12 @@ def test_a_second_report_keeps_unchanged_figures_and_redraws_changed_ones(sweep:
     changed: list[str] = []
     generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=changed.append)
     assert any(line.startswith("drew success") for line in changed)
+
+
+def test_the_width_and_jobs_options_are_checked(sweep: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main([str(sweep), "--width", "three"])
+    assert "--width" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main([str(sweep), "--jobs", "0"])
+    assert "--jobs: expected a number of processes of 1 or more, got 0" in capsys.readouterr().err
