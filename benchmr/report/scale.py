@@ -46,10 +46,14 @@ def synthesise(source: Path, target: Path, count: int) -> int:
 
 
 def time_report(sweep: Path) -> float:
-    """Wall time (s) of ``benchmr-report SWEEP`` in a fresh process."""
+    """Wall time (s) of ``benchmr-report SWEEP`` in a fresh process, into a new report folder (every figure drawn:
+    none kept from an earlier report)."""
+    output = sweep / "report"
+    shutil.rmtree(output, ignore_errors=True)
     started = time.perf_counter()
     subprocess.run(
-        [sys.executable, "-c", "import sys; from benchmr.report import main; sys.exit(main(sys.argv[1:]))", str(sweep)],
+        [sys.executable, "-c", "import sys; from benchmr.report import main; sys.exit(main(sys.argv[1:]))", str(sweep),
+         "--quiet"],
         check=True,
         stdout=subprocess.DEVNULL,
     )
