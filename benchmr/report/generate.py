@@ -163,7 +163,9 @@ def _generate(
     written = write_tables(collection.runs, collection.progress, folder)
     data = ReportData(runs=collection.runs, progress=collection.progress, sweep_dir=root)
     names = [item for item in items if item in FIGURES]
-    keys = {name: figure_key(collection.runs, collection.progress, name, width) for name in names}
+    tables = [item for item in items if item in TABLES]
+    keys = {name: figure_key(collection.runs, collection.progress, name, width if name in FIGURES else None)
+            for name in [*names, *tables]}
     outcomes: dict[str, Drawn] = reused_figures(folder, keys)
     for name in outcomes:
         say(f"kept {name}: its data, settings and code are unchanged")
@@ -172,11 +174,15 @@ def _generate(
     drawing = FigureDrawing(data, to_draw, folder, width, default_jobs() if jobs is None else jobs)
     try:
         if "summary" in items:  # while the figures are drawn
-            numbers = SummaryNumbers.of(collection.runs)
-            (folder / "summary.md").write_text(summary_markdown(collection.runs, numbers))
-            (folder / "summary.tex").write_text(summary_latex(collection.runs, numbers))
-            written += [folder / "summary.md", folder / "summary.tex"]
-            say("computed the summary and its tests")
+            if "summary" not in outcomes:
+                summary_started = time.perf_counter()
+                numbers = SummaryNumbers.of(collection.runs)
+                (folder / "summary.md").write_text(summary_markdown(collection.runs, numbers))
+                (folder / "summary.tex").write_text(summary_latex(collection.runs, numbers))
+                outcomes["summary"] = Drawn("summary", [], _outputs(folder, "summary"), None,
+                                            time.perf_counter() - summary_started)
+                say("computed the summary and its tests")
+            written += outcomes["summary"].paths
         for outcome in drawing.results():
             outcomes[outcome.name] = outcome
             say(f"drew {outcome.name} in {outcome.seconds:.1f} s" if outcome.left_out is None else
@@ -211,7 +217,8 @@ def _generate(
     return folder, collection
 
 
-#: the figures' keys and outcomes of the last report in a folder (a figure whose key is unchanged is not redrawn)
+#: the figures' (and the summary's) keys and outcomes of the last report in a folder (one whose key is unchanged is
+#: not redrawn)
 FIGURE_KEYS_FILE = ".figures.json"
 
 
@@ -231,8 +238,15 @@ def figure_key(runs: pd.DataFrame, progress: pd.DataFrame, name: str, width: flo
     return digest.hexdigest()
 
 
+def _outputs(folder: Path, name: str) -> list[Path]:
+    """The files of a figure (PNG, PDF) or of the summary (Markdown, LaTeX)."""
+    suffixes = (".md", ".tex") if name in TABLES else (".png", ".pdf")
+    return [folder / f"{name}{suffix}" for suffix in suffixes]
+
+
 def reused_figures(folder: Path, keys: dict[str, str]) -> dict[str, Drawn]:
-    """The figures of the last report in ``folder`` whose key is unchanged and whose files are all there."""
+    """The figures (and the summary) of the last report in ``folder`` whose key is unchanged and whose files are all
+    there."""
     import json
 
     try:
@@ -244,7 +258,7 @@ def reused_figures(folder: Path, keys: dict[str, str]) -> dict[str, Drawn]:
         entry = known.get(name) if isinstance(known, dict) else None
         if not isinstance(entry, dict) or entry.get("key") != key:
             continue
-        paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
+        paths = _outputs(folder, name)
         if entry.get("left_out") is None and not all(path.is_file() for path in paths):
             continue
         reused[name] = Drawn(name, list(entry.get("notes", [])), [] if entry.get("left_out") else paths,

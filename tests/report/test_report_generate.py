@@ -131,12 +131,14 @@ def test_a_second_report_keeps_unchanged_figures_and_redraws_changed_ones(sweep:
     from benchmr.records import read_record, write_record
 
     first: list[str] = []
-    folder = generate_report(sweep, figures=["success", "time_split"], output=tmp_path / "r", progress=first.append)
+    items = ["success", "time_split", "summary"]
+    folder = generate_report(sweep, figures=items, output=tmp_path / "r", progress=first.append)
     assert any(line.startswith("drew success") for line in first)
     stamp = (folder / "success.png").stat().st_mtime_ns
     again: list[str] = []
-    generate_report(sweep, figures=["success", "time_split"], output=tmp_path / "r", progress=again.append)
+    generate_report(sweep, figures=items, output=tmp_path / "r", progress=again.append)
     assert any(line.startswith("kept success") for line in again)
+    assert any(line.startswith("kept summary") for line in again) and (folder / "summary.md").is_file()
     assert (folder / "success.png").stat().st_mtime_ns == stamp
     generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=again.append)
     assert any(line.startswith("drew success") for line in again)  # another width: redrawn
