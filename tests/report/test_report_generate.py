@@ -77,6 +77,7 @@ def test_main_end_to_end(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     assert "rrt_star" in printed and f"report: {output / 'index.html'} (index.md beside it)" in printed
     assert sorted(p.name for p in output.iterdir()) == sorted(
         [
+            ".figures.json",  # the figures' keys: an unchanged figure is not redrawn
             "index.html",
             "index.md",
             "progress.csv",
@@ -112,11 +113,48 @@ def test_main_writes_the_planner_arena_database_and_ompl_logs(
     database, logs = tmp_path / "arena" / "sweep.db", tmp_path / "logs"
     arguments = [str(sweep), "--figures", "summary", "--output", str(tmp_path / "out")]
     assert main([*arguments, "--plannerarena", str(database), "--ompl-log", str(logs)]) == 0
-    printed = capsys.readouterr().out
+    captured = capsys.readouterr()
+    printed = captured.out
     assert f"Planner Arena database: {database}" in printed and f"OMPL benchmark logs: 2 in {logs}" in printed
+    progress = captured.err.splitlines()  # what it was doing, on stderr
+    assert progress[0].startswith("benchmr-report: read 13 records (") and progress[0].endswith(" s)")
+    assert any(line.startswith("benchmr-report: computed the summary and its tests") for line in progress)
     with sqlite3.connect(database) as connection:
         # two experiments (obstacle ratios 0.1 and 0.2), 12 counted runs and the invalid scenario
         assert connection.execute("SELECT COUNT(*) FROM experiments").fetchone() == (2,)
         assert connection.execute("SELECT COUNT(*) FROM runs").fetchone() == (13,)
         assert connection.execute("SELECT COUNT(*) FROM runs WHERE status = 1").fetchone() == (1,)
     assert sorted(p.name for p in logs.iterdir()) == ["000.log", "001.log"]
+
+
+def test_a_second_report_keeps_unchanged_figures_and_redraws_changed_ones(sweep: Path, tmp_path: Path) -> None:
+    from benchmr.records import read_record, write_record
+
+    first: list[str] = []
+    items = ["success", "time_split", "summary"]
+    folder = generate_report(sweep, figures=items, output=tmp_path / "r", progress=first.append)
+    assert any(line.startswith("drew success") for line in first)
+    stamp = (folder / "success.png").stat().st_mtime_ns
+    again: list[str] = []
+    generate_report(sweep, figures=items, output=tmp_path / "r", progress=again.append)
+    assert any(line.startswith("kept success") for line in again)
+    assert any(line.startswith("kept summary") for line in again) and (folder / "summary.md").is_file()
+    assert (folder / "success.png").stat().st_mtime_ns == stamp
+    generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=again.append)
+    assert any(line.startswith("drew success") for line in again)  # another width: redrawn
+    path = next(sweep.rglob("record.json"))
+    record = read_record(path)
+    record["seed"] = 99
+    write_record(record, path.parent)
+    changed: list[str] = []
+    generate_report(sweep, figures=["success"], output=tmp_path / "r", width=3.5, progress=changed.append)
+    assert any(line.startswith("drew success") for line in changed)
+
+
+def test_the_width_and_jobs_options_are_checked(sweep: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main([str(sweep), "--width", "three"])
+    assert "--width" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main([str(sweep), "--jobs", "0"])
+    assert "--jobs: expected a number of processes of 1 or more, got 0" in capsys.readouterr().err
