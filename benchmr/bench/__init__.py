@@ -2,6 +2,7 @@
 
     benchmr-bench collision env=random_indoor robot=car        # validity checks per second
     benchmr-bench rrt env=random_indoor robot=car steer=reeds_shepp --runs 30
+    benchmr-bench feasible env=random_indoor robot=car steer=reeds_shepp --runs 20  # native_rrt, est, sbl, stride
     benchmr-bench steer --count 100000                           # steer calls per second, against OMPL's
     benchmr-bench rrt_star_checks --runs 5                       # RRT*'s collision checks in 2 s, OMPL and native
     benchmr-bench isolation                                      # per-run cost of the forked child
@@ -20,6 +21,7 @@ import argparse
 from collections.abc import Callable, Sequence
 
 from benchmr.bench.collision import bench_collision
+from benchmr.bench.feasible import bench_feasible
 from benchmr.bench.isolation import bench_isolation
 from benchmr.bench.lattice import bench_lattice
 from benchmr.bench.load import bench_load
@@ -35,6 +37,7 @@ from benchmr.records import machine_provenance
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "collision": lambda a: bench_collision(a.overrides, a.count),
     "rrt": lambda a: bench_rrt(a.overrides, a.runs),
+    "feasible": lambda a: bench_feasible(a.overrides, a.runs),
     "steer": lambda a: bench_steer(a.count),
     "rrt_star_checks": lambda a: bench_rrt_star_checks(a.overrides, a.runs),
     "isolation": lambda a: bench_isolation(a.runs * 10),
