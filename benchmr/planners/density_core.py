@@ -392,9 +392,10 @@ def expand(steer_params: np.ndarray, collision_args: tuple, start: np.ndarray, g
     """Grow EST's tree (``stride`` False: a node drawn by the (x, y) grid's density, OMPL's ProjEST) or STRIDE's
     (a node drawn from the GNAT's density) from ``start`` until a node reaches the goal, ``limit_ticks`` of the
     time-stamp counter or ``max_iterations`` (when > 0) have passed, or ``max_nodes`` are in the tree. Each
-    iteration draws the goal (probability ``goal_bias``) or a state near the drawn node (:func:`draw_near`, within
-    ``extension``), cuts the steer curve node→state at ``extension`` (steer distance), and adds its end when the
-    motion is free; STRIDE keeps, as OMPL's, the free part of a colliding motion when it is more than
+    iteration draws the goal (probability ``goal_bias``; the motion to it is not cut, as OMPL's EST and STRIDE
+    check the whole motion to a goal sample) or a state near the drawn node (:func:`draw_near`, within
+    ``extension``; the steer curve node→state cut at ``extension`` of steer distance), and adds the motion's end
+    when the motion is free; STRIDE keeps, as OMPL's, the free part of a colliding motion when it is more than
     ``min_valid_fraction`` of it (re-checked as a motion of its own). Returns ``(poses, parent, cost)``."""
     np.random.seed(seed)
     began = cycles.ticks()
@@ -444,7 +445,8 @@ def expand(steer_params: np.ndarray, collision_args: tuple, start: np.ndarray, g
                                         g_maxrad, g_subtree)
             else:
                 existing = _select_in_grid(counts, fenwick, head, next_in_cell, alive)
-            if np.random.random() < goal_bias:
+            to_goal = np.random.random() < goal_bias
+            if to_goal:
                 query[:] = goal
             else:
                 samples += 1
@@ -452,7 +454,7 @@ def expand(steer_params: np.ndarray, collision_args: tuple, start: np.ndarray, g
             d = _distance(poses[existing], query, steer_params, counters)
             if not math.isfinite(d) or d <= 0.0:
                 continue
-            if d > extension:
+            if d > extension and not to_goal:
                 _along(poses[existing], query, extension / d, steer_params, new, counters)
                 d = _distance(poses[existing], new, steer_params, counters)
             else:

@@ -4,10 +4,11 @@ planner class and compiled core (:mod:`benchmr.planners.density_core`).
 
 Each iteration draws a node of the tree by a density estimate (EST: a cell of the (x, y) projection grid with
 probability ∝ 1/(nodes in it), then one of its nodes uniformly, as OMPL's ``ProjEST`` with its grid and PDF), draws
-the goal (probability ``goal_bias``) or a state near the node (OMPL's ``sampleUniformNear``: x, y within ``range``
-of the node's, heading within min(range, π); uniform, or with ``sampler: halton`` the next Halton point), cuts the
-steer curve node→state at ``range`` of steer distance (as benchmr's RRT; ``range = 0`` takes 0.2 × the bounds'
-diagonal, as OMPL takes 0.2 of its space's extent) and adds the end when the motion is free (the planning core's
+the goal (probability ``goal_bias``; the whole motion to it is checked, as OMPL's EST does) or a state near the
+node (OMPL's ``sampleUniformNear``: x, y within ``range`` of the node's, heading within min(range, π); uniform, or
+with ``sampler: halton`` the next Halton point; the steer curve node→state cut at ``range`` of steer distance, as
+benchmr's RRT cuts; ``range = 0`` takes 0.2 × the bounds' diagonal, as OMPL takes 0.2 of its space's extent) and
+adds the motion's end when the motion is free (the planning core's
 motion check, :mod:`benchmr.core.motion`). It stops at its first node within the goal tolerance. The grid's cells
 are ``cell_size`` m (0: 1/20 of the bounds' larger side, OMPL's default projection cell size).
 

@@ -30,12 +30,14 @@ PLANNERS = {"est": NativeEST, "sbl": NativeSBL, "stride": NativeSTRIDE}
 
 
 def _narrow(seed: int) -> Problem:
-    """60 × 40 m; a 4 m thick wall across at x 28-32 m with one 2 m gap (y 19-21 m); start in the far corner."""
+    """60 × 40 m; a 4 m thick wall across at x 28-32 m with one 2 m gap (y 19-21 m), and below the gap's exit a wall
+    (y 14-16 m, x 32-56 m) that hides the goal from the gap and the first room; start in the first room's corner."""
     occupied = np.zeros((40, 60), dtype=bool)
     occupied[:, 28:32] = True
     occupied[19:21, 28:32] = False
-    grid = GridEnvironment(occupied, cell_size=1.0, start=[4.0, 4.0, 0.0], goal=[50.0, 20.0, 0.0], name="narrow")
-    scenario = Scenario(grid, point_robot(), Pose(4.0, 4.0, 0.0), Pose(50.0, 20.0, 0.0), GoalTolerance(1.0, 3.2))
+    occupied[14:16, 32:56] = True
+    grid = GridEnvironment(occupied, cell_size=1.0, start=[4.0, 4.0, 0.0], goal=[50.0, 5.0, 0.0], name="narrow")
+    scenario = Scenario(grid, point_robot(), Pose(4.0, 4.0, 0.0), Pose(50.0, 5.0, 0.0), GoalTolerance(1.0, 3.2))
     return Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 100.0, 0.1, seed)
 
 
@@ -81,13 +83,13 @@ def test_the_narrow_passage_needs_the_density_bias() -> None:
     assert sum(t >= 0 for t in uniform) <= 2, uniform
 
 
-def test_est_solves_the_narrow_passage_on_20_seeds_within_8000_iterations() -> None:
-    taken = _iterations_to_solve(NativeEST(range=6.0, max_iterations=8_000), range(20))
+def test_est_solves_the_narrow_passage_on_20_seeds_within_10000_iterations() -> None:
+    taken = _iterations_to_solve(NativeEST(range=6.0, max_iterations=10_000), range(20))
     assert all(t >= 0 for t in taken), taken
 
 
-def test_stride_solves_the_narrow_passage_on_20_seeds_within_20000_iterations() -> None:
-    taken = _iterations_to_solve(NativeSTRIDE(range=6.0, max_iterations=20_000), range(20))
+def test_stride_solves_the_narrow_passage_on_20_seeds_within_30000_iterations() -> None:
+    taken = _iterations_to_solve(NativeSTRIDE(range=6.0, max_iterations=30_000), range(20))
     assert all(t >= 0 for t in taken), taken
 
 
