@@ -396,7 +396,8 @@ def expand(steer_params: np.ndarray, collision_args: tuple, start: np.ndarray, g
     check the whole motion to a goal sample) or a state near the drawn node (:func:`draw_near`, within
     ``extension``; the steer curve node→state cut at ``extension`` of steer distance), and adds the motion's end
     when the motion is free; STRIDE keeps, as OMPL's, the free part of a colliding motion when it is more than
-    ``min_valid_fraction`` of it (re-checked as a motion of its own). Returns ``(poses, parent, cost)``."""
+    ``min_valid_fraction`` of it (ending one check pose before its last free one; re-checked as a motion of
+    its own). Returns ``(poses, parent, cost)``."""
     np.random.seed(seed)
     began = cycles.ticks()
     capacity = FIRST_CAPACITY
@@ -462,9 +463,11 @@ def expand(steer_params: np.ndarray, collision_args: tuple, start: np.ndarray, g
             curve, hit = _check(steer_params, collision_args, poses[existing], new, step, rotation_radius,
                                 counters)
             if hit >= 0:
-                if not stride or curve.shape[0] < 3 or (hit - 1) / (curve.shape[0] - 1) <= min_valid_fraction:
+                # the free part ends a step before the last free pose, so that the new node keeps a motion step
+                # of clearance (a node at the obstacle's face makes later motions graze it between check poses)
+                if not stride or hit < 3 or (hit - 2) / (curve.shape[0] - 1) <= min_valid_fraction:
                     continue
-                new[:] = curve[hit - 1, :3]
+                new[:] = curve[hit - 2, :3]
                 if not _motion(steer_params, collision_args, poses[existing], new, step, rotation_radius, counters):
                     continue
                 d = _distance(poses[existing], new, steer_params, counters)

@@ -38,7 +38,7 @@ def _narrow(seed: int) -> Problem:
     occupied[14:16, 32:56] = True
     grid = GridEnvironment(occupied, cell_size=1.0, start=[4.0, 4.0, 0.0], goal=[50.0, 5.0, 0.0], name="narrow")
     scenario = Scenario(grid, point_robot(), Pose(4.0, 4.0, 0.0), Pose(50.0, 5.0, 0.0), GoalTolerance(1.0, 3.2))
-    return Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 100.0, 0.1, seed)
+    return Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 100.0, 0.05, seed)
 
 
 def _walled(steer: CompiledSteer, seed: int = 0, car: bool = True) -> Problem:
@@ -53,13 +53,14 @@ def _walled(steer: CompiledSteer, seed: int = 0, car: bool = True) -> Problem:
 
 
 def _recheck(result: PlanResult, problem: Problem) -> None:
-    """An independent re-check: starts at the start, ends in the goal region, every edge free at 5 cm, cost adds up."""
+    """An independent re-check, as a run's record judges a path (``collision_free``): starts at the start, ends in
+    the goal region, free at the environment's dense check step, cost adds up."""
     waypoints = result.waypoints
     scenario = problem.scenario
     assert result.status == "exact", result.message
     assert np.array_equal(waypoints[0], np.asarray(scenario.start, dtype=float))
     assert scenario.reaches_goal(waypoints[-1])
-    dense = problem.steer.densify(waypoints, 0.05, problem.rotation_radius)
+    dense = problem.steer.densify(waypoints, scenario.environment.dense_check_step, problem.rotation_radius)
     assert np.all(scenario.collision_checker.are_free(dense))
     length = sum(problem.steer.distance(a, b) for a, b in itertools.pairwise(waypoints))
     assert result.cost == pytest.approx(length, rel=1e-9)
