@@ -3,7 +3,8 @@ maps and seeds: benchmr's ``native_rrt``, ``est``, ``sbl`` and ``stride`` (Bench
 
 Each seed composes the run's scenario as ``benchmr`` does (a new environment per seed) and solves it with every
 planner in this process (compiled loops warmed first): wall time (``time.perf_counter``) and CPU time
-(``time.process_time``) around ``solve``, counted only when the path reaches the goal and re-checks free at 5 cm.
+(``time.process_time``) around ``solve``, counted only when the path reaches the goal and re-checks free at the
+environment's dense check step (as a record's ``collision_free``).
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ def bench_feasible(overrides: Sequence[str], runs: int, planners: Sequence[str] 
             wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
             if result.status != "exact" or not scenario.reaches_goal(result.waypoints[-1]):
                 continue
-            dense = steer.densify(result.waypoints, 0.05, task.rotation_radius)
+            dense = steer.densify(result.waypoints, scenario.environment.dense_check_step, task.rotation_radius)
             if np.all(scenario.collision_checker.are_free(dense)):
                 walls[name].append(wall)
                 cpus[name].append(cpu)
