@@ -84,11 +84,11 @@ def _check(steer_params: np.ndarray, collision_args: tuple, a: np.ndarray, b: np
     counters[STEER_CALLS] += 1
     counters[EDGES] += 1
     hit = -1
-    tested = poses.shape[0] - 1
-    for i in range(1, poses.shape[0]):
+    tested = poses.shape[0]
+    for i in range(poses.shape[0]):  # every pose, the start included: the margin covers half a step each side
         if not POSE_FREE(poses[i, 0], poses[i, 1], poses[i, 2], *collision_args):
             hit = i
-            tested = i
+            tested = i + 1
             break
     counters[COLLISION_TICKS] += cycles.ticks() - middle
     counters[TESTED] += tested

@@ -225,7 +225,7 @@ class NativeEST(Planner):
         halton = self.sampler == "halton"
         offset = seed_offset(problem.seed) if halton else 0
         result: tuple[np.ndarray, ...] = core.expand(
-            steer.params, problem.checker.kernel().args, np.asarray(scenario.start, dtype=float),
+            steer.params, problem.checker.kernel(problem.motion.margin).args, np.asarray(scenario.start, dtype=float),
             np.asarray(scenario.goal, dtype=float), bounds, tolerance, problem.motion_check_step,
             problem.rotation_radius, self.extension(problem), self.goal_bias, side, nx, ny, *self._gnat(problem),
             int(limit_s * cycles.calibrate()), max_iterations, self.max_nodes, problem.seed, halton, offset,
@@ -239,7 +239,7 @@ class NativeEST(Planner):
     def _core(self, problem: Problem) -> Any:
         self.check_compatible(problem.steer)
         assert isinstance(problem.steer, CompiledSteer)
-        return specialized_density_core(problem.steer.kernel(), problem.checker.kernel())
+        return specialized_density_core(problem.steer.kernel(), problem.checker.kernel(problem.motion.margin))
 
     def warm_up(self, problem: Problem) -> None:
         """Compile (or load from numba's cache) the compiled loop for ``problem``'s kernels; plans nothing much."""
