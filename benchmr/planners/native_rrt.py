@@ -198,7 +198,8 @@ class NativeRRT(Planner):
     Args:
         range: extension length (m, steer distance); 0: 0.2 × the diagonal of the environment's bounds.
         goal_bias: probability of drawing the goal pose.
-        max_nodes: capacity of the tree; the planner stops (and says so) when it is full.
+        max_nodes: capacity of the tree; the planner stops (and says so) when it is full. The tree's arrays start
+            small and double as the tree grows, so a run pays only for the nodes it adds.
         sampler: ``uniform`` or ``halton`` (the k-th state sample is the Halton point of index offset + k, the
             offset from the run's seed: :func:`benchmr.sampling.halton.seed_offset`); the goal bias stays random.
     """
@@ -263,18 +264,15 @@ class NativeRRT(Planner):
         offset = seed_offset(problem.seed) if halton else 0
 
         def call(limit_s: float, capacity: int) -> tuple[np.ndarray, ...]:
-            poses = np.zeros((capacity, 3))
-            parent = np.full(capacity, -1, dtype=np.int64)
-            cost = np.zeros(capacity)
             progress = np.zeros((MAX_PROGRESS if capacity > 2 else 1, 2))
             counters = np.zeros(10, dtype=np.int64)
             drawn = np.zeros((RECORDED_SAMPLES if capacity > 2 else 0, 3))
-            grower(steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
-                   problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias, self.star,
-                   self.rewire_factor, radius, float(problem.steer.heading_weight), bound_kind,
-                   np.array([radius]),
-                   int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, halton, offset,
-                   poses, parent, cost, progress, counters, drawn)
+            poses, parent, cost = grower(
+                steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
+                problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias, self.star,
+                self.rewire_factor, radius, float(problem.steer.heading_weight), bound_kind, np.array([radius]),
+                int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, halton, offset,
+                capacity, progress, counters, drawn)
             return poses, parent, cost, progress, counters, drawn
 
         return call

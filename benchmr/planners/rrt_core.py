@@ -103,42 +103,165 @@ def metric_bound(kind: int, a: np.ndarray, b: np.ndarray, metric_params: np.ndar
     return 0.0
 
 
+#: the first side of the bucket grid (cells per side) and the largest; the grid doubles its side when the nodes
+#: outnumber MAX_PER_CELL per cell
+FIRST_SIDE, LAST_SIDE, MAX_PER_CELL = 4, 1024, 4
+#: rows of a tree's arrays before the first doubling
+FIRST_CAPACITY = 256
+
+
+@njit(cache=True)
+def _cell(x: float, y: float, bounds: np.ndarray, side: int) -> int:
+    """The bucket of position (x, y) (m) in a ``side`` × ``side`` grid over ``bounds``; positions outside the bounds
+    fall in the nearest border bucket (clamping is 1-Lipschitz, so the ring bounds below stay lower bounds)."""
+    i = int((x - bounds[0]) / (bounds[2] - bounds[0]) * side) if bounds[2] > bounds[0] else 0
+    j = int((y - bounds[1]) / (bounds[3] - bounds[1]) * side) if bounds[3] > bounds[1] else 0
+    return min(max(j, 0), side - 1) * side + min(max(i, 0), side - 1)
+
+
+@njit(cache=True)
+def index_insert(node: int, poses: np.ndarray, bounds: np.ndarray, side: int, cell_head: np.ndarray,
+                 cell_next: np.ndarray) -> None:
+    """Put ``node`` into its bucket (a singly linked list: ``cell_head`` per bucket, ``cell_next`` per node)."""
+    c = _cell(poses[node, 0], poses[node, 1], bounds, side)
+    cell_next[node] = cell_head[c]
+    cell_head[c] = node
+
+
+@njit(cache=True)
+def index_remove(node: int, poses: np.ndarray, bounds: np.ndarray, side: int, cell_head: np.ndarray,
+                 cell_next: np.ndarray) -> None:
+    """Take ``node`` out of its bucket (SST's pruned and inactive nodes leave the index)."""
+    c = _cell(poses[node, 0], poses[node, 1], bounds, side)
+    if cell_head[c] == node:
+        cell_head[c] = cell_next[node]
+        return
+    n = cell_head[c]
+    while n >= 0:
+        if cell_next[n] == node:
+            cell_next[n] = cell_next[node]
+            return
+        n = cell_next[n]
+
+
+@njit(cache=True)
+def index_rebuild(poses: np.ndarray, members: np.ndarray, bounds: np.ndarray, side: int,
+                  cell_next: np.ndarray) -> np.ndarray:
+    """A new ``cell_head`` of a ``side`` × ``side`` grid holding the nodes ``members`` (``cell_next`` rewritten)."""
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    for node in members:
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+    return cell_head
+
+
+@njit(cache=True)
+def _ring_bound(query: np.ndarray, bounds: np.ndarray, side: int, ci: int, cj: int, r: int) -> float:
+    """The Euclidean distance (m) from ``query`` (clamped into the bounds) to any bucket outside the block of
+    buckets within Chebyshev distance ``r`` of bucket (ci, cj); inf when that block covers the grid."""
+    if ci - r <= 0 and cj - r <= 0 and ci + r >= side - 1 and cj + r >= side - 1:
+        return math.inf
+    wx = (bounds[2] - bounds[0]) / side
+    wy = (bounds[3] - bounds[1]) / side
+    x = min(max(query[0], bounds[0]), bounds[2])
+    y = min(max(query[1], bounds[1]), bounds[3])
+    bound = math.inf
+    if ci - r > 0:
+        bound = min(bound, x - (bounds[0] + (ci - r) * wx))
+    if ci + r < side - 1:
+        bound = min(bound, bounds[0] + (ci + r + 1) * wx - x)
+    if cj - r > 0:
+        bound = min(bound, y - (bounds[1] + (cj - r) * wy))
+    if cj + r < side - 1:
+        bound = min(bound, bounds[1] + (cj + r + 1) * wy - y)
+    return max(bound, 0.0)
+
+
+@njit(cache=True)
+def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, params: np.ndarray, radius: float,
+               heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray, side: int,
+               cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> tuple:
+    """The (at most) ``k`` indexed nodes nearest to ``query`` by steer distance node→query with a distance below
+    ``limit`` (m; inf: no limit): (indices, distances), ascending; exact.
+
+    The buckets are visited in rings of growing Chebyshev radius around the query's bucket; the search stops when
+    the Euclidean distance to the unvisited buckets reaches the k-th best distance found (every steer distance is
+    at least the Euclidean distance of the positions). In a bucket, a node whose :func:`lower_bound` (or
+    :func:`metric_bound`) reaches the k-th best is skipped without computing its steer distance.
+    """
+    found = np.full(max(k, 0), -1, dtype=np.int64)
+    dists = np.full(max(k, 0), np.inf)
+    size = 0
+    if k <= 0:
+        return found[:0], dists[:0]
+    c0 = _cell(query[0], query[1], bounds, side)
+    ci, cj = c0 % side, c0 // side
+    r = 0
+    while True:
+        for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
+            step = 1 if (j == cj - r or j == cj + r) else 2 * r  # inside the ring: smaller rings saw it
+            for i in range(ci - r, ci + r + 1, max(step, 1)):
+                if i < 0 or i >= side:
+                    continue
+                node = cell_head[j * side + i]
+                while node >= 0:
+                    bound = dists[k - 1] if size == k else limit
+                    if lower_bound(poses[node], query, radius, heading_weight) < bound and (
+                            metric == 0 or metric_bound(metric, poses[node], query, metric_params) < bound):
+                        d = _distance(poses[node], query, params, counters)
+                        if d < bound:
+                            m = size if size < k else k - 1
+                            while m > 0 and (dists[m - 1] > d or (dists[m - 1] == d and found[m - 1] > node)):
+                                dists[m] = dists[m - 1]
+                                found[m] = found[m - 1]
+                                m -= 1
+                            dists[m] = d
+                            found[m] = node
+                            if size < k:
+                                size += 1
+                    node = cell_next[node]
+        best = dists[k - 1] if size == k else limit
+        if _ring_bound(query, bounds, side, ci, cj, r) >= best:
+            break
+        r += 1
+    return found[:size], dists[:size]
+
+
 @njit(cache=True)
 def k_nearest(poses: np.ndarray, count: int, query: np.ndarray, k: int, params: np.ndarray, radius: float,
-              heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray,
-              counters: np.ndarray) -> tuple:
-    """The ``k`` nodes nearest to ``query`` by steer distance node→query: (indices, distances), ascending; exact.
+              heading_weight: float, metric: int, metric_params: np.ndarray, counters: np.ndarray) -> tuple:
+    """The ``k`` of the first ``count`` nodes nearest to ``query`` by steer distance node→query: (indices,
+    distances), ascending; exact (:func:`near_nodes` over a bucket grid of these nodes, built for this query)."""
+    bounds = np.array([poses[:count, 0].min(), poses[:count, 1].min(), poses[:count, 0].max(),
+                       poses[:count, 1].max()]) if count > 0 else np.array([0.0, 0.0, 1.0, 1.0])
+    side = FIRST_SIDE
+    while side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+        side *= 2
+    cell_next = np.empty(count, dtype=np.int64)
+    cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
+    return near_nodes(poses, query, min(k, count), math.inf, params, radius, heading_weight, metric,
+                      metric_params, bounds, side, cell_head, cell_next, counters)
 
-    Nodes are visited in order of :func:`lower_bound` (``bounds`` is scratch space of at least ``count``) and the
-    search stops once the bound reaches the k-th best distance found; a node whose :func:`metric_bound` already
-    reaches it is skipped without computing its steer distance.
-    """
-    k = min(k, count)
-    for i in range(count):
-        bounds[i] = lower_bound(poses[i], query, radius, heading_weight)
-    order = np.argsort(bounds[:count])
-    found = np.full(k, -1, dtype=np.int64)
-    dists = np.full(k, np.inf)
-    size = 0
-    for i in order:
-        bound = dists[k - 1] if size == k else math.inf
-        if bounds[i] >= bound:
-            break
-        if metric != 0 and metric_bound(metric, poses[i], query, metric_params) >= bound:
-            continue
-        d = _distance(poses[i], query, params, counters)
-        if d >= bound:
-            continue
-        j = size if size < k else k - 1
-        while j > 0 and dists[j - 1] > d:
-            dists[j] = dists[j - 1]
-            found[j] = found[j - 1]
-            j -= 1
-        dists[j] = d
-        found[j] = i
-        if size < k:
-            size += 1
-    return found[:size], dists[:size]
+
+@njit(cache=True)
+def grown_rows(a: np.ndarray, capacity: int) -> np.ndarray:
+    """``a`` (n × 3 floats) copied into a larger array of ``capacity`` rows (amortised doubling)."""
+    b = np.zeros((capacity, a.shape[1]))
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def grown_floats(a: np.ndarray, capacity: int) -> np.ndarray:
+    b = np.zeros(capacity)
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def grown_ints(a: np.ndarray, capacity: int, fill: int) -> np.ndarray:
+    b = np.full(capacity, fill, dtype=np.int64)
+    b[: a.shape[0]] = a
+    return b
 
 
 @njit(cache=True)
@@ -195,24 +318,31 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
          goal_bias: float, star: bool, rewire_factor: float, radius: float, heading_weight: float, metric: int,
          metric_params: np.ndarray,
          limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool, halton_offset: int,
-         poses: np.ndarray, parent: np.ndarray, cost: np.ndarray, progress: np.ndarray, counters: np.ndarray,
-         drawn: np.ndarray) -> None:
+         max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray) -> tuple:
     """Grow the tree from ``start`` until ``limit_ticks`` of the time-stamp counter have passed (or the stop rule,
-    or the arrays are full). Fills ``poses``/``parent``/``cost`` (the tree), ``progress`` rows (ticks since the
-    start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with the
-    first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``)."""
+    or ``max_nodes`` nodes); returns the tree ``(poses, parent, cost)`` (the first ``counters[NODES]`` rows hold
+    it; the arrays start at :data:`FIRST_CAPACITY` rows and double as needed). Fills ``progress`` rows (ticks since
+    the start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with
+    the first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``).
+    Nearest neighbours come from a bucket grid on (x, y) over ``bounds`` (:func:`near_nodes`)."""
     np.random.seed(seed)
     began = cycles.ticks()
-    capacity = poses.shape[0]
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    cost = np.zeros(capacity)
     first_child = np.full(capacity, -1, dtype=np.int64)
     next_sibling = np.full(capacity, -1, dtype=np.int64)
     stack = np.empty(capacity, dtype=np.int64)
-    scratch = np.empty(capacity)
     goals = np.empty(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
     n_goals = 0
     poses[0] = start
     parent[0] = -1
     cost[0] = 0.0
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
     count = 1
     best_node, best_cost = -1, math.inf
     n_progress = 0
@@ -231,8 +361,21 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         if best_node >= 0 and (stop_at_first or not star or best_cost <= cost_threshold):
             break
         if count >= capacity:
-            counters[FULL] = 1
-            break
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            cost = grown_floats(cost, capacity)
+            first_child = grown_ints(first_child, capacity, -1)
+            next_sibling = grown_ints(next_sibling, capacity, -1)
+            stack = np.empty(capacity, dtype=np.int64)
+            goals = grown_ints(goals, capacity, -1)
+            cell_next = grown_ints(cell_next, capacity, -1)
+        if side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+            side *= 2
+            cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
         iterations += 1
         if np.random.random() < goal_bias:
             query[:] = goal
@@ -241,8 +384,8 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             draw_pose(query, bounds, halton, halton_offset + samples)
             if samples <= drawn.shape[0]:
                 drawn[samples - 1] = query
-        found, dists = k_nearest(poses, count, query, 1, steer_params, radius, heading_weight, metric,
-                                 metric_params, scratch, counters)
+        found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, side, cell_head, cell_next, counters)
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
             continue
         near, d = found[0], dists[0]
@@ -263,8 +406,9 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         chosen, chosen_cost = near, cost[near] + d
         if star and count > 1:
             k = math.ceil(k_rrt * math.log(count + 1.0))
-            neighbours, dists = k_nearest(poses, count, new, k, steer_params, radius, heading_weight, metric,
-                                          metric_params, scratch, counters)
+            neighbours, dists = near_nodes(poses, new, min(k, count), math.inf, steer_params, radius,
+                                           heading_weight, metric, metric_params, bounds, side, cell_head,
+                                           cell_next, counters)
             through = np.empty(neighbours.shape[0])
             for i in range(neighbours.shape[0]):
                 through[i] = cost[neighbours[i]] + dists[i]
@@ -297,6 +441,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             _link(node, chosen, parent, first_child, next_sibling)
             cost[node] = chosen_cost
             count += 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
         if _reaches_goal(new, goal, tolerance[0], tolerance[1]):
             goals[n_goals] = node
             n_goals += 1
@@ -313,3 +458,4 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     counters[PROGRESS] = n_progress
     counters[ITERATIONS] = iterations
     counters[SAMPLES] = samples
+    return poses, parent, cost

@@ -58,7 +58,7 @@ def test_k_nearest_is_exact_by_the_steer_distance(steer: CompiledSteer) -> None:
     for _ in range(30):
         query = np.r_[rng.uniform(0, 20, 2), rng.uniform(-math.pi, math.pi)]
         found, dists = core.k_nearest(poses, len(poses), query, 7, kernel.params, radius, steer.heading_weight,
-                                      bound, np.array([radius]), np.empty(len(poses)), counters)
+                                      bound, np.array([radius]), counters)
         brute = np.array([steer.distance(p, query) for p in poses])
         assert np.allclose(dists, np.sort(brute)[:7], rtol=1e-12)
         assert np.allclose(brute[found], dists, rtol=1e-12)
