@@ -9,6 +9,7 @@
     benchmr-bench load env=boston_1_1024                         # environment load and distance field
     benchmr-bench propagation env=random_indoor robot=car        # forward-propagation steps per second per model
     benchmr-bench sweep planner=rrt control.runs=50 ...          # a sweep against its ideal, overhead, resume
+    benchmr-bench tree_growth                                    # native_rrt_star's rates at 1, 4 and 16 s
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -28,6 +29,7 @@ from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
+from benchmr.bench.tree_growth import bench_tree_growth
 from benchmr.records import machine_provenance
 
 #: the measurements by name: each takes the parsed arguments (``overrides``, ``count``, ``runs``); a new one is a
@@ -42,6 +44,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "load": lambda a: bench_load(a.overrides),
     "propagation": lambda a: bench_propagation(a.overrides, a.count),
     "sweep": lambda a: bench_sweep(a.overrides, a.workers),
+    "tree_growth": lambda a: bench_tree_growth(a.overrides),
 }
 
 

@@ -30,6 +30,10 @@ from benchmr.steering.reeds_shepp import reeds_shepp_distance
 
 # counters[...] slots returned by the compiled loop (SAMPLES: the state samples drawn, goal-bias draws left out)
 NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL, SAMPLES = range(10)
+# further slots of SST and RRT#: motions (edges) checked, SST's active nodes and witnesses, RRT#'s graph edges
+MOTIONS, ACTIVE, WITNESSES, EDGES = range(10, 14)
+#: the length of ``counters``
+COUNTERS = 14
 
 
 @njit(cache=True)
@@ -399,6 +403,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             d = _distance(poses[near], new, steer_params, counters)
         else:
             new[:] = query
+        counters[MOTIONS] += 1
         if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius,
                        counters):
             continue
@@ -459,3 +464,412 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     counters[ITERATIONS] = iterations
     counters[SAMPLES] = samples
     return poses, parent, cost
+
+
+@njit(cache=True)
+def _best_within(poses: np.ndarray, cost: np.ndarray, query: np.ndarray, limit: float, params: np.ndarray,
+                 radius: float, heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray,
+                 side: int, cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> int:
+    """SST's best-first selection: the indexed node of least cost whose steer distance node→``query`` is below
+    ``limit`` (m), or -1 when there is none."""
+    best, best_cost = -1, math.inf
+    c0 = _cell(query[0], query[1], bounds, side)
+    ci, cj = c0 % side, c0 // side
+    r = 0
+    while True:
+        for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
+            step = 1 if (j == cj - r or j == cj + r) else 2 * r
+            for i in range(ci - r, ci + r + 1, max(step, 1)):
+                if i < 0 or i >= side:
+                    continue
+                node = cell_head[j * side + i]
+                while node >= 0:
+                    if cost[node] < best_cost and lower_bound(poses[node], query, radius, heading_weight) < limit \
+                            and (metric == 0 or metric_bound(metric, poses[node], query, metric_params) < limit) \
+                            and _distance(poses[node], query, params, counters) < limit:
+                        best, best_cost = node, cost[node]
+                    node = cell_next[node]
+        if _ring_bound(query, bounds, side, ci, cj, r) >= limit:
+            break
+        r += 1
+    return best
+
+
+@njit(cache=True)
+def _record(progress: np.ndarray, n_progress: int, began: int, best_cost: float) -> int:
+    if n_progress < progress.shape[0]:
+        progress[n_progress, 0] = cycles.ticks() - began
+        progress[n_progress, 1] = best_cost
+        n_progress += 1
+    return n_progress
+
+
+@njit(cache=True)
+def _side_for(count: int, side: int) -> int:
+    """The bucket grid's side for ``count`` indexed nodes (only grows)."""
+    while side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+        side *= 2
+    return side
+
+
+@njit(cache=True)
+def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray, goal: np.ndarray,
+             bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float, extension: float,
+             goal_bias: float, radius: float, heading_weight: float, metric: int, metric_params: np.ndarray,
+             limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool,
+             halton_offset: int, max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray,
+             selection_radius: float, pruning_radius: float) -> tuple:
+    """SST (Li, Littlefield & Bekris 2016) as OMPL's geometric ``SST``: each iteration selects, among the active
+    nodes within ``selection_radius`` (m, steer distance) of a sample, the one of least cost (else the nearest),
+    extends from it towards the sample by at most ``extension`` (m), and keeps the new node only when it is the
+    first or a cheaper node than the representative of its witness (the nearest witness, a new one when farther
+    than ``pruning_radius``); the replaced representative becomes inactive and leaves the index, and inactive
+    leaves are pruned up the tree. The best goal node is kept (its path stays in the arrays). Arguments as
+    :func:`grow`; returns ``(poses, parent, cost, active, witness_rep)`` (``active`` 1 for active nodes, 2 for
+    pruned ones, 0 for inactive; the representative of each witness)."""
+    np.random.seed(seed)
+    began = cycles.ticks()
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    cost = np.zeros(capacity)
+    children = np.zeros(capacity, dtype=np.int64)
+    active = np.zeros(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    w_capacity = capacity
+    w_poses = np.zeros((w_capacity, 3))
+    w_rep = np.full(w_capacity, -1, dtype=np.int64)
+    w_next = np.full(w_capacity, -1, dtype=np.int64)
+    w_side = FIRST_SIDE
+    w_head = np.full(w_side * w_side, -1, dtype=np.int64)
+    poses[0] = start
+    active[0] = 1
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
+    w_poses[0] = start
+    w_rep[0] = 0
+    index_insert(0, w_poses, bounds, w_side, w_head, w_next)
+    count, n_active, n_witnesses = 1, 1, 1
+    best_node, best_cost = -1, math.inf
+    n_progress = 0
+    query = np.empty(3)
+    one = np.empty(1)
+    iterations = 0
+    samples = 0
+    if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
+        best_node, best_cost = 0, 0.0
+    while True:
+        if cycles.ticks() - began >= limit_ticks:
+            break
+        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+            break
+        if count >= capacity:
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            cost = grown_floats(cost, capacity)
+            children = grown_ints(children, capacity, 0)
+            active = grown_ints(active, capacity, 0)
+            cell_next = grown_ints(cell_next, capacity, -1)
+        if n_witnesses >= w_capacity:
+            w_capacity *= 2
+            w_poses = grown_rows(w_poses, w_capacity)
+            w_rep = grown_ints(w_rep, w_capacity, -1)
+            w_next = grown_ints(w_next, w_capacity, -1)
+        if _side_for(n_active, side) != side:
+            side = _side_for(n_active, side)
+            cell_head = index_rebuild(poses, np.nonzero(active[:count] == 1)[0], bounds, side, cell_next)
+        if _side_for(n_witnesses, w_side) != w_side:
+            w_side = _side_for(n_witnesses, w_side)
+            w_head = index_rebuild(w_poses, np.arange(n_witnesses), bounds, w_side, w_next)
+        iterations += 1
+        if np.random.random() < goal_bias:
+            query[:] = goal
+        else:
+            samples += 1
+            draw_pose(query, bounds, halton, halton_offset + samples)
+            if samples <= drawn.shape[0]:
+                drawn[samples - 1] = query
+        near = _best_within(poses, cost, query, selection_radius, steer_params, radius, heading_weight, metric,
+                            metric_params, bounds, side, cell_head, cell_next, counters)
+        if near < 0:
+            found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                      metric_params, bounds, side, cell_head, cell_next, counters)
+            if found.shape[0] == 0:
+                continue
+            near = found[0]
+        d = _distance(poses[near], query, steer_params, counters)
+        if not math.isfinite(d):
+            continue
+        new = poses[count]
+        if d > extension:
+            one[0] = extension / d
+            started = cycles.ticks()
+            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
+            counters[STEER_TICKS] += cycles.ticks() - started
+            counters[STEER_CALLS] += 1
+            d = _distance(poses[near], new, steer_params, counters)
+        else:
+            new[:] = query
+        counters[MOTIONS] += 1
+        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
+            continue
+        new_cost = cost[near] + d
+        found, dists = near_nodes(w_poses, new, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, w_side, w_head, w_next, counters)
+        if found.shape[0] == 0 or dists[0] > pruning_radius:
+            witness = n_witnesses
+            w_poses[witness] = new
+            w_rep[witness] = -1
+            index_insert(witness, w_poses, bounds, w_side, w_head, w_next)
+            n_witnesses += 1
+        else:
+            witness = found[0]
+        old = w_rep[witness]
+        if old >= 0 and new_cost >= cost[old]:
+            continue
+        node = count
+        parent[node] = near
+        cost[node] = new_cost
+        children[near] += 1
+        active[node] = 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+        count += 1
+        n_active += 1
+        w_rep[witness] = node
+        if new_cost < best_cost and _reaches_goal(new, goal, tolerance[0], tolerance[1]):
+            best_node, best_cost = node, new_cost
+            n_progress = _record(progress, n_progress, began, best_cost)
+        if old >= 0:
+            active[old] = 0
+            index_remove(old, poses, bounds, side, cell_head, cell_next)
+            n_active -= 1
+            while old > 0 and active[old] == 0 and children[old] == 0:
+                active[old] = 2
+                children[parent[old]] -= 1
+                old = parent[old]
+    counters[NODES] = count
+    counters[BEST] = best_node
+    counters[PROGRESS] = n_progress
+    counters[ITERATIONS] = iterations
+    counters[SAMPLES] = samples
+    counters[ACTIVE] = n_active
+    counters[WITNESSES] = n_witnesses
+    return poses, parent, cost, active[:count].copy(), w_rep[:n_witnesses].copy()
+
+
+@njit(cache=True)
+def _heap_push(keys: np.ndarray, items: np.ndarray, size: int, key: float, item: int) -> int:
+    i = size
+    keys[i] = key
+    items[i] = item
+    while i > 0:
+        up = (i - 1) // 2
+        if keys[up] <= keys[i]:
+            break
+        keys[up], keys[i] = keys[i], keys[up]
+        items[up], items[i] = items[i], items[up]
+        i = up
+    return size + 1
+
+
+@njit(cache=True)
+def _heap_pop(keys: np.ndarray, items: np.ndarray, size: int) -> int:
+    """Remove the top (least key) of a heap of ``size``; returns the new size."""
+    size -= 1
+    keys[0] = keys[size]
+    items[0] = items[size]
+    i = 0
+    while True:
+        left, smallest = 2 * i + 1, i
+        if left < size and keys[left] < keys[smallest]:
+            smallest = left
+        if left + 1 < size and keys[left + 1] < keys[smallest]:
+            smallest = left + 1
+        if smallest == i:
+            return size
+        keys[smallest], keys[i] = keys[i], keys[smallest]
+        items[smallest], items[i] = items[i], items[smallest]
+        i = smallest
+
+
+@njit(cache=True)
+def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray,
+               goal: np.ndarray, bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float,
+               extension: float, goal_bias: float, radius: float, heading_weight: float, metric: int,
+               metric_params: np.ndarray, limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int,
+               halton: bool, halton_offset: int, max_nodes: int, progress: np.ndarray, counters: np.ndarray,
+               drawn: np.ndarray, rewire_factor: float) -> tuple:
+    """RRT# (Arslan & Tsiotras 2013) as OMPL's ``RRTsharp`` (k-nearest): each new vertex, extended from its
+    nearest as RRT does, is joined by checked edges (both ways) to its k = ⌈k_rrt·log n⌉ nearest vertices; its
+    one-step lookahead cost lmc is the least g(u) + c(u, v) over its in-edges. Replanning (a Dijkstra-like pass
+    over the graph) then makes every promising vertex consistent (g = lmc; promising: lmc plus a lower bound of
+    the cost to the goal region below the best goal cost), in order of that key. Arguments as :func:`grow`;
+    returns ``(poses, parent, g)``: each vertex's cost-to-come g (inf where not yet consistent)."""
+    np.random.seed(seed)
+    began = cycles.ticks()
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    g = np.full(capacity, np.inf)
+    lmc = np.full(capacity, np.inf)
+    heuristic = np.zeros(capacity)
+    is_goal = np.zeros(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    e_head = np.full(capacity, -1, dtype=np.int64)
+    e_capacity = 8 * capacity
+    e_next = np.full(e_capacity, -1, dtype=np.int64)
+    e_to = np.zeros(e_capacity, dtype=np.int64)
+    e_cost = np.zeros(e_capacity)
+    n_edges = 0
+    h_keys = np.zeros(capacity)
+    h_items = np.zeros(capacity, dtype=np.int64)
+    h_size = 0
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    poses[0] = start
+    g[0] = 0.0
+    lmc[0] = 0.0
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
+    count = 1
+    best_node, best_cost = -1, math.inf
+    n_progress = 0
+    k_rrt = rewire_factor * math.e * (1.0 + 1.0 / 3.0)
+    query = np.empty(3)
+    one = np.empty(1)
+    iterations = 0
+    samples = 0
+    if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
+        is_goal[0] = 1
+        best_node, best_cost = 0, 0.0
+    while True:
+        if cycles.ticks() - began >= limit_ticks:
+            break
+        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+            break
+        if count >= capacity:
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            g = grown_floats(g, capacity)
+            g[count:] = np.inf
+            lmc = grown_floats(lmc, capacity)
+            lmc[count:] = np.inf
+            heuristic = grown_floats(heuristic, capacity)
+            is_goal = grown_ints(is_goal, capacity, 0)
+            cell_next = grown_ints(cell_next, capacity, -1)
+            e_head = grown_ints(e_head, capacity, -1)
+        if side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+            side = _side_for(count, side)
+            cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
+        iterations += 1
+        if np.random.random() < goal_bias:
+            query[:] = goal
+        else:
+            samples += 1
+            draw_pose(query, bounds, halton, halton_offset + samples)
+            if samples <= drawn.shape[0]:
+                drawn[samples - 1] = query
+        found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, side, cell_head, cell_next, counters)
+        if found.shape[0] == 0 or not math.isfinite(dists[0]):
+            continue
+        near, d = found[0], dists[0]
+        new = poses[count]
+        if d > extension:
+            one[0] = extension / d
+            started = cycles.ticks()
+            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
+            counters[STEER_TICKS] += cycles.ticks() - started
+            counters[STEER_CALLS] += 1
+            d = _distance(poses[near], new, steer_params, counters)
+        else:
+            new[:] = query
+        counters[MOTIONS] += 1
+        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
+            continue
+        node = count
+        k = min(math.ceil(k_rrt * math.log(count + 1.0)), count)
+        neighbours, dists = near_nodes(poses, new, k, math.inf, steer_params, radius, heading_weight, metric,
+                                       metric_params, bounds, side, cell_head, cell_next, counters)
+        if n_edges + 2 * (neighbours.shape[0] + 1) > e_capacity:
+            e_capacity = 2 * e_capacity + 2 * (neighbours.shape[0] + 1)
+            e_next = grown_ints(e_next, e_capacity, -1)
+            e_to = grown_ints(e_to, e_capacity, 0)
+            e_cost = grown_floats(e_cost, e_capacity)
+        count += 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+        heuristic[node] = max(0.0, math.hypot(new[0] - goal[0], new[1] - goal[1]) - tolerance[0])
+        if _reaches_goal(new, goal, tolerance[0], tolerance[1]):
+            is_goal[node] = 1
+        for i in range(-1, neighbours.shape[0]):
+            other = near if i < 0 else neighbours[i]
+            if i >= 0 and other == near:
+                continue
+            into = d if i < 0 else dists[i]
+            if i >= 0:
+                counters[MOTIONS] += 1
+                if not _motion(steer_params, collision_args, poses[other], new, step, rotation_radius, counters):
+                    continue
+            e_to[n_edges] = node
+            e_cost[n_edges] = into
+            e_next[n_edges] = e_head[other]
+            e_head[other] = n_edges
+            n_edges += 1
+            if g[other] + into < lmc[node]:
+                lmc[node] = g[other] + into
+                parent[node] = other
+            out = into
+            if not symmetric:
+                out = _distance(new, poses[other], steer_params, counters)
+                counters[MOTIONS] += 1
+                if not (math.isfinite(out) and _motion(steer_params, collision_args, new, poses[other], step,
+                                                       rotation_radius, counters)):
+                    continue
+            e_to[n_edges] = other
+            e_cost[n_edges] = out
+            e_next[n_edges] = e_head[node]
+            e_head[node] = n_edges
+            n_edges += 1
+        if math.isfinite(lmc[node]):
+            if h_size >= h_keys.shape[0]:
+                h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
+                h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
+            h_size = _heap_push(h_keys, h_items, h_size, lmc[node] + heuristic[node], node)
+        # replanning: make the promising vertices consistent, least key first (never cut short by the clock, so
+        # that the returned path is consistent)
+        while h_size > 0 and h_keys[0] < best_cost:
+            key, v = h_keys[0], h_items[0]
+            h_size = _heap_pop(h_keys, h_items, h_size)
+            if g[v] == lmc[v] or key != lmc[v] + heuristic[v]:
+                continue  # a stale entry
+            g[v] = lmc[v]
+            if is_goal[v] and g[v] < best_cost:
+                best_node, best_cost = v, g[v]
+                n_progress = _record(progress, n_progress, began, best_cost)
+            e = e_head[v]
+            while e >= 0:
+                w = e_to[e]
+                through = g[v] + e_cost[e]
+                if through < lmc[w] - 1e-12 * max(1.0, through):
+                    lmc[w] = through
+                    parent[w] = v
+                    if h_size >= h_keys.shape[0]:
+                        h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
+                        h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
+                    h_size = _heap_push(h_keys, h_items, h_size, through + heuristic[w], w)
+                e = e_next[e]
+    counters[NODES] = count
+    counters[BEST] = best_node
+    counters[PROGRESS] = n_progress
+    counters[ITERATIONS] = iterations
+    counters[SAMPLES] = samples
+    counters[EDGES] = n_edges
+    return poses, parent, g
