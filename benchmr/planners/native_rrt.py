@@ -38,6 +38,7 @@ import os
 import re
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -54,8 +55,10 @@ from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, Wayp
 from benchmr.planners.rrt_core import (
     BEST,
     COLLISION_TICKS,
+    COUNTERS,
     FULL,
     ITERATIONS,
+    MOTIONS,
     NODES,
     PROGRESS,
     SAMPLES,
@@ -77,9 +80,16 @@ RECORDED_SAMPLES = 64
 
 
 class NativeBackend(Backend):
-    """benchmr's compiled code; calibrates the compiled clock in the parent, so children inherit the rate."""
+    """benchmr's compiled code; calibrates the compiled clock in the parent, so children inherit the rate.
+
+    Args:
+        planner: makes the planner whose compiled loop :meth:`prepare_problem` loads (default :class:`NativeRRT`).
+    """
 
     name = "native"
+
+    def __init__(self, planner: Callable[[], NativeRRT] | None = None) -> None:
+        self._planner = planner
 
     def prepare_parent(self) -> None:
         """Calibrate the clock and compile (or load) the loop for straight-line steering and a point on a grid."""
@@ -94,7 +104,7 @@ class NativeBackend(Backend):
         child does not: a hook for the run's parent (the first compile of a pair takes ~10-20 s)."""
         if isinstance(steer, CompiledSteer):
             problem = Problem(scenario, steer, scenario.collision_checker, PathLength(), 1.0, motion_check_step, 0)
-            NativeRRT().warm_up(problem)
+            (self._planner or NativeRRT)().warm_up(problem)
 
 
 NATIVE_CLOCK = NativeBackend()
@@ -220,6 +230,10 @@ class NativeRRT(Planner):
         self.rewire_factor = 1.1
         #: the first :data:`RECORDED_SAMPLES` state samples of the last solve, ``(n, 3)``, in the order drawn
         self.last_samples = np.zeros((0, 3))
+        #: what the compiled loop of the last solve returned: ``(poses, parent, cost, ...)``, and the index of the
+        #: node its path ends at (-1: none) (for checks)
+        self.last_tree: tuple = ()
+        self.last_best = -1
 
     def check_compatible(self, steer: SteerFunction) -> None:
         refusal = geometric_refusal(steer, self.name)
@@ -255,32 +269,44 @@ class NativeRRT(Planner):
         objective = problem.objective
         threshold = -math.inf if objective.cost_threshold is None else float(objective.cost_threshold)
         rate = cycles.calibrate()
-        grower = specialized_grow(steer, collision)
+        core = specialized_core(steer, collision)
         metric = problem.steer.nearest_metric
         radius = float(metric.turning_radius or 0.0) if metric.kind in ("dubins", "reeds_shepp") else 0.0
         # an inexact Dubins / Reeds-Shepp metric is a lower bound of the steer distance (CC, HC): a cheap filter
         bound_kind = 0 if metric.exact or radius == 0.0 else {"dubins": 1, "reeds_shepp": 2}.get(metric.kind, 0)
         halton = self.sampler == "halton"
         offset = seed_offset(problem.seed) if halton else 0
+        head = (steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
+                problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias)
+        nearest = (radius, float(problem.steer.heading_weight), bound_kind, np.array([radius]))
 
         def call(limit_s: float, capacity: int) -> tuple[np.ndarray, ...]:
             progress = np.zeros((MAX_PROGRESS if capacity > 2 else 1, 2))
-            counters = np.zeros(10, dtype=np.int64)
+            counters = np.zeros(COUNTERS, dtype=np.int64)
             drawn = np.zeros((RECORDED_SAMPLES if capacity > 2 else 0, 3))
-            poses, parent, cost = grower(
-                steer.params, problem.steer.symmetric, collision.args, start, goal, bounds, tolerance,
-                problem.motion_check_step, problem.rotation_radius, extension, self.goal_bias, self.star,
-                self.rewire_factor, radius, float(problem.steer.heading_weight), bound_kind, np.array([radius]),
-                int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, halton, offset,
-                capacity, progress, counters, drawn)
-            return poses, parent, cost, progress, counters, drawn
+            clock = (int(limit_s * rate), objective.stop_at_first_solution, threshold, problem.seed, halton, offset,
+                     capacity, progress, counters, drawn)
+            tree = self._grow(core, head, nearest, clock)
+            self.last_tree = tree
+            return tree[0], tree[1], tree[2], progress, counters, drawn
 
         return call
+
+    def _grow(self, core: Any, head: tuple, nearest: tuple, clock: tuple) -> tuple:
+        """One call of the compiled loop of ``core`` (:func:`specialized_core`): ``head`` (steer, collision,
+        problem, extension, goal bias), ``nearest`` (the lower bounds' radius, heading weight and metric) and
+        ``clock`` (time limit, stop rule, seed, sampler, capacity and the output arrays) as :func:`rrt_core.grow`
+        takes them; returns its tree, ``(poses, parent, cost, ...)``."""
+        return core.grow(*head, self.star, self.rewire_factor, *nearest, *clock)
 
     def extension(self, problem: Problem) -> float:
         """The extension length (m): ``range``, or 0.2 × the diagonal of the environment's bounds."""
         box = problem.scenario.environment.bounds
         return self.range or 0.2 * math.hypot(box.x_max - box.x_min, box.y_max - box.y_min)
+
+    def _counted(self, counters: np.ndarray) -> str:
+        """What this planner adds to the message's counts (``, ...``)."""
+        return ""
 
     def warm_up(self, problem: Problem) -> None:
         """Compile (or load from numba's cache) the compiled loop for ``problem``'s kernels; plans nothing."""
@@ -299,7 +325,7 @@ class NativeRRT(Planner):
         planning_time = time.perf_counter() - started
         self.last_samples = drawn[: min(int(counters[SAMPLES]), RECORDED_SAMPLES)].copy()
 
-        best = int(counters[BEST])
+        best = self.last_best = int(counters[BEST])
         status: PlanStatus = "failed"
         waypoints = np.zeros((0, 3))
         path_cost: float | None = None
@@ -309,7 +335,8 @@ class NativeRRT(Planner):
                 chain.append(int(parent[chain[-1]]))
             waypoints = poses[chain[::-1]].copy()
             status, path_cost = "exact", float(cost[best])
-        message = f"{counters[ITERATIONS]} iterations, {counters[NODES]} nodes, {counters[SAMPLES]} state samples"
+        message = (f"{counters[ITERATIONS]} iterations, {counters[NODES]} nodes, {counters[SAMPLES]} state samples, "
+                   f"{counters[MOTIONS]} motions checked{self._counted(counters)}")
         if self.sampler == "halton":
             message += f"; sampler halton, index offset {seed_offset(problem.seed)} (from seed {problem.seed})"
         if counters[FULL]:

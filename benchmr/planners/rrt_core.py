@@ -525,8 +525,8 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
     first or a cheaper node than the representative of its witness (the nearest witness, a new one when farther
     than ``pruning_radius``); the replaced representative becomes inactive and leaves the index, and inactive
     leaves are pruned up the tree. The best goal node is kept (its path stays in the arrays). Arguments as
-    :func:`grow`; returns ``(poses, parent, cost, active, witness_rep)`` (``active`` 1 for active nodes, 2 for
-    pruned ones, 0 for inactive; the representative of each witness)."""
+    :func:`grow`; returns ``(poses, parent, cost, active, witness_rep, witness_poses)`` (``active`` 1 for active
+    nodes, 0 for inactive ones, 2 for pruned ones; the representative of each witness, and where it is)."""
     np.random.seed(seed)
     began = cycles.ticks()
     capacity = min(max_nodes, FIRST_CAPACITY)
@@ -659,7 +659,7 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
     counters[SAMPLES] = samples
     counters[ACTIVE] = n_active
     counters[WITNESSES] = n_witnesses
-    return poses, parent, cost, active[:count].copy(), w_rep[:n_witnesses].copy()
+    return poses, parent, cost, active[:count].copy(), w_rep[:n_witnesses].copy(), w_poses[:n_witnesses].copy()
 
 
 @njit(cache=True)
