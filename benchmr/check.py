@@ -197,6 +197,8 @@ def _solve_in_child(planner: Planner, steer: SteerFunction, objective: Objective
 
     # compile the motion check's kernels here, before the fork, as a run does (the solve's time is checked)
     MotionChecker(steer, scenario.collision_checker, 0.05, 0.0).warm_up(np.asarray(scenario.start, dtype=float))
+    for backend in backends:  # and the planner's loop for this steer function, as a run's parent does
+        backend.prepare_problem(scenario, steer, 0.05)
 
     def target() -> tuple[PlanResult, float, Any]:
         for backend in backends:

@@ -17,10 +17,14 @@ makes it cheaper and the motion new→node is free, and the saving is passed dow
 distances (path lengths) along the tree, so the best cost never increases. It plans until the time limit (or the
 objective's stop rule) and records each improvement.
 
-Nearest neighbours are exact by the steer distance: the nodes are visited in order of a lower bound of it,
-max(‖Δp‖, r·|Δθ|) + w·|Δθ| (r the turning radius of the steer function's Dubins or Reeds-Shepp nearest metric,
-which bounds its curvature, else 0; w its distance's heading weight), until the bound reaches the best (k-th
-best) distance found; valid because every steer distance is the length of a curve (plus w·|Δθ|). For the CC and
+The tree's arrays start at 256 nodes and double as it grows (a run pays for the nodes it adds, not for
+``max_nodes``). Nearest neighbours are exact by the steer distance: the nodes sit in a bucket grid on (x, y) over
+the environment's bounds (it doubles its side as the tree grows, ≤ 4 nodes a bucket on average), searched in rings
+of buckets around the query until the Euclidean distance to the unvisited buckets reaches the best (k-th best)
+distance found; inside, a node is skipped when a lower bound of its steer distance, max(‖Δp‖, r·|Δθ|) + w·|Δθ| (r
+the turning radius of the steer function's Dubins or Reeds-Shepp nearest metric, which bounds its curvature, else
+0; w its distance's heading weight), already reaches it; valid because every steer distance is the length of a
+curve (plus w·|Δθ|), never shorter than the straight line. For the CC and
 HC steer functions, whose Dubins or Reeds-Shepp metric of radius 1/κ is a lower bound of their length, a node
 whose metric distance already reaches that best is skipped without computing its steer distance.
 ``steer_calls`` counts every distance, extension and curve computed; ``steer_time`` and ``collision_time`` are
