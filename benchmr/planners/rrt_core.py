@@ -199,6 +199,10 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
         return found[:0], dists[:0]
     c0 = _cell(query[0], query[1], bounds, side)
     ci, cj = c0 % side, c0 // side
+    # the nodes of the visited buckets whose lower bound is below the k-th best, not yet measured
+    cand_lb = np.empty(64)
+    cand_node = np.empty(64, dtype=np.int64)
+    n_cand = 0
     r = 0
     while True:
         for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
@@ -208,23 +212,57 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
                     continue
                 node = cell_head[j * side + i]
                 while node >= 0:
-                    bound = dists[k - 1] if size == k else limit
-                    if lower_bound(poses[node], query, radius, heading_weight) < bound and (
-                            metric == 0 or metric_bound(metric, poses[node], query, metric_params) < bound):
-                        d = _distance(poses[node], query, params, counters)
-                        if d < bound:
-                            m = size if size < k else k - 1
-                            while m > 0 and (dists[m - 1] > d or (dists[m - 1] == d and found[m - 1] > node)):
-                                dists[m] = dists[m - 1]
-                                found[m] = found[m - 1]
-                                m -= 1
-                            dists[m] = d
-                            found[m] = node
-                            if size < k:
-                                size += 1
+                    lb = lower_bound(poses[node], query, radius, heading_weight)
+                    if lb < (dists[k - 1] if size == k else limit):
+                        if n_cand == cand_lb.shape[0]:
+                            cand_lb = grown_floats(cand_lb, 2 * n_cand)
+                            cand_node = grown_ints(cand_node, 2 * n_cand, -1)
+                        cand_lb[n_cand] = lb
+                        cand_node[n_cand] = node
+                        n_cand += 1
                     node = cell_next[node]
-        best = dists[k - 1] if size == k else limit
-        if _ring_bound(query, bounds, side, ci, cj, r) >= best:
+        ring = _ring_bound(query, bounds, side, ci, cj, r)
+        # every node not yet visited has a lower bound >= ring: measure the candidates below it, least bound first
+        order = np.argsort(cand_lb[:n_cand])
+        rest = n_cand
+        for o in range(n_cand):
+            lb = cand_lb[order[o]]
+            bound = dists[k - 1] if size == k else limit
+            if lb >= bound:
+                rest = o
+                break
+            if lb >= ring:
+                rest = o
+                break
+            node = cand_node[order[o]]
+            if metric != 0 and metric_bound(metric, poses[node], query, metric_params) >= bound:
+                continue
+            d = _distance(poses[node], query, params, counters)
+            if d < bound:
+                m = size if size < k else k - 1
+                while m > 0 and (dists[m - 1] > d or (dists[m - 1] == d and found[m - 1] > node)):
+                    dists[m] = dists[m - 1]
+                    found[m] = found[m - 1]
+                    m -= 1
+                dists[m] = d
+                found[m] = node
+                if size < k:
+                    size += 1
+        # keep the candidates at or above the ring's bound (and below the k-th best) for the next ring
+        bound = dists[k - 1] if size == k else limit
+        kept = 0
+        if rest < n_cand:
+            left = order[rest:n_cand]
+            lbs = cand_lb[left]
+            nodes = cand_node[left]
+            for o in range(lbs.shape[0]):
+                if lbs[o] >= bound:
+                    break
+                cand_lb[kept] = lbs[o]
+                cand_node[kept] = nodes[o]
+                kept += 1
+        n_cand = kept
+        if ring >= bound:
             break
         r += 1
     return found[:size], dists[:size]
