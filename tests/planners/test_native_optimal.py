@@ -21,8 +21,12 @@ from benchmr.planners.native_rrt import NativeRRT, specialized_core
 from benchmr.robots import point_robot
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.steering.base import CompiledSteer
+from benchmr.steering.cc_dubins import CCDubinsSteer
 from benchmr.steering.cc_reeds_shepp import CCReedsSheppSteer
+from benchmr.steering.dubins import DubinsSteer
+from benchmr.steering.hc_reeds_shepp import HCReedsSheppSteer
 from benchmr.steering.linear import LinearSteer
+from benchmr.steering.posq import PosqSteer
 from benchmr.steering.reeds_shepp import ReedsSheppSteer
 
 
@@ -143,3 +147,16 @@ def test_halton_sampling_and_bad_parameters() -> None:
         NativeSST(pruning_radius=0.0)
     with pytest.raises(ValueError, match="rewire_factor"):
         NativeRRTSharp(rewire_factor=0.5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("steer", [DubinsSteer(4.0), CCDubinsSteer(kappa=0.25), HCReedsSheppSteer(kappa=0.25),
+                                   PosqSteer(), LinearSteer()],
+                         ids=["dubins", "cc_dubins", "hc_reeds_shepp", "posq", "linear"])
+@pytest.mark.parametrize("planner", [NativeRRTSharp(max_nodes=600), NativeSST(max_nodes=3000)],
+                         ids=["rrt_sharp", "sst"])
+def test_every_steer_function_plans_collision_free_paths(steer: CompiledSteer, planner: NativeRRT) -> None:
+    problem = _walled(steer, seed=1)
+    result = planner.solve(problem)
+    _check_path(result, problem)
+    _never_worse(result)
