@@ -30,6 +30,10 @@ from benchmr.steering.reeds_shepp import reeds_shepp_distance
 
 # counters[...] slots returned by the compiled loop (SAMPLES: the state samples drawn, goal-bias draws left out)
 NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL, SAMPLES = range(10)
+# further slots of SST and RRT#: motions (edges) checked, SST's active nodes and witnesses, RRT#'s graph edges
+MOTIONS, ACTIVE, WITNESSES, EDGES = range(10, 14)
+#: the length of ``counters``
+COUNTERS = 14
 
 
 @njit(cache=True)
@@ -103,42 +107,203 @@ def metric_bound(kind: int, a: np.ndarray, b: np.ndarray, metric_params: np.ndar
     return 0.0
 
 
+#: the first side of the bucket grid (cells per side) and the largest; the grid doubles its side when the nodes
+#: outnumber MAX_PER_CELL per cell
+FIRST_SIDE, LAST_SIDE, MAX_PER_CELL = 4, 1024, 4
+#: rows of a tree's arrays before the first doubling
+FIRST_CAPACITY = 256
+
+
+@njit(cache=True)
+def _cell(x: float, y: float, bounds: np.ndarray, side: int) -> int:
+    """The bucket of position (x, y) (m) in a ``side`` × ``side`` grid over ``bounds``; positions outside the bounds
+    fall in the nearest border bucket (clamping is 1-Lipschitz, so the ring bounds below stay lower bounds)."""
+    i = int((x - bounds[0]) / (bounds[2] - bounds[0]) * side) if bounds[2] > bounds[0] else 0
+    j = int((y - bounds[1]) / (bounds[3] - bounds[1]) * side) if bounds[3] > bounds[1] else 0
+    return min(max(j, 0), side - 1) * side + min(max(i, 0), side - 1)
+
+
+@njit(cache=True)
+def index_insert(node: int, poses: np.ndarray, bounds: np.ndarray, side: int, cell_head: np.ndarray,
+                 cell_next: np.ndarray) -> None:
+    """Put ``node`` into its bucket (a singly linked list: ``cell_head`` per bucket, ``cell_next`` per node)."""
+    c = _cell(poses[node, 0], poses[node, 1], bounds, side)
+    cell_next[node] = cell_head[c]
+    cell_head[c] = node
+
+
+@njit(cache=True)
+def index_remove(node: int, poses: np.ndarray, bounds: np.ndarray, side: int, cell_head: np.ndarray,
+                 cell_next: np.ndarray) -> None:
+    """Take ``node`` out of its bucket (SST's pruned and inactive nodes leave the index)."""
+    c = _cell(poses[node, 0], poses[node, 1], bounds, side)
+    if cell_head[c] == node:
+        cell_head[c] = cell_next[node]
+        return
+    n = cell_head[c]
+    while n >= 0:
+        if cell_next[n] == node:
+            cell_next[n] = cell_next[node]
+            return
+        n = cell_next[n]
+
+
+@njit(cache=True)
+def index_rebuild(poses: np.ndarray, members: np.ndarray, bounds: np.ndarray, side: int,
+                  cell_next: np.ndarray) -> np.ndarray:
+    """A new ``cell_head`` of a ``side`` × ``side`` grid holding the nodes ``members`` (``cell_next`` rewritten)."""
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    for node in members:
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+    return cell_head
+
+
+@njit(cache=True)
+def _ring_bound(query: np.ndarray, bounds: np.ndarray, side: int, ci: int, cj: int, r: int) -> float:
+    """The Euclidean distance (m) from ``query`` (clamped into the bounds) to any bucket outside the block of
+    buckets within Chebyshev distance ``r`` of bucket (ci, cj); inf when that block covers the grid."""
+    if ci - r <= 0 and cj - r <= 0 and ci + r >= side - 1 and cj + r >= side - 1:
+        return math.inf
+    wx = (bounds[2] - bounds[0]) / side
+    wy = (bounds[3] - bounds[1]) / side
+    x = min(max(query[0], bounds[0]), bounds[2])
+    y = min(max(query[1], bounds[1]), bounds[3])
+    bound = math.inf
+    if ci - r > 0:
+        bound = min(bound, x - (bounds[0] + (ci - r) * wx))
+    if ci + r < side - 1:
+        bound = min(bound, bounds[0] + (ci + r + 1) * wx - x)
+    if cj - r > 0:
+        bound = min(bound, y - (bounds[1] + (cj - r) * wy))
+    if cj + r < side - 1:
+        bound = min(bound, bounds[1] + (cj + r + 1) * wy - y)
+    return max(bound, 0.0)
+
+
+@njit(cache=True)
+def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, params: np.ndarray, radius: float,
+               heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray, side: int,
+               cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> tuple:
+    """The (at most) ``k`` indexed nodes nearest to ``query`` by steer distance node→query with a distance below
+    ``limit`` (m; inf: no limit): (indices, distances), ascending; exact.
+
+    The buckets are visited in rings of growing Chebyshev radius around the query's bucket; the search stops when
+    the Euclidean distance to the unvisited buckets reaches the k-th best distance found (every steer distance is
+    at least the Euclidean distance of the positions). In a bucket, a node whose :func:`lower_bound` (or
+    :func:`metric_bound`) reaches the k-th best is skipped without computing its steer distance.
+    """
+    found = np.full(max(k, 0), -1, dtype=np.int64)
+    dists = np.full(max(k, 0), np.inf)
+    size = 0
+    if k <= 0:
+        return found[:0], dists[:0]
+    c0 = _cell(query[0], query[1], bounds, side)
+    ci, cj = c0 % side, c0 // side
+    # the nodes of the visited buckets whose lower bound is below the k-th best, not yet measured
+    cand_lb = np.empty(64)
+    cand_node = np.empty(64, dtype=np.int64)
+    n_cand = 0
+    r = 0
+    while True:
+        for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
+            step = 1 if (j == cj - r or j == cj + r) else 2 * r  # inside the ring: smaller rings saw it
+            for i in range(ci - r, ci + r + 1, max(step, 1)):
+                if i < 0 or i >= side:
+                    continue
+                node = cell_head[j * side + i]
+                while node >= 0:
+                    lb = lower_bound(poses[node], query, radius, heading_weight)
+                    if lb < (dists[k - 1] if size == k else limit):
+                        if n_cand == cand_lb.shape[0]:
+                            cand_lb = grown_floats(cand_lb, 2 * n_cand)
+                            cand_node = grown_ints(cand_node, 2 * n_cand, -1)
+                        cand_lb[n_cand] = lb
+                        cand_node[n_cand] = node
+                        n_cand += 1
+                    node = cell_next[node]
+        ring = _ring_bound(query, bounds, side, ci, cj, r)
+        # every node not yet visited has a lower bound >= ring: measure the candidates below it, least bound first
+        order = np.argsort(cand_lb[:n_cand])
+        rest = n_cand
+        for o in range(n_cand):
+            lb = cand_lb[order[o]]
+            bound = dists[k - 1] if size == k else limit
+            if lb >= bound:
+                rest = o
+                break
+            if lb >= ring:
+                rest = o
+                break
+            node = cand_node[order[o]]
+            if metric != 0 and metric_bound(metric, poses[node], query, metric_params) >= bound:
+                continue
+            d = _distance(poses[node], query, params, counters)
+            if d < bound:
+                m = size if size < k else k - 1
+                while m > 0 and (dists[m - 1] > d or (dists[m - 1] == d and found[m - 1] > node)):
+                    dists[m] = dists[m - 1]
+                    found[m] = found[m - 1]
+                    m -= 1
+                dists[m] = d
+                found[m] = node
+                if size < k:
+                    size += 1
+        # keep the candidates at or above the ring's bound (and below the k-th best) for the next ring
+        bound = dists[k - 1] if size == k else limit
+        kept = 0
+        if rest < n_cand:
+            left = order[rest:n_cand]
+            lbs = cand_lb[left]
+            nodes = cand_node[left]
+            for o in range(lbs.shape[0]):
+                if lbs[o] >= bound:
+                    break
+                cand_lb[kept] = lbs[o]
+                cand_node[kept] = nodes[o]
+                kept += 1
+        n_cand = kept
+        if ring >= bound:
+            break
+        r += 1
+    return found[:size], dists[:size]
+
+
 @njit(cache=True)
 def k_nearest(poses: np.ndarray, count: int, query: np.ndarray, k: int, params: np.ndarray, radius: float,
-              heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray,
-              counters: np.ndarray) -> tuple:
-    """The ``k`` nodes nearest to ``query`` by steer distance node→query: (indices, distances), ascending; exact.
+              heading_weight: float, metric: int, metric_params: np.ndarray, counters: np.ndarray) -> tuple:
+    """The ``k`` of the first ``count`` nodes nearest to ``query`` by steer distance node→query: (indices,
+    distances), ascending; exact (:func:`near_nodes` over a bucket grid of these nodes, built for this query)."""
+    bounds = np.array([poses[:count, 0].min(), poses[:count, 1].min(), poses[:count, 0].max(),
+                       poses[:count, 1].max()]) if count > 0 else np.array([0.0, 0.0, 1.0, 1.0])
+    side = FIRST_SIDE
+    while side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+        side *= 2
+    cell_next = np.empty(count, dtype=np.int64)
+    cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
+    return near_nodes(poses, query, min(k, count), math.inf, params, radius, heading_weight, metric,
+                      metric_params, bounds, side, cell_head, cell_next, counters)
 
-    Nodes are visited in order of :func:`lower_bound` (``bounds`` is scratch space of at least ``count``) and the
-    search stops once the bound reaches the k-th best distance found; a node whose :func:`metric_bound` already
-    reaches it is skipped without computing its steer distance.
-    """
-    k = min(k, count)
-    for i in range(count):
-        bounds[i] = lower_bound(poses[i], query, radius, heading_weight)
-    order = np.argsort(bounds[:count])
-    found = np.full(k, -1, dtype=np.int64)
-    dists = np.full(k, np.inf)
-    size = 0
-    for i in order:
-        bound = dists[k - 1] if size == k else math.inf
-        if bounds[i] >= bound:
-            break
-        if metric != 0 and metric_bound(metric, poses[i], query, metric_params) >= bound:
-            continue
-        d = _distance(poses[i], query, params, counters)
-        if d >= bound:
-            continue
-        j = size if size < k else k - 1
-        while j > 0 and dists[j - 1] > d:
-            dists[j] = dists[j - 1]
-            found[j] = found[j - 1]
-            j -= 1
-        dists[j] = d
-        found[j] = i
-        if size < k:
-            size += 1
-    return found[:size], dists[:size]
+
+@njit(cache=True)
+def grown_rows(a: np.ndarray, capacity: int) -> np.ndarray:
+    """``a`` (n × 3 floats) copied into a larger array of ``capacity`` rows (amortised doubling)."""
+    b = np.zeros((capacity, a.shape[1]))
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def grown_floats(a: np.ndarray, capacity: int) -> np.ndarray:
+    b = np.zeros(capacity)
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def grown_ints(a: np.ndarray, capacity: int, fill: int) -> np.ndarray:
+    b = np.full(capacity, fill, dtype=np.int64)
+    b[: a.shape[0]] = a
+    return b
 
 
 @njit(cache=True)
@@ -195,24 +360,31 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
          goal_bias: float, star: bool, rewire_factor: float, radius: float, heading_weight: float, metric: int,
          metric_params: np.ndarray,
          limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool, halton_offset: int,
-         poses: np.ndarray, parent: np.ndarray, cost: np.ndarray, progress: np.ndarray, counters: np.ndarray,
-         drawn: np.ndarray) -> None:
+         max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray) -> tuple:
     """Grow the tree from ``start`` until ``limit_ticks`` of the time-stamp counter have passed (or the stop rule,
-    or the arrays are full). Fills ``poses``/``parent``/``cost`` (the tree), ``progress`` rows (ticks since the
-    start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with the
-    first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``)."""
+    or ``max_nodes`` nodes); returns the tree ``(poses, parent, cost)`` (the first ``counters[NODES]`` rows hold
+    it; the arrays start at :data:`FIRST_CAPACITY` rows and double as needed). Fills ``progress`` rows (ticks since
+    the start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with
+    the first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``).
+    Nearest neighbours come from a bucket grid on (x, y) over ``bounds`` (:func:`near_nodes`)."""
     np.random.seed(seed)
     began = cycles.ticks()
-    capacity = poses.shape[0]
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    cost = np.zeros(capacity)
     first_child = np.full(capacity, -1, dtype=np.int64)
     next_sibling = np.full(capacity, -1, dtype=np.int64)
     stack = np.empty(capacity, dtype=np.int64)
-    scratch = np.empty(capacity)
     goals = np.empty(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
     n_goals = 0
     poses[0] = start
     parent[0] = -1
     cost[0] = 0.0
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
     count = 1
     best_node, best_cost = -1, math.inf
     n_progress = 0
@@ -231,8 +403,21 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         if best_node >= 0 and (stop_at_first or not star or best_cost <= cost_threshold):
             break
         if count >= capacity:
-            counters[FULL] = 1
-            break
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            cost = grown_floats(cost, capacity)
+            first_child = grown_ints(first_child, capacity, -1)
+            next_sibling = grown_ints(next_sibling, capacity, -1)
+            stack = np.empty(capacity, dtype=np.int64)
+            goals = grown_ints(goals, capacity, -1)
+            cell_next = grown_ints(cell_next, capacity, -1)
+        if side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+            side *= 2
+            cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
         iterations += 1
         if np.random.random() < goal_bias:
             query[:] = goal
@@ -241,8 +426,8 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             draw_pose(query, bounds, halton, halton_offset + samples)
             if samples <= drawn.shape[0]:
                 drawn[samples - 1] = query
-        found, dists = k_nearest(poses, count, query, 1, steer_params, radius, heading_weight, metric,
-                                 metric_params, scratch, counters)
+        found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, side, cell_head, cell_next, counters)
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
             continue
         near, d = found[0], dists[0]
@@ -256,6 +441,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             d = _distance(poses[near], new, steer_params, counters)
         else:
             new[:] = query
+        counters[MOTIONS] += 1
         if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius,
                        counters):
             continue
@@ -263,8 +449,9 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         chosen, chosen_cost = near, cost[near] + d
         if star and count > 1:
             k = math.ceil(k_rrt * math.log(count + 1.0))
-            neighbours, dists = k_nearest(poses, count, new, k, steer_params, radius, heading_weight, metric,
-                                          metric_params, scratch, counters)
+            neighbours, dists = near_nodes(poses, new, min(k, count), math.inf, steer_params, radius,
+                                           heading_weight, metric, metric_params, bounds, side, cell_head,
+                                           cell_next, counters)
             through = np.empty(neighbours.shape[0])
             for i in range(neighbours.shape[0]):
                 through[i] = cost[neighbours[i]] + dists[i]
@@ -297,6 +484,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             _link(node, chosen, parent, first_child, next_sibling)
             cost[node] = chosen_cost
             count += 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
         if _reaches_goal(new, goal, tolerance[0], tolerance[1]):
             goals[n_goals] = node
             n_goals += 1
@@ -313,3 +501,413 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     counters[PROGRESS] = n_progress
     counters[ITERATIONS] = iterations
     counters[SAMPLES] = samples
+    return poses, parent, cost
+
+
+@njit(cache=True)
+def _best_within(poses: np.ndarray, cost: np.ndarray, query: np.ndarray, limit: float, params: np.ndarray,
+                 radius: float, heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray,
+                 side: int, cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> int:
+    """SST's best-first selection: the indexed node of least cost whose steer distance node→``query`` is below
+    ``limit`` (m), or -1 when there is none."""
+    best, best_cost = -1, math.inf
+    c0 = _cell(query[0], query[1], bounds, side)
+    ci, cj = c0 % side, c0 // side
+    r = 0
+    while True:
+        for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
+            step = 1 if (j == cj - r or j == cj + r) else 2 * r
+            for i in range(ci - r, ci + r + 1, max(step, 1)):
+                if i < 0 or i >= side:
+                    continue
+                node = cell_head[j * side + i]
+                while node >= 0:
+                    if cost[node] < best_cost and lower_bound(poses[node], query, radius, heading_weight) < limit \
+                            and (metric == 0 or metric_bound(metric, poses[node], query, metric_params) < limit) \
+                            and _distance(poses[node], query, params, counters) < limit:
+                        best, best_cost = node, cost[node]
+                    node = cell_next[node]
+        if _ring_bound(query, bounds, side, ci, cj, r) >= limit:
+            break
+        r += 1
+    return best
+
+
+@njit(cache=True)
+def _record(progress: np.ndarray, n_progress: int, began: int, best_cost: float) -> int:
+    if n_progress < progress.shape[0]:
+        progress[n_progress, 0] = cycles.ticks() - began
+        progress[n_progress, 1] = best_cost
+        n_progress += 1
+    return n_progress
+
+
+@njit(cache=True)
+def _side_for(count: int, side: int) -> int:
+    """The bucket grid's side for ``count`` indexed nodes (only grows)."""
+    while side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+        side *= 2
+    return side
+
+
+@njit(cache=True)
+def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray, goal: np.ndarray,
+             bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float, extension: float,
+             goal_bias: float, radius: float, heading_weight: float, metric: int, metric_params: np.ndarray,
+             limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool,
+             halton_offset: int, max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray,
+             selection_radius: float, pruning_radius: float) -> tuple:
+    """SST (Li, Littlefield & Bekris 2016) as OMPL's geometric ``SST``: each iteration selects, among the active
+    nodes within ``selection_radius`` (m, steer distance) of a sample, the one of least cost (else the nearest),
+    extends from it towards the sample by at most ``extension`` (m), and keeps the new node only when it is the
+    first or a cheaper node than the representative of its witness (the nearest witness, a new one when farther
+    than ``pruning_radius``); the replaced representative becomes inactive and leaves the index, and inactive
+    leaves are pruned up the tree. The best goal node is kept (its path stays in the arrays). Arguments as
+    :func:`grow`; returns ``(poses, parent, cost, active, witness_rep, witness_poses)`` (``active`` 1 for active
+    nodes, 0 for inactive ones, 2 for pruned ones; the representative of each witness, and where it is)."""
+    np.random.seed(seed)
+    began = cycles.ticks()
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    cost = np.zeros(capacity)
+    children = np.zeros(capacity, dtype=np.int64)
+    active = np.zeros(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    w_capacity = capacity
+    w_poses = np.zeros((w_capacity, 3))
+    w_rep = np.full(w_capacity, -1, dtype=np.int64)
+    w_next = np.full(w_capacity, -1, dtype=np.int64)
+    w_side = FIRST_SIDE
+    w_head = np.full(w_side * w_side, -1, dtype=np.int64)
+    poses[0] = start
+    active[0] = 1
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
+    w_poses[0] = start
+    w_rep[0] = 0
+    index_insert(0, w_poses, bounds, w_side, w_head, w_next)
+    count, n_active, n_witnesses = 1, 1, 1
+    best_node, best_cost = -1, math.inf
+    n_progress = 0
+    query = np.empty(3)
+    one = np.empty(1)
+    iterations = 0
+    samples = 0
+    if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
+        best_node, best_cost = 0, 0.0
+    while True:
+        if cycles.ticks() - began >= limit_ticks:
+            break
+        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+            break
+        if count >= capacity:
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            cost = grown_floats(cost, capacity)
+            children = grown_ints(children, capacity, 0)
+            active = grown_ints(active, capacity, 0)
+            cell_next = grown_ints(cell_next, capacity, -1)
+        if n_witnesses >= w_capacity:
+            w_capacity *= 2
+            w_poses = grown_rows(w_poses, w_capacity)
+            w_rep = grown_ints(w_rep, w_capacity, -1)
+            w_next = grown_ints(w_next, w_capacity, -1)
+        if _side_for(n_active, side) != side:
+            side = _side_for(n_active, side)
+            cell_head = index_rebuild(poses, np.nonzero(active[:count] == 1)[0], bounds, side, cell_next)
+        if _side_for(n_witnesses, w_side) != w_side:
+            w_side = _side_for(n_witnesses, w_side)
+            w_head = index_rebuild(w_poses, np.arange(n_witnesses), bounds, w_side, w_next)
+        iterations += 1
+        if np.random.random() < goal_bias:
+            query[:] = goal
+        else:
+            samples += 1
+            draw_pose(query, bounds, halton, halton_offset + samples)
+            if samples <= drawn.shape[0]:
+                drawn[samples - 1] = query
+        near = _best_within(poses, cost, query, selection_radius, steer_params, radius, heading_weight, metric,
+                            metric_params, bounds, side, cell_head, cell_next, counters)
+        if near < 0:
+            found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                      metric_params, bounds, side, cell_head, cell_next, counters)
+            if found.shape[0] == 0:
+                continue
+            near = found[0]
+        d = _distance(poses[near], query, steer_params, counters)
+        if not math.isfinite(d):
+            continue
+        new = poses[count]
+        if d > extension:
+            one[0] = extension / d
+            started = cycles.ticks()
+            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
+            counters[STEER_TICKS] += cycles.ticks() - started
+            counters[STEER_CALLS] += 1
+            d = _distance(poses[near], new, steer_params, counters)
+        else:
+            new[:] = query
+        counters[MOTIONS] += 1
+        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
+            continue
+        new_cost = cost[near] + d
+        found, dists = near_nodes(w_poses, new, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, w_side, w_head, w_next, counters)
+        if found.shape[0] == 0 or dists[0] > pruning_radius:
+            witness = n_witnesses
+            w_poses[witness] = new
+            w_rep[witness] = -1
+            index_insert(witness, w_poses, bounds, w_side, w_head, w_next)
+            n_witnesses += 1
+        else:
+            witness = found[0]
+        old = w_rep[witness]
+        if old >= 0 and new_cost >= cost[old]:
+            continue
+        node = count
+        parent[node] = near
+        cost[node] = new_cost
+        children[near] += 1
+        active[node] = 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+        count += 1
+        n_active += 1
+        w_rep[witness] = node
+        if new_cost < best_cost and _reaches_goal(new, goal, tolerance[0], tolerance[1]):
+            best_node, best_cost = node, new_cost
+            n_progress = _record(progress, n_progress, began, best_cost)
+        if old >= 0:
+            active[old] = 0
+            index_remove(old, poses, bounds, side, cell_head, cell_next)
+            n_active -= 1
+            while old > 0 and active[old] == 0 and children[old] == 0:
+                active[old] = 2
+                children[parent[old]] -= 1
+                old = parent[old]
+    counters[NODES] = count
+    counters[BEST] = best_node
+    counters[PROGRESS] = n_progress
+    counters[ITERATIONS] = iterations
+    counters[SAMPLES] = samples
+    counters[ACTIVE] = n_active
+    counters[WITNESSES] = n_witnesses
+    return poses, parent, cost, active[:count].copy(), w_rep[:n_witnesses].copy(), w_poses[:n_witnesses].copy()
+
+
+@njit(cache=True)
+def _heap_push(keys: np.ndarray, items: np.ndarray, size: int, key: float, item: int) -> int:
+    i = size
+    keys[i] = key
+    items[i] = item
+    while i > 0:
+        up = (i - 1) // 2
+        if keys[up] <= keys[i]:
+            break
+        keys[up], keys[i] = keys[i], keys[up]
+        items[up], items[i] = items[i], items[up]
+        i = up
+    return size + 1
+
+
+@njit(cache=True)
+def _heap_pop(keys: np.ndarray, items: np.ndarray, size: int) -> int:
+    """Remove the top (least key) of a heap of ``size``; returns the new size."""
+    size -= 1
+    keys[0] = keys[size]
+    items[0] = items[size]
+    i = 0
+    while True:
+        left, smallest = 2 * i + 1, i
+        if left < size and keys[left] < keys[smallest]:
+            smallest = left
+        if left + 1 < size and keys[left + 1] < keys[smallest]:
+            smallest = left + 1
+        if smallest == i:
+            return size
+        keys[smallest], keys[i] = keys[i], keys[smallest]
+        items[smallest], items[i] = items[i], items[smallest]
+        i = smallest
+
+
+@njit(cache=True)
+def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray,
+               goal: np.ndarray, bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float,
+               extension: float, goal_bias: float, radius: float, heading_weight: float, metric: int,
+               metric_params: np.ndarray, limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int,
+               halton: bool, halton_offset: int, max_nodes: int, progress: np.ndarray, counters: np.ndarray,
+               drawn: np.ndarray, rewire_factor: float) -> tuple:
+    """RRT# (Arslan & Tsiotras 2013) as OMPL's ``RRTsharp`` (k-nearest): each new vertex, extended from its
+    nearest as RRT does, is joined by checked edges (both ways) to its k = ⌈k_rrt·log n⌉ nearest vertices; its
+    one-step lookahead cost lmc is the least g(u) + c(u, v) over its in-edges. Replanning (a Dijkstra-like pass
+    over the graph) then makes every promising vertex consistent (g = lmc; promising: lmc plus a lower bound of
+    the cost to the goal region below the best goal cost), in order of that key. Arguments as :func:`grow`;
+    returns ``(poses, parent, g)``: each vertex's cost-to-come g (inf where not yet consistent)."""
+    np.random.seed(seed)
+    began = cycles.ticks()
+    capacity = min(max_nodes, FIRST_CAPACITY)
+    poses = np.zeros((capacity, 3))
+    parent = np.full(capacity, -1, dtype=np.int64)
+    g = np.full(capacity, np.inf)
+    lmc = np.full(capacity, np.inf)
+    heuristic = np.zeros(capacity)
+    is_goal = np.zeros(capacity, dtype=np.int64)
+    cell_next = np.full(capacity, -1, dtype=np.int64)
+    e_head = np.full(capacity, -1, dtype=np.int64)
+    e_capacity = 8 * capacity
+    e_next = np.full(e_capacity, -1, dtype=np.int64)
+    e_to = np.zeros(e_capacity, dtype=np.int64)
+    e_cost = np.zeros(e_capacity)
+    n_edges = 0
+    h_keys = np.zeros(capacity)
+    h_items = np.zeros(capacity, dtype=np.int64)
+    h_size = 0
+    side = FIRST_SIDE
+    cell_head = np.full(side * side, -1, dtype=np.int64)
+    poses[0] = start
+    g[0] = 0.0
+    lmc[0] = 0.0
+    index_insert(0, poses, bounds, side, cell_head, cell_next)
+    count = 1
+    best_node, best_cost = -1, math.inf
+    n_progress = 0
+    k_rrt = rewire_factor * math.e * (1.0 + 1.0 / 3.0)
+    query = np.empty(3)
+    one = np.empty(1)
+    iterations = 0
+    samples = 0
+    if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
+        is_goal[0] = 1
+        best_node, best_cost = 0, 0.0
+    while True:
+        if cycles.ticks() - began >= limit_ticks:
+            break
+        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+            break
+        if count >= capacity:
+            if capacity >= max_nodes:
+                counters[FULL] = 1
+                break
+            capacity = min(2 * capacity, max_nodes)
+            poses = grown_rows(poses, capacity)
+            parent = grown_ints(parent, capacity, -1)
+            g = grown_floats(g, capacity)
+            g[count:] = np.inf
+            lmc = grown_floats(lmc, capacity)
+            lmc[count:] = np.inf
+            heuristic = grown_floats(heuristic, capacity)
+            is_goal = grown_ints(is_goal, capacity, 0)
+            cell_next = grown_ints(cell_next, capacity, -1)
+            e_head = grown_ints(e_head, capacity, -1)
+        if side < LAST_SIDE and count > MAX_PER_CELL * side * side:
+            side = _side_for(count, side)
+            cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
+        iterations += 1
+        if np.random.random() < goal_bias:
+            query[:] = goal
+        else:
+            samples += 1
+            draw_pose(query, bounds, halton, halton_offset + samples)
+            if samples <= drawn.shape[0]:
+                drawn[samples - 1] = query
+        found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
+                                  metric_params, bounds, side, cell_head, cell_next, counters)
+        if found.shape[0] == 0 or not math.isfinite(dists[0]):
+            continue
+        near, d = found[0], dists[0]
+        new = poses[count]
+        if d > extension:
+            one[0] = extension / d
+            started = cycles.ticks()
+            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
+            counters[STEER_TICKS] += cycles.ticks() - started
+            counters[STEER_CALLS] += 1
+            d = _distance(poses[near], new, steer_params, counters)
+        else:
+            new[:] = query
+        counters[MOTIONS] += 1
+        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
+            continue
+        node = count
+        k = min(math.ceil(k_rrt * math.log(count + 1.0)), count)
+        neighbours, dists = near_nodes(poses, new, k, math.inf, steer_params, radius, heading_weight, metric,
+                                       metric_params, bounds, side, cell_head, cell_next, counters)
+        if n_edges + 2 * (neighbours.shape[0] + 1) > e_capacity:
+            e_capacity = 2 * e_capacity + 2 * (neighbours.shape[0] + 1)
+            e_next = grown_ints(e_next, e_capacity, -1)
+            e_to = grown_ints(e_to, e_capacity, 0)
+            e_cost = grown_floats(e_cost, e_capacity)
+        count += 1
+        index_insert(node, poses, bounds, side, cell_head, cell_next)
+        heuristic[node] = max(0.0, math.hypot(new[0] - goal[0], new[1] - goal[1]) - tolerance[0])
+        if _reaches_goal(new, goal, tolerance[0], tolerance[1]):
+            is_goal[node] = 1
+        for i in range(-1, neighbours.shape[0]):
+            other = near if i < 0 else neighbours[i]
+            if i >= 0 and other == near:
+                continue
+            into = d if i < 0 else dists[i]
+            if i >= 0:
+                counters[MOTIONS] += 1
+                if not _motion(steer_params, collision_args, poses[other], new, step, rotation_radius, counters):
+                    continue
+            e_to[n_edges] = node
+            e_cost[n_edges] = into
+            e_next[n_edges] = e_head[other]
+            e_head[other] = n_edges
+            n_edges += 1
+            if g[other] + into < lmc[node]:
+                lmc[node] = g[other] + into
+                parent[node] = other
+            out = into
+            if not symmetric:
+                out = _distance(new, poses[other], steer_params, counters)
+                counters[MOTIONS] += 1
+                if not (math.isfinite(out) and _motion(steer_params, collision_args, new, poses[other], step,
+                                                       rotation_radius, counters)):
+                    continue
+            e_to[n_edges] = other
+            e_cost[n_edges] = out
+            e_next[n_edges] = e_head[node]
+            e_head[node] = n_edges
+            n_edges += 1
+        if math.isfinite(lmc[node]):
+            if h_size >= h_keys.shape[0]:
+                h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
+                h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
+            h_size = _heap_push(h_keys, h_items, h_size, lmc[node] + heuristic[node], node)
+        # replanning: make the promising vertices consistent, least key first (never cut short by the clock, so
+        # that the returned path is consistent)
+        while h_size > 0 and h_keys[0] < best_cost:
+            key, v = h_keys[0], h_items[0]
+            h_size = _heap_pop(h_keys, h_items, h_size)
+            if g[v] == lmc[v] or key != lmc[v] + heuristic[v]:
+                continue  # a stale entry
+            g[v] = lmc[v]
+            if is_goal[v] and g[v] < best_cost:
+                best_node, best_cost = v, g[v]
+                n_progress = _record(progress, n_progress, began, best_cost)
+            e = e_head[v]
+            while e >= 0:
+                w = e_to[e]
+                through = g[v] + e_cost[e]
+                if through < lmc[w] - 1e-12 * max(1.0, through):
+                    lmc[w] = through
+                    parent[w] = v
+                    if h_size >= h_keys.shape[0]:
+                        h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
+                        h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
+                    h_size = _heap_push(h_keys, h_items, h_size, through + heuristic[w], w)
+                e = e_next[e]
+    counters[NODES] = count
+    counters[BEST] = best_node
+    counters[PROGRESS] = n_progress
+    counters[ITERATIONS] = iterations
+    counters[SAMPLES] = samples
+    counters[EDGES] = n_edges
+    return poses, parent, g
