@@ -150,7 +150,7 @@ class FpPdst(Planner):
         model = propagation_model(problem.steer, self.name)
         scenario = problem.scenario
         kernel = model.kernel()
-        collision = problem.checker.kernel()
+        collision = problem.checker.kernel(problem.motion.margin)  # the motion check's margin: a free verdict
         core = specialized(collision.pose_free)
         settings = PropagationSettings(self.propagation_step_size, self.min_control_duration,
                                        self.max_control_duration, problem.motion_check_step,

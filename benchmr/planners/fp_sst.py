@@ -178,7 +178,7 @@ class FpSst(Planner):
                              f"{problem.objective.name!r} is not supported")
         scenario = problem.scenario
         kernel = model.kernel()
-        collision = problem.checker.kernel()
+        collision = problem.checker.kernel(problem.motion.margin)  # the motion check's margin: a free verdict
         settings = PropagationSettings(self.propagation_step_size, self.min_control_duration,
                                        self.max_control_duration, problem.motion_check_step,
                                        problem.rotation_radius)

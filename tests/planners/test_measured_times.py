@@ -11,6 +11,7 @@ from dynamics.problems import trivial_problem
 from omegaconf import OmegaConf, open_dict
 
 from benchmr.dynamics.steer import KinematicCarSteer, KinematicSingleTrackSteer
+from benchmr.isolation import run_isolated
 from benchmr.lattice.warm import warm_problem
 from benchmr.planners.base import Planner, PlanResult
 from benchmr.planners.fp_pdst import FpPdst
@@ -52,10 +53,18 @@ def test_propagation_planners_measure_collision_and_integration_time(planner: Pl
 
 @pytest.mark.parametrize("ompl_name", ["RRT", "EST", "KPIECE1"])
 def test_ompl_control_planners_measure_collision_and_propagation_time(ompl_name: str) -> None:
+    """Solved in a forked child (as every OMPL test): the pytest process never starts OMPL's random generator,
+    which would make every later run's ``seed_ompl`` in this process refuse."""
     from benchmr.backends.ompl.control import OmplControlPlanner
+    from benchmr.backends.ompl.setup import seed_ompl
 
-    problem = trivial_problem(KinematicCarSteer(), time_limit=0.3)
-    assert_measured(OmplControlPlanner(ompl_name).solve(problem), steering=True)
+    def solve() -> PlanResult:
+        seed_ompl(0, "error")
+        return OmplControlPlanner(ompl_name).solve(trivial_problem(KinematicCarSteer(), time_limit=0.3))
+
+    outcome = run_isolated(solve, hard_limit_s=120.0)
+    assert outcome.status == "ok", outcome.message
+    assert_measured(outcome.value, steering=True)
 
 
 def test_a_record_keeps_a_measured_collision_time(compose_run: Composer, tmp_path: Path) -> None:

@@ -224,7 +224,7 @@ class _Propagator:
     def __init__(self, model: Model, settings: PropagationSettings, problem: Problem, read: Any, write: Any) -> None:
         self.kernel = model.kernel()
         self.settings = settings
-        collision = problem.checker.kernel()
+        collision = problem.checker.kernel(problem.motion.margin)  # the motion check's margin: a free verdict
         self.propagate_while_valid = specialized(collision.pose_free).propagate_while_valid
         self.args = collision.args
         self.read = read
