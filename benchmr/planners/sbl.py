@@ -46,7 +46,8 @@ class NativeSBL(NativeEST):
         side, nx, ny = self.grid(problem)
         halton = self.sampler == "halton"
         result: tuple[np.ndarray, ...] = core.sbl(
-            problem.steer.kernel().params, problem.checker.kernel().args,  # type: ignore[attr-defined]
+            problem.steer.kernel().params,  # type: ignore[attr-defined]
+            problem.checker.kernel(problem.motion.margin).args,  # the motion check's margin, as the core's
             np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float),
             np.array([box.x_min, box.y_min, box.x_max, box.y_max], dtype=float), problem.motion_check_step,
             problem.rotation_radius, self.extension(problem), side, nx, ny, int(limit_s * cycles.calibrate()),
