@@ -19,14 +19,8 @@ metres, radians, seconds.
 
 from __future__ import annotations
 
-import hashlib
-import importlib.util
 import math
-import os
-import re
-import sys
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -51,80 +45,17 @@ from benchmr.planners.density_core import (
     STEER_TICKS,
     TESTED,
 )
-from benchmr.planners.native_rrt import NativeBackend
+from benchmr.planners.native_rrt import NativeBackend, specialized_module
 from benchmr.sampling import check_sampler
 from benchmr.sampling.halton import seed_offset
 from benchmr.scenario import Scenario
 from benchmr.steering.base import CompiledSteer, SteerFunction, SteerKernel
 
-_specialized: dict[tuple[int, ...], Any] = {}
-#: an import line of ``density_core.py`` that names one of its kernels
-_KERNEL_IMPORT = re.compile(r"^from \S+ import \S+ as (DISTANCE|INTERPOLATE|SAMPLE|POSE_FREE)$")
-
-
-def _sources_digest(modules: list[str]) -> str:
-    digest = hashlib.sha256()
-    for name in modules:
-        spec = importlib.util.find_spec(name)
-        origin = None if spec is None else spec.origin
-        if origin and os.path.exists(origin):
-            digest.update(Path(origin).read_bytes())
-    return digest.hexdigest()[:16]
-
-
-def _importable(function: Any) -> tuple[str, str] | None:
-    module, name = getattr(function, "__module__", None), getattr(function, "__qualname__", "")
-    if not module or "." in name or "<" in name:
-        return None
-    try:
-        return (module, name) if getattr(importlib.import_module(module), name) is function else None
-    except (ImportError, AttributeError):
-        return None
-
 
 def specialized_density_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
-    """:mod:`benchmr.planners.density_core` compiled for one steer and one collision kernel, cached on disk: a
-    copy of the file whose four ``# kernels`` imports name that pair's kernels, in
-    ``$XDG_CACHE_HOME/benchmr/native`` (named by a digest of the sources), as
-    :func:`benchmr.planners.native_rrt.specialized_core` does for RRT's core."""
-    functions = (steer.distance, steer.interpolate, steer.sample, collision.pose_free)
-    key = tuple(id(f) for f in functions)
-    if key in _specialized:
-        return _specialized[key]
-    roles = ("DISTANCE", "INTERPOLATE", "SAMPLE", "POSE_FREE")
-    if functions == tuple(getattr(density_core, role) for role in roles):
-        _specialized[key] = density_core
-        return density_core
-    names = [_importable(f) for f in functions]
-    if any(name is None for name in names):
-        raise ValueError("native planners need module-level compiled kernels (steer distance, interpolate, sample "
-                         f"and collision pose_free); got {', '.join(repr(f) for f in functions)}")
-    chosen = {role: name for role, name in zip(roles, names, strict=True) if name is not None}
-    lines = []
-    for line in Path(density_core.__file__).read_text().splitlines():
-        match = _KERNEL_IMPORT.match(line)
-        if match:
-            origin, name = chosen[match.group(1)]
-            line = f"from {origin} import {name} as {match.group(1)}"
-        lines.append(line)
-    source = "\n".join(lines) + "\n"
-    modules = ["benchmr.planners.density_core", "benchmr.planners.cycles", "benchmr.sampling.halton",
-               *(m for m, _ in chosen.values())]
-    tag = hashlib.sha256((source + _sources_digest(modules)).encode()).hexdigest()[:20]
-    folder = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "benchmr" / "native"
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"density_core_{tag}.py"
-    if not path.exists():
-        temporary = folder / f".{path.name}.{os.getpid()}"
-        temporary.write_text(source)
-        temporary.replace(path)
-    spec = importlib.util.spec_from_file_location(f"benchmr_density_core_{tag}", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    _specialized[key] = module
-    return module
+    """:mod:`benchmr.planners.density_core` compiled for one steer and one collision kernel, cached on disk (as
+    :func:`benchmr.planners.native_rrt.specialized_core` does for RRT's core)."""
+    return specialized_module(density_core, [], steer, collision)
 
 
 def number(value: Any, key: str, who: str, low: float, high: float = math.inf) -> float:

@@ -44,6 +44,7 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -155,13 +156,24 @@ def specialized_grow(steer: SteerKernel, collision: CollisionKernel) -> Any:
 
 def specialized_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
     """The module of :func:`specialized_grow` (``rrt_core`` itself for its own kernels)."""
+    return specialized_module(rrt_core, ["benchmr.steering.dubins", "benchmr.steering.reeds_shepp"], steer,
+                              collision, spec_prefix="benchmr_native_rrt")
+
+
+def specialized_module(core: ModuleType, dependencies: list[str], steer: SteerKernel, collision: CollisionKernel,
+                       spec_prefix: str | None = None) -> Any:
+    """A compiled core module (``rrt_core``, ``density_core``) specialised for one steer and one collision kernel,
+    cached on disk: a copy of its file whose four ``# kernels`` imports name that pair's kernels, in
+    ``$XDG_CACHE_HOME/benchmr/native``, named by a digest of the copy and of the sources it is compiled from
+    (``core``, ``cycles``, ``halton``, ``dependencies`` and the kernels' modules); ``core`` itself for its own
+    kernels."""
     functions = (steer.distance, steer.interpolate, steer.sample, collision.pose_free)
-    key = tuple(id(f) for f in functions)
+    key = (id(core), *(id(f) for f in functions))
     if key in _specialized:
         return _specialized[key]
-    if functions == (rrt_core.DISTANCE, rrt_core.INTERPOLATE, rrt_core.SAMPLE, rrt_core.POSE_FREE):
-        _specialized[key] = rrt_core
-        return rrt_core
+    if functions == (core.DISTANCE, core.INTERPOLATE, core.SAMPLE, core.POSE_FREE):
+        _specialized[key] = core
+        return core
     names = [_importable(f) for f in functions]
     if any(name is None for name in names):
         raise ValueError("native planners need module-level compiled kernels (steer distance, interpolate, sample "
@@ -170,24 +182,25 @@ def specialized_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
         role: name for role, name in zip(("DISTANCE", "INTERPOLATE", "SAMPLE", "POSE_FREE"), names, strict=True)
         if name is not None}
     lines = []
-    for line in (Path(__file__).with_name("rrt_core.py")).read_text().splitlines():
+    source_file = Path(str(core.__file__))
+    for line in source_file.read_text().splitlines():
         match = _KERNEL_IMPORT.match(line)
         if match:
             origin, name = chosen[match.group(1)]
             line = f"from {origin} import {name} as {match.group(1)}"
         lines.append(line)
     source = "\n".join(lines) + "\n"
-    modules = ["benchmr.planners.rrt_core", "benchmr.planners.cycles", "benchmr.steering.dubins",
-               "benchmr.steering.reeds_shepp", "benchmr.sampling.halton", *(m for m, _ in chosen.values())]
+    modules = [core.__name__, "benchmr.planners.cycles", "benchmr.sampling.halton", *dependencies,
+               *(m for m, _ in chosen.values())]
     tag = hashlib.sha256((source + _sources_digest(modules)).encode()).hexdigest()[:20]
     folder = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "benchmr" / "native"
     folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"rrt_core_{tag}.py"
+    path = folder / f"{source_file.stem}_{tag}.py"
     if not path.exists():
         temporary = folder / f".{path.name}.{os.getpid()}"
         temporary.write_text(source)
         temporary.replace(path)
-    spec = importlib.util.spec_from_file_location(f"benchmr_native_rrt_{tag}", path)
+    spec = importlib.util.spec_from_file_location(f"{spec_prefix or 'benchmr_' + source_file.stem}_{tag}", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
