@@ -61,12 +61,14 @@ def _daemon_then(argument: tuple[str, str]) -> str:
 
 
 EXPECTED = {"return": "ok", "hang": "timeout", "crash": "crashed"}
+#: the hard limit of each route: only the hanging one is meant to reach it; the others get one far above their need
+HARD_LIMIT_S = {"return": 120.0, "hang": 3.0, "crash": 120.0}
 
 
 @pytest.mark.parametrize("then", ["return", "hang", "crash"])
 def test_a_fresh_fork_leaves_no_daemonised_helper(then: str) -> None:
     tag = _tag()
-    outcome = run_isolated(lambda: _daemon_then((tag, then)), hard_limit_s=3.0)
+    outcome = run_isolated(lambda: _daemon_then((tag, then)), hard_limit_s=HARD_LIMIT_S[then])
     assert outcome.status == EXPECTED[then], outcome.message
     _assert_gone(tag)
 
@@ -75,7 +77,7 @@ def test_a_fresh_fork_leaves_no_daemonised_helper(then: str) -> None:
 def test_a_runner_leaves_no_daemonised_helper(then: str) -> None:
     tag = _tag()
     with Runner() as runner:
-        outcome = runner.call(_daemon_then, (tag, then), hard_limit_s=3.0)
+        outcome = runner.call(_daemon_then, (tag, then), hard_limit_s=HARD_LIMIT_S[then])
         assert outcome.status == EXPECTED[then], outcome.message
         _assert_gone(tag)  # at once, not only when the runner is closed
         assert runner.call(len, "abc", hard_limit_s=30.0).value == 3  # the runner still works (a fresh child)
