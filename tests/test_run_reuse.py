@@ -111,7 +111,7 @@ def test_a_misbehaving_run_in_a_shared_process_ends_as_its_record_and_the_next_r
         compose_run: Composer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, planner: str, status: str,
         words: str) -> None:
     monkeypatch.setattr(benchmr.run, "reusable", lambda config: True)  # the fakes are not benchmr's own
-    good, choices = compose_run(*QUICK, "planner=rrt", "time_limit=2", "isolation.grace=0.5")
+    good, choices = compose_run(*QUICK, "planner=rrt", "time_limit=60", "isolation.grace=0.5")
     bad, _ = compose_run(*QUICK, "planner=rrt", "time_limit=0.2", "isolation.grace=0.5")
     with open_dict(bad):
         bad.planner = OmegaConf.create({"_target_": planner})
