@@ -88,7 +88,9 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
     "provenance": ("object", "benchmr, OMPL and Python versions, git revision, host, cpu, start time (UTC, "
                    "ISO 8601), wall time of the whole run (s), isolation overhead (s); inputs: {benchmr: digest "
                    "of benchmr's code, files: {file: digest} of the data files and plug-in modules the run read} "
-                   "(absent in records written before benchmr stored it)"),
+                   "(absent in records written before benchmr stored it); resources: {threads, cpu_time (s, the run's "
+                   "process, all threads), wall_time (s), cores_per_worker, cores_shared (threads > cores_per_worker)} "
+                   "of the planner's solve (absent where the planner did not return, and in older records)"),
     "config": ("object", "the resolved configuration that ran"),
 }
 
@@ -358,9 +360,11 @@ def machine_provenance() -> dict[str, Any]:
 
 
 def provenance(start_time: datetime, wall_time: float, isolation_time: float | None,
-               inputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+               inputs: Mapping[str, Any] | None = None,
+               resources: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Where and with what a run ran. ``start_time`` is converted to UTC ISO 8601; ``inputs``: the digests of what
-    the run read besides its config (:func:`benchmr.inputs.run_inputs`), kept as ``inputs`` when given."""
+    the run read besides its config (:func:`benchmr.inputs.run_inputs`), kept as ``inputs`` when given;
+    ``resources``: what the planner's solve used (:func:`benchmr.run.run_resources`), kept when given."""
     block = {
         **machine_provenance(),
         "start_time": start_time.astimezone(UTC).isoformat(timespec="milliseconds"),
@@ -369,6 +373,8 @@ def provenance(start_time: datetime, wall_time: float, isolation_time: float | N
     }
     if inputs is not None:
         block["inputs"] = dict(inputs)
+    if resources is not None:
+        block["resources"] = dict(resources)
     return block
 
 

@@ -579,7 +579,9 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
                       objective=components.objective, time_limit=limits.time_limit, motion_check_step=motion_step,
                       seed=limits.seed)
     problem.reset_counters()
+    cpu_started, wall_started = time.process_time(), time.perf_counter()
     plan = components.planner.solve(problem)
+    spent = (time.process_time() - cpu_started, time.perf_counter() - wall_started)
     planning_time = plan.planning_time_s if isinstance(plan, PlanResult) else None
     mark_planned(float(planning_time) if isinstance(planning_time, (int, float)) else None)
     violation = plan_violation(plan)
@@ -596,7 +598,21 @@ def _run_in_child(config: dict[str, Any], choices: dict[str, str], scenario: Sce
         smoothed.smoothing_time = result.smoothing_time_s
         smoothed.message = result.message
     record, status, message = _evaluated(plan, raw, smoothed, scenario, steer)
+    record["resources"] = run_resources(plan.threads, *spent)
     return ChildResult(record=record, status=status, message=message, elapsed_s=time.perf_counter() - clock)
+
+
+def run_resources(threads: int, cpu_time: float, wall_time: float) -> dict[str, Any]:
+    """The record's ``provenance.resources`` of a planner's solve: its threads, the process's CPU time and the wall
+    time of the call (s, the compile-or-load before the planner's own clock included), and whether its threads
+    outnumber the cores of this run's worker (the cores this process may use over ``BENCHMR_SWEEP_WORKERS``, the
+    sweep's workers; 1 outside a sweep): then its cores were shared with other runs."""
+    workers = 1
+    with contextlib.suppress(ValueError):
+        workers = max(1, int(os.environ.get("BENCHMR_SWEEP_WORKERS", "1")))
+    cores = len(os.sched_getaffinity(0)) / workers
+    return {"threads": threads, "cpu_time": cpu_time, "wall_time": wall_time, "cores_per_worker": cores,
+            "cores_shared": threads > cores}
 
 
 def plan_violation(plan: object) -> str | None:
@@ -799,7 +815,7 @@ def _finish(record: dict[str, Any], status: str, message: str, output_dir: Path,
     record["status"] = status
     record["message"] = message
     record["provenance"] = provenance(started_at, time.perf_counter() - clock, isolation_time,
-                                      record["provenance"].get("inputs"))
+                                      record["provenance"].get("inputs"), record.pop("resources", None))
     paths = record.pop("paths")  # rounded arrays or rows (see path_array): spare them the recursive conversion
     plain = to_plain(record)
     plain["paths"] = paths

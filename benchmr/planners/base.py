@@ -48,6 +48,8 @@ class PlanResult:
     #: forward-propagated paths: one row ``[u_1, ..., u_m, duration s]`` per control applied, in order (the
     #: model's controls in its units, see benchmr.dynamics.models); ``None`` for pose-to-pose paths
     controls: np.ndarray | None = None
+    #: threads the planner planned with (the run's CPU time can reach threads × its wall time)
+    threads: int = 1
 
     @property
     def waypoints(self) -> np.ndarray:

@@ -32,8 +32,10 @@ from benchmr.steering.reeds_shepp import reeds_shepp_distance
 NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL, SAMPLES = range(10)
 # further slots of SST and RRT#: motions (edges) checked, SST's active nodes and witnesses, RRT#'s graph edges
 MOTIONS, ACTIVE, WITNESSES, EDGES = range(10, 14)
+# CForest's (grow_shared): nodes pruned, shared states taken as samples, paths this tree shared
+PRUNED, SHARED_IN, SHARED_OUT = range(14, 17)
 #: the length of ``counters``
-COUNTERS = 14
+COUNTERS = 17
 
 
 @njit(cache=True)
@@ -361,14 +363,42 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
          metric_params: np.ndarray,
          limit_ticks: int, stop_at_first: bool, cost_threshold: float, seed: int, halton: bool, halton_offset: int,
          max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray) -> tuple:
+    """Grow one tree (RRT, or RRT* with ``star``) alone: :func:`grow_shared` with no board, no focus."""
+    board_cost, board_states, board_count, board_version = lone_board()
+    return grow_shared(steer_params, symmetric, collision_args, start, goal, bounds, tolerance, step,
+                       rotation_radius, extension, goal_bias, star, rewire_factor, radius, heading_weight, metric,
+                       metric_params, limit_ticks, stop_at_first, cost_threshold, seed, halton, halton_offset,
+                       max_nodes, progress, counters, drawn, 0, board_cost, board_states, board_count,
+                       board_version, False, 0.0, 0)
+
+
+@njit(cache=True, nogil=True)
+def grow_shared(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray,
+                goal: np.ndarray, bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float,
+                extension: float, goal_bias: float, star: bool, rewire_factor: float, radius: float,
+                heading_weight: float, metric: int, metric_params: np.ndarray, limit_ticks: int,
+                stop_at_first: bool, cost_threshold: float, seed: int, halton: bool, halton_offset: int,
+                max_nodes: int, progress: np.ndarray, counters: np.ndarray, drawn: np.ndarray, tree: int,
+                board_cost: np.ndarray, board_states: np.ndarray, board_count: np.ndarray,
+                board_version: np.ndarray, focus: bool, prune_threshold: float, origin: int) -> tuple:
     """Grow the tree from ``start`` until ``limit_ticks`` of the time-stamp counter have passed (or the stop rule,
     or ``max_nodes`` nodes); returns the tree ``(poses, parent, cost)`` (the first ``counters[NODES]`` rows hold
     it; the arrays start at :data:`FIRST_CAPACITY` rows and double as needed). Fills ``progress`` rows (ticks since
     the start, best cost), ``counters`` (see the slots above; BEST is the best goal node or -1) and ``drawn`` with
     the first ``len(drawn)`` state samples (:func:`draw_pose`; Halton indices ``halton_offset + 1, + 2, ...``).
-    Nearest neighbours come from a bucket grid on (x, y) over ``bounds`` (:func:`near_nodes`)."""
+    Nearest neighbours come from a bucket grid on (x, y) over ``bounds`` (:func:`near_nodes`).
+
+    CForest (Otte & Correll 2013) shares solutions through a board of one slot per tree (``board_cost`` (T,),
+    ``board_states`` (T, P, 3), ``board_count`` (T,), ``board_version`` (T,), :func:`board`): tree ``tree``
+    writes its path's states (the root left out, at most P) into its slot whenever its best cost beats the
+    board's (:func:`_publish`), and takes the states that other trees wrote as its next state samples
+    (:func:`_take_shared`). With ``focus``, a state sample (up to :data:`FOCUS_ATTEMPTS` draws) and a new node are
+    rejected when :func:`solution_bound` reaches the board's best cost, and the tree is pruned
+    (:func:`_prune`) when that cost improved by more than ``prune_threshold`` (a fraction) since the last
+    pruning; pruned nodes keep their rows, with parent -2. ``origin``: the ticks the time limit and the progress
+    count from (0: this call's start, a forest's common start otherwise)."""
     np.random.seed(seed)
-    began = cycles.ticks()
+    began = origin if origin > 0 else cycles.ticks()
     capacity = min(max_nodes, FIRST_CAPACITY)
     poses = np.zeros((capacity, 3))
     parent = np.full(capacity, -1, dtype=np.int64)
@@ -393,6 +423,10 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     one = np.empty(1)
     iterations = 0
     samples = 0
+    pending = np.zeros((board_states.shape[1], 3))  # shared states still to sample, taken from the end
+    n_pending = 0
+    seen = np.zeros(board_version.shape[0], dtype=np.int64)  # the version of each slot last taken
+    pruned_at = math.inf  # the board's best cost at the last pruning
     if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
         goals[0] = 0
         n_goals = 1
@@ -400,6 +434,14 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     while True:
         if cycles.ticks() - began >= limit_ticks:
             break
+        n_pending = _take_shared(tree, board_states, board_count, board_version, seen, pending, n_pending)
+        bound = min(best_cost, board_cost.min())
+        if focus and bound < pruned_at and (pruned_at == math.inf
+                                            or (pruned_at - bound) / pruned_at > prune_threshold):
+            n_goals = _prune(bound, best_node, poses, parent, cost, first_child, next_sibling, goals, n_goals, count,
+                             start, goal, tolerance, radius, heading_weight, bounds, side, cell_head, cell_next,
+                             counters)
+            pruned_at = bound
         if best_node >= 0 and (stop_at_first or not star or best_cost <= cost_threshold):
             break
         if count >= capacity:
@@ -417,20 +459,35 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             cell_next = grown_ints(cell_next, capacity, -1)
         if side < LAST_SIDE and count > MAX_PER_CELL * side * side:
             side *= 2
-            cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
+            cell_head = index_rebuild(poses, np.nonzero(parent[:count] != -2)[0], bounds, side, cell_next)
         iterations += 1
+        from_board = False
         if np.random.random() < goal_bias:
             query[:] = goal
+        elif n_pending > 0:
+            n_pending -= 1
+            query[:] = pending[n_pending]
+            from_board = True
+            counters[SHARED_IN] += 1
         else:
-            samples += 1
-            draw_pose(query, bounds, halton, halton_offset + samples)
-            if samples <= drawn.shape[0]:
-                drawn[samples - 1] = query
+            focused = focus and bound < math.inf
+            for _ in range(FOCUS_ATTEMPTS if focused else 1):
+                samples += 1
+                draw_pose(query, bounds, halton, halton_offset + samples)
+                if samples <= drawn.shape[0]:
+                    drawn[samples - 1] = query
+                if not focused or solution_bound(query, start, goal, tolerance, radius, heading_weight) < bound:
+                    focused = False
+                    break
+            if focused:
+                continue  # no draw in the informed set
         found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
                                   metric_params, bounds, side, cell_head, cell_next, counters)
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
             continue
         near, d = found[0], dists[0]
+        if from_board and d <= 0.0:
+            continue  # the tree has this state already
         new = poses[count]
         if d > extension:
             one[0] = extension / d
@@ -441,6 +498,8 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             d = _distance(poses[near], new, steer_params, counters)
         else:
             new[:] = query
+        if focus and solution_bound(new, start, goal, tolerance, radius, heading_weight) >= bound:
+            continue  # a new state that cannot improve on the best cost
         counters[MOTIONS] += 1
         if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius,
                        counters):
@@ -496,6 +555,10 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
                     progress[n_progress, 0] = cycles.ticks() - began
                     progress[n_progress, 1] = best_cost
                     n_progress += 1
+        if best_node >= 0 and best_cost < board_cost.min():
+            _publish(tree, best_node, best_cost, poses, parent, board_cost, board_states, board_count,
+                     board_version)
+            counters[SHARED_OUT] += 1
     counters[NODES] = count
     counters[BEST] = best_node
     counters[PROGRESS] = n_progress
@@ -503,6 +566,118 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     counters[SAMPLES] = samples
     return poses, parent, cost
 
+
+#: draws of a focused state sample before the iteration gives up (OMPL's ``number_sampling_attempts``)
+FOCUS_ATTEMPTS = 100
+
+
+@njit(cache=True)
+def lone_board() -> tuple:
+    """A board of one slot and no room for states: a tree alone (:func:`grow`)."""
+    return board(1, 0)
+
+
+@njit(cache=True)
+def board(trees: int, room: int) -> tuple:
+    """CForest's board: ``(cost, states, count, version)`` of ``trees`` slots of ``room`` states each, empty."""
+    return (np.full(trees, np.inf), np.zeros((trees, room, 3)), np.zeros(trees, dtype=np.int64),
+            np.zeros(trees, dtype=np.int64))
+
+
+@njit(cache=True)
+def solution_bound(pose: np.ndarray, start: np.ndarray, goal: np.ndarray, tolerance: np.ndarray, radius: float,
+                   heading_weight: float) -> float:
+    """A lower bound (m) of the cost of any path from ``start`` through ``pose`` into the goal region: the
+    :func:`lower_bound` start→pose plus the Euclidean distance to the goal less the position tolerance."""
+    to_go = max(0.0, math.hypot(goal[0] - pose[0], goal[1] - pose[1]) - tolerance[0])
+    return lower_bound(start, pose, radius, heading_weight) + to_go
+
+
+@njit(cache=True)
+def _publish(tree: int, best_node: int, best_cost: float, poses: np.ndarray, parent: np.ndarray,
+             board_cost: np.ndarray, board_states: np.ndarray, board_count: np.ndarray,
+             board_version: np.ndarray) -> None:
+    """Write the path to ``best_node`` (root left out, the first P states from the root) into slot ``tree``; the
+    slot's version is odd while it is written (a reader that sees it change discards what it copied)."""
+    length = 0
+    n = best_node
+    while parent[n] >= 0:
+        length += 1
+        n = parent[n]
+    room = board_states.shape[1]
+    board_version[tree] += 1
+    n = best_node
+    for i in range(length - 1, -1, -1):
+        if i < room:
+            board_states[tree, i] = poses[n]
+        n = parent[n]
+    board_count[tree] = min(length, room)
+    board_cost[tree] = best_cost
+    board_version[tree] += 1
+
+
+@njit(cache=True)
+def _take_shared(tree: int, board_states: np.ndarray, board_count: np.ndarray, board_version: np.ndarray,
+                 seen: np.ndarray, pending: np.ndarray, n_pending: int) -> int:
+    """Copy a path another tree wrote since it was last seen into ``pending`` (replacing what was left, as OMPL's
+    ``CForestStateSampler``; reversed, so that popping from the end gives the path's order); returns the number of
+    pending states."""
+    for j in range(board_version.shape[0]):
+        version = board_version[j]
+        if j == tree or version == seen[j] or version % 2 == 1:
+            continue
+        count = board_count[j]
+        for i in range(count):
+            pending[count - 1 - i] = board_states[j, i]
+        if board_version[j] == version:
+            seen[j] = version
+            n_pending = count
+    return n_pending
+
+
+@njit(cache=True)
+def _prune(bound: float, best_node: int, poses: np.ndarray, parent: np.ndarray, cost: np.ndarray,
+           first_child: np.ndarray, next_sibling: np.ndarray, goals: np.ndarray, n_goals: int, count: int,
+           start: np.ndarray, goal: np.ndarray, tolerance: np.ndarray, radius: float, heading_weight: float,
+           bounds: np.ndarray, side: int, cell_head: np.ndarray, cell_next: np.ndarray,
+           counters: np.ndarray) -> int:
+    """Remove every node whose :func:`solution_bound` reaches ``bound`` and whose descendants all do too (OMPL's
+    ``RRTstar::pruneTree``; the root and ``best_node`` stay): out of the index and the tree, parent -2. Returns the
+    number of goal nodes left (``goals`` compacted)."""
+    order = np.empty(count, dtype=np.int64)
+    order[0] = 0
+    size, head = 1, 0
+    while head < size:  # breadth first from the root: parents before children
+        c = first_child[order[head]]
+        head += 1
+        while c >= 0:
+            order[size] = c
+            size += 1
+            c = next_sibling[c]
+    keep = np.zeros(count, dtype=np.bool_)
+    for o in range(size - 1, -1, -1):
+        n = order[o]
+        if n == 0 or n == best_node or solution_bound(poses[n], start, goal, tolerance, radius,
+                                                      heading_weight) < bound:
+            keep[n] = True
+        if keep[n] and parent[n] >= 0:
+            keep[parent[n]] = True
+    for o in range(size):
+        n = order[o]
+        if keep[n]:
+            continue
+        if keep[parent[n]]:
+            _unlink(n, parent, first_child, next_sibling)
+        index_remove(n, poses, bounds, side, cell_head, cell_next)
+        parent[n] = -2
+        first_child[n] = -1
+        counters[PRUNED] += 1
+    kept = 0
+    for i in range(n_goals):
+        if parent[goals[i]] != -2:
+            goals[kept] = goals[i]
+            kept += 1
+    return kept
 
 @njit(cache=True)
 def _best_within(poses: np.ndarray, cost: np.ndarray, query: np.ndarray, limit: float, params: np.ndarray,
