@@ -121,7 +121,7 @@ def test_a_solution_one_tree_found_reaches_the_other() -> None:
     planner = _Captured(num_threads=1, focus_search=False, max_nodes=400, range=100.0)
     shared = planner.solve(_problem())
     core, head, nearest, clock = planner.captured
-    poses, parent, cost, _, counters = planner.last_trees[0]
+    poses, parent, _, _, counters = planner.last_trees[0]
     chain = [int(counters[BEST])]
     while parent[chain[-1]] > 0:
         chain.append(int(parent[chain[-1]]))

@@ -33,7 +33,6 @@ from benchmr.planners.base import PlanResult, Problem
 from benchmr.planners.native_rrt import NativeRRTStar, _number
 from benchmr.planners.rrt_core import (
     BEST,
-    COUNTERS,
     FULL,
     NODES,
     PROGRESS,
@@ -109,7 +108,7 @@ class CForest(NativeRRTStar):
                                         capacity, *own, i, *board, self.focus_search, self.prune_threshold,
                                         origin)
                 outputs[i] = (*tree, own[0], own[1])
-            except BaseException as exc:  # noqa: BLE001 - re-raised in the caller's thread after the join
+            except BaseException as exc:
                 errors.append(exc)
 
         threads = [threading.Thread(target=plant, args=(i,), name=f"cforest-tree-{i}", daemon=True)
