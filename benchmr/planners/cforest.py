@@ -30,7 +30,7 @@ import numpy as np
 
 from benchmr.planners import cycles
 from benchmr.planners.base import PlanResult, Problem
-from benchmr.planners.native_rrt import NativeRRTStar, _number
+from benchmr.planners.native_rrt import NativeBackend, NativeRRTStar, _number
 from benchmr.planners.rrt_core import (
     BEST,
     FULL,
@@ -154,3 +154,7 @@ class CForest(NativeRRTStar):
         result.nodes = int(sum(int(t[4][NODES]) - int(t[4][PRUNED]) for t in self.last_trees))
         self.last_samples = self.last_samples[: min(int(self.last_trees[0][4][SAMPLES]), len(self.last_samples))]
         return result
+
+
+#: warms (compiles or loads) the forest's tree loop in the run's parent, as the other native planners' backends do
+CForest.backend = NativeBackend(lambda: CForest(num_threads=1))
