@@ -13,6 +13,7 @@
     benchmr-bench verdict --count 2100                           # collision_free against an exact swept area
     benchmr-bench report outputs/sweeps/quickstart --runs 3      # benchmr-report's time, and where it goes
     benchmr-bench tree_growth                                    # native_rrt_star's rates at 1, 4 and 16 s
+    benchmr-bench cforest --runs 20                              # cforest 1 and 2 threads vs RRT*, paired test
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -23,6 +24,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable, Sequence
 
+from benchmr.bench.cforest import bench_cforest
 from benchmr.bench.collision import bench_collision
 from benchmr.bench.feasible import bench_feasible
 from benchmr.bench.isolation import bench_isolation
@@ -57,6 +59,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "verdict": lambda a: bench_verdict(a.overrides, a.count or 2100),
     "report": lambda a: _report(a),
     "tree_growth": lambda a: bench_tree_growth(a.overrides),
+    "cforest": lambda a: bench_cforest(a.overrides, a.runs),
 }
 
 
