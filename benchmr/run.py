@@ -606,10 +606,12 @@ def run_resources(threads: int, cpu_time: float, wall_time: float) -> dict[str, 
     """The record's ``provenance.resources`` of a planner's solve: its threads, the process's CPU time and the wall
     time of the call (s, the compile-or-load before the planner's own clock included), and whether its threads
     outnumber the cores of this run's worker (the cores this process may use over ``BENCHMR_SWEEP_WORKERS``, the
-    sweep's workers; 1 outside a sweep): then its cores were shared with other runs."""
+    sweep's workers; 1 outside a sweep and in a Slurm job, whose affinity is its own): then its cores were shared
+    with other runs."""
     workers = 1
     with contextlib.suppress(ValueError):
-        workers = max(1, int(os.environ.get("BENCHMR_SWEEP_WORKERS", "1")))
+        if "SLURM_JOB_ID" not in os.environ:  # a Slurm task's affinity is its own allocation already
+            workers = max(1, int(os.environ.get("BENCHMR_SWEEP_WORKERS", "1")))
     cores = len(os.sched_getaffinity(0)) / workers
     return {"threads": threads, "cpu_time": cpu_time, "wall_time": wall_time, "cores_per_worker": cores,
             "cores_shared": threads > cores}

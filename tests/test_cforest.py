@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import threading
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from conftest import Composer
 from limits import UNREACHED_LIMIT_S
 
 from benchmr.check import trivial_scenario
@@ -25,7 +28,9 @@ from benchmr.objectives.path_length import PathLength
 from benchmr.planners.cforest import CForest
 from benchmr.planners.native_rrt import NativeRRTStar
 from benchmr.planners.rrt_core import BEST, NODES, PROGRESS, PRUNED, SHARED_IN
+from benchmr.records import read_record
 from benchmr.robots import point_robot
+from benchmr.run import run
 from benchmr.scenario import GoalTolerance, Scenario
 from benchmr.steering.base import CompiledSteer
 from benchmr.steering.cc_reeds_shepp import CCReedsSheppSteer
@@ -185,3 +190,43 @@ def test_bad_parameters_are_named() -> None:
         with pytest.raises(ValueError, match=f"planner cforest: {key}"):
             CForest(**{key: value})
     assert CForest().num_threads >= 1
+
+
+class _Failing(CForest):
+    """A CForest whose second tree fails (as a tree that reaches the memory limit does)."""
+
+    def _grow(self, core: Any, head: tuple, nearest: tuple, clock: tuple) -> tuple:
+        class Core:
+            board = core.board
+
+            @staticmethod
+            def grow_shared(*arguments: Any) -> tuple:
+                if threading.current_thread().name == "cforest-tree-1":
+                    raise MemoryError("tree 1")
+                return core.grow_shared(*arguments)  # type: ignore[no-any-return]
+
+        return super()._grow(Core, head, nearest, clock)
+
+
+def test_a_failing_tree_fails_the_solve_and_leaves_no_thread() -> None:
+    before = set(threading.enumerate())
+    with pytest.raises(MemoryError, match="tree 1"):
+        _Failing(num_threads=3, max_nodes=300).solve(_problem())
+    assert set(threading.enumerate()) == before
+
+
+def test_the_record_keeps_threads_cpu_time_and_shared_cores(compose_run: Composer, tmp_path: Path,
+                                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    """In a sweep with twice as many workers as cores, a two-thread run says that its cores were shared."""
+    monkeypatch.delenv("SLURM_JOB_ID", raising=False)
+    monkeypatch.setenv("BENCHMR_SWEEP_WORKERS", str(2 * len(os.sched_getaffinity(0))))
+    cfg, choices = compose_run("env=random_outdoor", "env.width=30", "env.height=30", "env.obstacle_ratio=0.05",
+                               "robot=point", "planner=cforest", "planner.num_threads=2", "steer=reeds_shepp",
+                               "time_limit=0.5", "seed=2")
+    record = run(cfg, choices, tmp_path)
+    assert read_record(tmp_path / "record.json") == record
+    assert record["status"] == "solved", record["message"]
+    resources = record["provenance"]["resources"]
+    assert resources["threads"] == 2 and record["planner_parameters"]["num_threads"] == 2
+    assert resources["cores_shared"] is True and resources["cores_per_worker"] == 0.5
+    assert resources["cpu_time"] > 0 and resources["wall_time"] >= record["metrics"]["raw"]["planning_time"]
