@@ -392,10 +392,9 @@ def grow_shared(steer_params: np.ndarray, symmetric: bool, collision_args: tuple
     ``board_states`` (T, P, 3), ``board_count`` (T,), ``board_version`` (T,), :func:`board`): tree ``tree``
     writes its path's states (the root left out, at most P) into its slot whenever its best cost beats the
     board's (:func:`_publish`), and takes the states that other trees wrote as its next state samples
-    (:func:`_take_shared`). With ``focus``, a state sample (up to :data:`FOCUS_ATTEMPTS` draws) and a new node (not a
-    shared state) are
-    rejected when :func:`solution_bound` reaches the board's best cost, and the tree is pruned
-    (:func:`_prune`) when that cost improved by more than ``prune_threshold`` (a fraction) since the last
+    (:func:`_take_shared`). With ``focus``, a state sample (up to :data:`FOCUS_ATTEMPTS` draws) and a new node
+    (not a shared state) are rejected when :func:`solution_bound` reaches the board's best cost, and the tree is
+    pruned (:func:`_prune`) when that cost improved by more than ``prune_threshold`` (a fraction) since the last
     pruning; pruned nodes keep their rows, with parent -2. ``origin``: the ticks the time limit and the progress
     count from (0: this call's start, a forest's common start otherwise)."""
     np.random.seed(seed)
