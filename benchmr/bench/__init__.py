@@ -72,7 +72,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("what", choices=sorted(BENCHES))
     parser.add_argument("overrides", nargs="*", help="config overrides, as for benchmr ('report': the sweep folder)")
     parser.add_argument("--count", type=int, default=None,
-                        help="poses for 'collision' and 'propagation' (200000), paths for 'verdict' (2100)")
+                        help="poses for 'collision' and 'propagation' (200000), pose pairs for 'steer' (200000), "
+                             "paths for 'verdict' (2100)")
     parser.add_argument("--runs", type=int, default=RUNS_DEFAULT,
                         help="seeds for 'rrt', attempts for 'isolation', tries for 'report' (default there: 3)")
     parser.add_argument("--workers", type=int, default=None, help="workers for 'sweep' (default: one per core)")

@@ -33,10 +33,14 @@ from benchmr.steering.dubins import _ompl_yaw, _wrap
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
+INV_TWO_PI = 1.0 / TWO_PI
 #: OMPL's tolerance below zero for a segment length's sign (10 machine epsilons, in turning radii)
 ZERO = 10.0 * np.finfo(np.float64).eps
 #: the length OMPL starts its search from (C's DBL_MAX, in turning radii)
 NO_PATH = np.finfo(np.float64).max
+#: relative margin (far above rounding, far below any gap between words) by which a lower bound on a candidate's
+#: length must reach the length to beat before the candidate is skipped unsolved
+PRUNE_SLACK = 1e-9
 
 #: OMPL's 18 word types: the curvature sign of each of five segments (+1 left, 0 straight or unused, -1 right)
 TURNS = np.array([
@@ -93,10 +97,112 @@ def _tau_omega(u: float, v: float, xi: float, eta: float, phi: float) -> tuple:
 
 
 @njit(cache=True)
-def _lp_sp_lp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _beaten(bound: float, floor: float) -> bool:
+    """Whether a candidate whose length is at least ``floor`` (turning radii, in exact arithmetic) surely fails to
+    beat ``bound``: ``floor`` is at least ``bound`` by more than the rounding of either (``PRUNE_SLACK``)."""
+    return floor - bound >= PRUNE_SLACK * (1.0 + abs(bound))
+
+
+@njit(cache=True)
+def _turn_left(angle: float) -> float:
+    """The least arc (rad) ≥ 0 congruent to ``angle`` (in (-4 pi, 4 pi)) modulo 2 pi, 0 when within
+    ``PRUNE_SLACK`` of 2 pi: two arcs ≥ 0 whose sum is congruent to ``angle`` add up to at least this."""
+    v = angle - TWO_PI * math.floor(angle * INV_TWO_PI)
+    return 0.0 if v > TWO_PI - PRUNE_SLACK else v
+
+
+@njit(cache=True)
+def _turn_either(angle: float) -> float:
+    """The distance (rad) of ``angle`` to the nearest multiple of 2 pi: arcs whose signed sum is congruent to
+    ``angle`` modulo 2 pi add up to at least this."""
+    return abs(angle - TWO_PI * math.floor(angle * INV_TWO_PI + 0.5))
+
+
+#: the largest error (rad) of :func:`_atan2_near` allowed for, ~9 times the polynomial's (1.15e-5 on [0, 1])
+ATAN_ERROR = 1e-4
+#: Abramowitz & Stegun 4.4.49: atan(z) ~ z (a1 + a3 z^2 + ... + a9 z^8) on [0, 1]
+_ATAN = (0.9998660, -0.3302995, 0.1801410, -0.0851330, 0.0208351)
+
+
+@njit(cache=True)
+def _atan2_near(y: float, x: float) -> float:
+    """atan2(y, x) (rad) to within ``ATAN_ERROR`` by a polynomial, no trigonometric call; NaN at the origin.
+    Near ±pi it may name the other representative (a zero ``y`` of either sign): see :func:`_angle_range`."""
+    ax, ay = abs(x), abs(y)
+    big = max(ax, ay)
+    if big == 0.0:
+        return math.nan
+    z = min(ax, ay) / big
+    z2 = z * z
+    r = z * (_ATAN[0] + z2 * (_ATAN[1] + z2 * (_ATAN[2] + z2 * (_ATAN[3] + z2 * _ATAN[4]))))
+    if ay > ax:
+        r = HALF_PI - r
+    if x < 0.0:
+        r = math.pi - r
+    return -r if y < 0.0 else r
+
+
+@njit(cache=True)
+def _angle_range(angle: float, error: float) -> tuple:
+    """Where ``_mod2pi`` of an angle within ``error`` (rad) of ``angle`` lies: ``(low, high)``; all of [-pi, pi]
+    when that interval reaches ±pi, where the wrap could jump (and for NaN)."""
+    w = angle - TWO_PI * math.floor(angle * INV_TWO_PI + 0.5)
+    if abs(w) + error < math.pi - PRUNE_SLACK:
+        return w - error, w + error
+    return -math.pi, math.pi
+
+
+@njit(cache=True)
+def _hopeless(bound: float, fixed: float, t: tuple, v: tuple, v_sign: float) -> bool:
+    """Whether a candidate of arcs ``t`` ≥ 0 and ``v`` of sign ``v_sign`` (0: either sign, untested), each known
+    within a range ``(low, high)`` (rad), and of other segments ``fixed`` long (turning radii), either surely fails
+    its existence test (``t >= -ZERO``, ``v_sign * v >= -ZERO``) or is surely not shorter than ``bound``."""
+    if t[1] < -ZERO - PRUNE_SLACK:
+        return True
+    if v_sign == 0.0:  # |v| is at least the distance of its range to 0
+        least_v = v[0] if v[0] > 0.0 else (-v[1] if v[1] < 0.0 else 0.0)
+    else:
+        v_low, v_high = (v[0], v[1]) if v_sign > 0.0 else (-v[1], -v[0])
+        if v_high < -ZERO - PRUNE_SLACK:
+            return True
+        least_v = max(v_low, 0.0)
+    return _beaten(bound, fixed + max(t[0], 0.0) + least_v)
+
+
+# Each formula takes ``bound``, the length (turning radii, fixed quarter turns left out) its candidate must be
+# shorter than to be kept, and returns "no candidate" as soon as a lower bound on the candidate's length reaches it
+# or its existence test surely fails, before any trigonometric call: first the heading its free arcs must turn
+# (``_turn_left``, ``_turn_either``) plus its straight or middle arcs, then its arcs t and v from polynomial
+# arctangents within ``ATAN_ERROR`` (``_hopeless``). With ``bound`` = inf every formula computes exactly what OMPL
+# computes; the values of a candidate that is kept are the same either way.
+
+
+@njit(cache=True)
+def _tau_near(sin_u: float, cos_u: float, sin_d: float, cos_d: float, cos_v: float, xi: float, eta: float) -> float:
+    """:func:`_tau_omega`'s first arc before its wrap, to within ``ATAN_ERROR`` (rad), from the sines and cosines
+    of its arcs given algebraically; NaN where that is ill-conditioned (an arctangent of a near-zero vector, or the
+    branch test near 0)."""
+    big_a = sin_u - sin_d
+    big_b = cos_u - cos_d - 1.0
+    y, x = eta * big_a - xi * big_b, xi * big_a + eta * big_b
+    t2 = 2.0 * (cos_d - cos_v - cos_u) + 3.0
+    if max(abs(x), abs(y)) < 1e-6 or abs(t2) < 1e-9:
+        return math.nan
+    return _atan2_near(y, x) + (math.pi if t2 < 0.0 else 0.0)
+
+
+@njit(cache=True)
+def _lp_sp_lp(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.1 (L+S+L+): (exists, t, u, v)."""
     xi, eta = x - sphi, y - 1.0 + cphi
-    u, t = math.sqrt(xi * xi + eta * eta), math.atan2(eta, xi)
+    u = math.sqrt(xi * xi + eta * eta)
+    if _beaten(bound, u + _turn_left(phi)):  # t + v = phi (mod 2 pi), t, v >= 0
+        return False, 0.0, 0.0, 0.0
+    if bound < math.inf:
+        near = _atan2_near(eta, xi)
+        if _hopeless(bound, u, _angle_range(near, ATAN_ERROR), _angle_range(phi - near, ATAN_ERROR), 1.0):
+            return False, 0.0, 0.0, 0.0
+    t = math.atan2(eta, xi)
     if t >= -ZERO:
         v = _mod2pi(phi - t)
         if v >= -ZERO:
@@ -105,14 +211,21 @@ def _lp_sp_lp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple
 
 
 @njit(cache=True)
-def _lp_sp_rp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_sp_rp(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.2 (L+S+R+)."""
     xi, eta = x + sphi, y - 1.0 - cphi
     u1 = math.sqrt(xi * xi + eta * eta)
-    t1 = math.atan2(eta, xi)
     u1 = u1 * u1
     if u1 >= 4.0:
         u = math.sqrt(u1 - 4.0)
+        if _beaten(bound, u + _turn_either(phi)):  # t - v = phi (mod 2 pi)
+            return False, 0.0, 0.0, 0.0
+        if bound < math.inf:
+            near = _atan2_near(eta, xi) + _atan2_near(2.0, u)
+            error = 2.0 * ATAN_ERROR
+            if _hopeless(bound, u, _angle_range(near, error), _angle_range(near - phi, error), 1.0):
+                return False, 0.0, 0.0, 0.0
+        t1 = math.atan2(eta, xi)
         t = _mod2pi(t1 + math.atan2(2.0, u))
         v = _mod2pi(t - phi)
         return t >= -ZERO and v >= -ZERO, t, u, v
@@ -120,12 +233,20 @@ def _lp_sp_rp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple
 
 
 @njit(cache=True)
-def _lp_rm_l(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rm_l(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formulas 8.3/8.4 (L+R-L), with OMPL's correction of the paper's typo."""
     xi, eta = x - sphi, y - 1.0 + cphi
-    u1, theta = math.sqrt(xi * xi + eta * eta), math.atan2(eta, xi)
+    u1 = math.sqrt(xi * xi + eta * eta)
     if u1 <= 4.0:
+        # |u| = 2 asin(u1 / 4) >= u1 / 2; t + |u| + v = phi (mod 2 pi)
+        if _beaten(bound, max(0.5 * u1, _turn_either(phi))):
+            return False, 0.0, 0.0, 0.0
         u = -2.0 * math.asin(0.25 * u1)
+        if bound < math.inf:
+            near = _atan2_near(eta, xi) + 0.5 * u + math.pi
+            if _hopeless(bound, -u, _angle_range(near, ATAN_ERROR), _angle_range(phi - near + u, ATAN_ERROR), 0.0):
+                return False, 0.0, 0.0, 0.0
+        theta = math.atan2(eta, xi)
         t = _mod2pi(theta + 0.5 * u + math.pi)
         v = _mod2pi(phi - t + u)
         return t >= -ZERO and u <= ZERO, t, u, v
@@ -133,38 +254,62 @@ def _lp_rm_l(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
 
 
 @njit(cache=True)
-def _lp_rup_lum_rm(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rup_lum_rm(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.7 (L+R+L-R-)."""
     xi, eta = x + sphi, y - 1.0 - cphi
     rho = 0.25 * (2.0 + math.sqrt(xi * xi + eta * eta))
     if rho <= 1.0:
         u = math.acos(rho)
+        if _beaten(bound, 2.0 * u + _turn_either(phi + 2.0 * u)):  # the middle arcs; t - v = phi + 2u (mod 2 pi)
+            return False, 0.0, 0.0, 0.0
+        if bound < math.inf:  # cos u = rho; the arc between is 2u < pi
+            s_u = math.sqrt(max(0.0, 1.0 - rho * rho))
+            near = _tau_near(s_u, rho, 2.0 * s_u * rho, 2.0 * rho * rho - 1.0, rho, xi, eta)
+            if _hopeless(bound, 2.0 * u, _angle_range(near, ATAN_ERROR),
+                         _angle_range(near - 2.0 * u - phi, ATAN_ERROR), -1.0):
+                return False, 0.0, 0.0, 0.0
         t, v = _tau_omega(u, -u, xi, eta, phi)
         return t >= -ZERO and v <= ZERO, t, u, v
     return False, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
-def _lp_rum_lum_rp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rum_lum_rp(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.8 (L+R-L-R+)."""
     xi, eta = x + sphi, y - 1.0 - cphi
     rho = (20.0 - xi * xi - eta * eta) / 16.0
     if 0.0 <= rho <= 1.0:
         u = -math.acos(rho)
         if u >= -0.5 * math.pi:
+            if _beaten(bound, -2.0 * u + _turn_either(phi)):  # the middle arcs; t - v = phi (mod 2 pi)
+                return False, 0.0, 0.0, 0.0
+            if bound < math.inf:  # cos u = rho; the arc between is 0
+                near = _tau_near(-math.sqrt(max(0.0, 1.0 - rho * rho)), rho, 0.0, 1.0, rho, xi, eta)
+                if _hopeless(bound, -2.0 * u, _angle_range(near, ATAN_ERROR), _angle_range(near - phi, ATAN_ERROR),
+                             1.0):
+                    return False, 0.0, 0.0, 0.0
             t, v = _tau_omega(u, u, xi, eta, phi)
             return t >= -ZERO and v >= -ZERO, t, u, v
     return False, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
-def _lp_rm_sm_lm(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rm_sm_lm(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.9 (L+R-(pi/2)S-L-)."""
     xi, eta = x - sphi, y - 1.0 + cphi
-    rho, theta = math.sqrt(xi * xi + eta * eta), math.atan2(eta, xi)
+    rho = math.sqrt(xi * xi + eta * eta)
     if rho >= 2.0:
         r = math.sqrt(rho * rho - 4.0)
         u = 2.0 - r
+        if _beaten(bound, -u + _turn_either(phi - HALF_PI)):  # t + v = phi - pi/2 (mod 2 pi)
+            return False, 0.0, 0.0, 0.0
+        if bound < math.inf:
+            near = _atan2_near(eta, xi) + _atan2_near(r, -2.0)
+            error = 2.0 * ATAN_ERROR
+            if u > ZERO or _hopeless(bound, -u, _angle_range(near, error),
+                                     _angle_range(phi - HALF_PI - near, error), -1.0):
+                return False, 0.0, 0.0, 0.0
+        theta = math.atan2(eta, xi)
         t = _mod2pi(theta + math.atan2(r, -2.0))
         v = _mod2pi(phi - 0.5 * math.pi - t)
         return t >= -ZERO and u <= ZERO and v <= ZERO, t, u, v
@@ -172,26 +317,40 @@ def _lp_rm_sm_lm(x: float, y: float, phi: float, sphi: float, cphi: float) -> tu
 
 
 @njit(cache=True)
-def _lp_rm_sm_rm(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rm_sm_rm(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.10 (L+R-(pi/2)S-R-)."""
     xi, eta = x + sphi, y - 1.0 - cphi
-    rho, theta = math.sqrt(eta * eta + xi * xi), math.atan2(xi, -eta)
+    rho = math.sqrt(eta * eta + xi * xi)
     if rho >= 2.0:
-        t = theta
         u = 2.0 - rho
+        if _beaten(bound, -u + _turn_left(phi - HALF_PI)):  # t - v = phi - pi/2 (mod 2 pi), t >= 0 >= v
+            return False, 0.0, 0.0, 0.0
+        if bound < math.inf:
+            near = _atan2_near(xi, -eta)
+            if u > ZERO or _hopeless(bound, -u, _angle_range(near, ATAN_ERROR),
+                                     _angle_range(near + HALF_PI - phi, ATAN_ERROR), -1.0):
+                return False, 0.0, 0.0, 0.0
+        theta = math.atan2(xi, -eta)
+        t = theta
         v = _mod2pi(t + 0.5 * math.pi - phi)
         return t >= -ZERO and u <= ZERO and v <= ZERO, t, u, v
     return False, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
-def _lp_rm_s_lm_rp(x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _lp_rm_s_lm_rp(x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula 8.11 (L+R-(pi/2)S-L-(pi/2)R+), with OMPL's correction of the paper's typo."""
     xi, eta = x + sphi, y - 1.0 - cphi
     rho = math.sqrt(xi * xi + eta * eta)
     if rho >= 2.0:
         u = 4.0 - math.sqrt(rho * rho - 4.0)
         if u <= ZERO:
+            if _beaten(bound, -u + _turn_either(phi)):  # t - v = phi (mod 2 pi)
+                return False, 0.0, 0.0, 0.0
+            if bound < math.inf:
+                near = _atan2_near((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta)
+                if _hopeless(bound, -u, _angle_range(near, ATAN_ERROR), _angle_range(near - phi, ATAN_ERROR), 1.0):
+                    return False, 0.0, 0.0, 0.0
             t = _mod2pi(math.atan2((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta))
             v = _mod2pi(t - phi)
             return t >= -ZERO and v >= -ZERO, t, u, v
@@ -199,24 +358,24 @@ def _lp_rm_s_lm_rp(x: float, y: float, phi: float, sphi: float, cphi: float) -> 
 
 
 @njit(cache=True)
-def _formula(kind: int, x: float, y: float, phi: float, sphi: float, cphi: float) -> tuple:
+def _formula(kind: int, x: float, y: float, phi: float, sphi: float, cphi: float, bound: float) -> tuple:
     """Formula ``kind`` (see ``GROUPS``) at the normalised goal ``(x, y, phi)``, ``sphi``/``cphi`` the sine and
-    cosine of ``phi``: (exists, t, u, v)."""
+    cosine of ``phi``: (exists, t, u, v); "no candidate" when it cannot be shorter than ``bound``."""
     if kind == 0:
-        return _lp_sp_lp(x, y, phi, sphi, cphi)
+        return _lp_sp_lp(x, y, phi, sphi, cphi, bound)
     if kind == 1:
-        return _lp_sp_rp(x, y, phi, sphi, cphi)
+        return _lp_sp_rp(x, y, phi, sphi, cphi, bound)
     if kind == 2:
-        return _lp_rm_l(x, y, phi, sphi, cphi)
+        return _lp_rm_l(x, y, phi, sphi, cphi, bound)
     if kind == 3:
-        return _lp_rup_lum_rm(x, y, phi, sphi, cphi)
+        return _lp_rup_lum_rm(x, y, phi, sphi, cphi, bound)
     if kind == 4:
-        return _lp_rum_lum_rp(x, y, phi, sphi, cphi)
+        return _lp_rum_lum_rp(x, y, phi, sphi, cphi, bound)
     if kind == 5:
-        return _lp_rm_sm_lm(x, y, phi, sphi, cphi)
+        return _lp_rm_sm_lm(x, y, phi, sphi, cphi, bound)
     if kind == 6:
-        return _lp_rm_sm_rm(x, y, phi, sphi, cphi)
-    return _lp_rm_s_lm_rp(x, y, phi, sphi, cphi)
+        return _lp_rm_sm_rm(x, y, phi, sphi, cphi, bound)
+    return _lp_rm_s_lm_rp(x, y, phi, sphi, cphi, bound)
 
 
 @njit(cache=True)
@@ -238,27 +397,36 @@ def _layout(kind: int, t: float, u: float, v: float) -> tuple:
 
 
 @njit(cache=True)
-def reeds_shepp_search(x: float, y: float, phi: float) -> tuple:
+def search_words(x: float, y: float, phi: float, prune: bool) -> tuple:
     """OMPL's shortest Reeds-Shepp word to the goal ``(x, y, phi)`` (turning radii, rad) from the origin.
+
+    With ``prune``, a candidate is not solved once a lower bound on its length shows that it cannot be kept (see
+    the formulas); the word and every value returned are those of the whole search (``prune`` False), which
+    solves every candidate as OMPL does.
 
     Returns ``(word type, l0, l1, l2, l3, l4, total)``: segment lengths in turning radii, negative in reverse.
     """
     cphi, sphi = math.cos(phi), math.sin(phi)
     xb = x * cphi + y * sphi
     yb = x * sphi - y * cphi
+    # every candidate drives at least the straight-line distance, its fixed quarter turns included
+    reach = math.sqrt(x * x + y * y) if prune else -math.inf
     best_type, l0, l1, l2, l3, l4, total = 0, NO_PATH, 0.0, 0.0, 0.0, 0.0, NO_PATH
     lmin = total
     for g in range(GROUPS.shape[0]):
         formula, word_type, layout = GROUPS[g, 0], GROUPS[g, 2], GROUPS[g, 5]
         if GROUPS[g, 3]:
             lmin = total - GROUPS[g, 4] * HALF_PI
+        if _beaten(lmin, reach - GROUPS[g, 4] * HALF_PI):
+            continue
+        bound = lmin if prune else math.inf
         gx, gy = (xb, yb) if GROUPS[g, 1] else (x, y)
         for symmetry in range(4):
             timeflip = symmetry == 1 or symmetry == 3
             reflect = symmetry >= 2
             flipped = timeflip != reflect  # then the goal heading is -phi: sin(-phi) = -sin(phi) exactly
             ok, t, u, v = _formula(formula, -gx if timeflip else gx, -gy if reflect else gy,
-                                   -phi if flipped else phi, -sphi if flipped else sphi, cphi)
+                                   -phi if flipped else phi, -sphi if flipped else sphi, cphi, bound)
             if not ok:
                 continue
             length = abs(t) + 2.0 * abs(u) + abs(v) if formula == 3 or formula == 4 else abs(t) + abs(u) + abs(v)
@@ -270,7 +438,16 @@ def reeds_shepp_search(x: float, y: float, phi: float) -> tuple:
                 l0, l1, l2, l3, l4 = s0, s1, s2, s3, s4
                 total = abs(s0) + abs(s1) + abs(s2) + abs(s3) + abs(s4)
                 lmin = length
+                if prune:
+                    bound = lmin
     return best_type, l0, l1, l2, l3, l4, total
+
+
+@njit(cache=True)
+def reeds_shepp_search(x: float, y: float, phi: float) -> tuple:
+    """OMPL's shortest Reeds-Shepp word to the goal ``(x, y, phi)`` (turning radii, rad), by the pruned search
+    (:func:`search_words`): ``(word type, l0, l1, l2, l3, l4, total)``."""
+    return search_words(x, y, phi, True)
 
 
 @njit(cache=True)
