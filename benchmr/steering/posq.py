@@ -30,37 +30,46 @@ K_ALPHA, K_BETA, K_RHO, K_V, V_MAX, RHO_END, DT, AXIS, MAX_STEPS = range(9)
 
 @njit(cache=True)
 def _wrap(angle: float) -> float:
-    """``angle`` (rad) in [-π, π)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+    """``angle`` (rad) in [-π, π) (the modulo only when ``angle`` is outside: the same value either way)."""
+    shifted = angle + math.pi
+    if 0.0 <= shifted < 2.0 * math.pi:
+        return shifted - math.pi
+    return shifted % (2.0 * math.pi) - math.pi
 
 
 @njit(cache=True)
-def posq_rollout(a: np.ndarray, b: np.ndarray, params: np.ndarray) -> tuple:
-    """Roll POSQ out from ``a`` towards ``b``: ``(states f8[N, 4] (x, y, yaw, direction), length m, reached)``.
-
-    The states start with ``a``; they do not include ``b`` (the last one is within ``rho_end`` of it when
-    ``reached``).
-    """
+def _rollout(a: np.ndarray, b: np.ndarray, params: np.ndarray, keep: bool) -> tuple:
+    """Roll POSQ out from ``a`` towards ``b``: ``(states, length m, reached, last x, last y)``; ``states``
+    (f8[N, 4]: x, y, yaw, direction) only when ``keep``, else empty. Each step computes ρ's root only when the
+    comparisons with ``rho_end`` and ``v_max / K_ρ`` need it, and tanh only when fρ changes (the same values)."""
     k_alpha, k_beta, k_rho, k_v = params[K_ALPHA], params[K_BETA], params[K_RHO], params[K_V]
     v_max, rho_end, dt, axis = params[V_MAX], params[RHO_END], params[DT], params[AXIS]
     max_steps = int(params[MAX_STEPS])
-    capacity = 64
+    cap = v_max / k_rho
+    # rho is surely above both when its square exceeds theirs by far more than rounding
+    clear = max(cap, rho_end) ** 2 * (1.0 + 1e-9)
+    capacity = 64 if keep else 1
     states = np.empty((capacity, 4))
     x, y, yaw = a[0], a[1], a[2]
     states[0, 0], states[0, 1], states[0, 2], states[0, 3] = x, y, yaw, 1.0
     count = 1
+    first_direction = 1.0
     length = 0.0
     beta_old = 0.0
+    last_f_rho, last_v = math.nan, 0.0
     reached = False
     for step in range(max_steps + 1):
         dx, dy = b[0] - x, b[1] - y
-        rho = math.hypot(dx, dy)
-        if rho < rho_end:
-            reached = True
-            break
+        if dx * dx + dy * dy > clear:
+            f_rho = cap
+        else:
+            rho = math.hypot(dx, dy)
+            if rho < rho_end:
+                reached = True
+                break
+            f_rho = min(rho, cap)
         if step == max_steps:
             break
-        f_rho = min(rho, v_max / k_rho)
         alpha = _wrap(math.atan2(dy, dx) - yaw)
         if alpha > 0.5 * math.pi:
             f_rho, alpha = -f_rho, alpha - math.pi
@@ -71,7 +80,9 @@ def posq_rollout(a: np.ndarray, b: np.ndarray, params: np.ndarray) -> tuple:
         if step > 0 and abs(beta_old - beta) > math.pi:
             beta = beta_old
         beta_old = beta
-        v = k_rho * math.tanh(k_v * f_rho)
+        if f_rho != last_f_rho:
+            last_f_rho, last_v = f_rho, k_rho * math.tanh(k_v * f_rho)
+        v = last_v
         omega = k_alpha * alpha + k_beta * beta
         v_left = min(max(v - 0.5 * omega * axis, -v_max), v_max)
         v_right = min(max(v + 0.5 * omega * axis, -v_max), v_max)
@@ -82,26 +93,38 @@ def posq_rollout(a: np.ndarray, b: np.ndarray, params: np.ndarray) -> tuple:
         y += d_mid * math.sin(yaw + 0.5 * d_turn)
         yaw = _wrap(yaw + d_turn)
         length += abs(d_mid)
-        if count == capacity:
-            grown = np.empty((2 * capacity, 4))
-            grown[:capacity] = states
-            states, capacity = grown, 2 * capacity
-        states[count, 0], states[count, 1], states[count, 2] = x, y, yaw
-        states[count, 3] = 1.0 if d_mid >= 0.0 else -1.0
+        if count == 1:
+            first_direction = 1.0 if d_mid >= 0.0 else -1.0
+        if keep:
+            if count == capacity:
+                grown = np.empty((2 * capacity, 4))
+                grown[:capacity] = states
+                states, capacity = grown, 2 * capacity
+            states[count, 0], states[count, 1], states[count, 2] = x, y, yaw
+            states[count, 3] = 1.0 if d_mid >= 0.0 else -1.0
         count += 1
-    if count > 1:
-        states[0, 3] = states[1, 3]
-    return states[:count], length, reached
+    states[0, 3] = first_direction
+    return states[:count] if keep else states[:0], length, reached, x, y
+
+
+@njit(cache=True)
+def posq_rollout(a: np.ndarray, b: np.ndarray, params: np.ndarray) -> tuple:
+    """Roll POSQ out from ``a`` towards ``b``: ``(states f8[N, 4] (x, y, yaw, direction), length m, reached)``.
+
+    The states start with ``a``; they do not include ``b`` (the last one is within ``rho_end`` of it when
+    ``reached``).
+    """
+    states, length, reached, _, _ = _rollout(a, b, params, True)
+    return states, length, reached
 
 
 @njit(cache=True)
 def posq_distance(a: np.ndarray, b: np.ndarray, params: np.ndarray) -> float:
     """Length (m) of the roll-out a→b plus its closing segment; ``inf`` when it hits the step bound."""
-    states, length, reached = posq_rollout(a, b, params)
+    _, length, reached, x, y = _rollout(a, b, params, False)
     if not reached:
         return math.inf
-    last = states[states.shape[0] - 1]
-    return length + math.hypot(b[0] - last[0], b[1] - last[1])
+    return length + math.hypot(b[0] - x, b[1] - y)
 
 
 @njit(cache=True)
