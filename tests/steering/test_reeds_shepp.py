@@ -14,13 +14,16 @@ from steering.ompl_reference import FRACTIONS, TOLERANCE, angle_error, edge_pair
 from benchmr.steering.base import NearestMetric, max_step
 from benchmr.steering.dubins import dubins_distance
 from benchmr.steering.reeds_shepp import (
+    ATAN_ERROR,
     WORD_NAMES,
     ZERO,
     ReedsSheppSteer,
+    _atan2_near,
     reeds_shepp_distance,
     reeds_shepp_interpolate,
     reeds_shepp_sample,
     reeds_shepp_word,
+    search_words,
 )
 
 
@@ -149,3 +152,44 @@ def test_compiled_steer_methods() -> None:
     curve = steer.curve(a, b, 0.1, 0.5)
     assert np.array_equal(curve, reeds_shepp_sample(np.array(a), np.array(b), 0.1, 0.5, params)[:, :3])
     assert steer.interpolate(a, b, [0.0, 1.0]).tolist() == [a, b]
+
+
+def search_inputs(seed: int, count: int) -> np.ndarray:
+    """``(count, 3)`` normalised goals ``(x, y, phi)`` (turning radii, rad) for the search: a third within 12 radii,
+    a third within 2 (where the CCC and CCCC words win), a third on the lines and headings where words tie."""
+    rng = np.random.default_rng(seed)
+    goals = np.column_stack([rng.uniform(-12, 12, count), rng.uniform(-12, 12, count),
+                             rng.uniform(-2 * np.pi, 2 * np.pi, count)])
+    near = np.arange(count) % 3 == 1
+    goals[near, :2] *= 1 / 6
+    ties = np.arange(count) % 3 == 2
+    goals[ties, 2] = rng.integers(-4, 5, int(ties.sum())) * 0.5 * np.pi
+    goals[ties & (np.arange(count) % 2 == 0), 1] = 0.0
+    goals[ties & (np.arange(count) % 4 == 1), 0] = 0.0
+    return goals
+
+
+def test_the_pruned_search_returns_the_whole_searchs_word() -> None:
+    """Skipping candidates by lower bounds changes nothing: the same word, segments and length, to the bit, as
+    solving all 44 candidates (so a bound that ever exceeds its candidate's length fails here)."""
+    pairs = random_pairs(9, 1000, 1.0)
+    normalised = [reeds_shepp_word_inputs(a, b) for a, b in np.concatenate([pairs, edge_pairs(1.0)])]
+    for x, y, phi in np.concatenate([search_inputs(10, 3000), np.array(normalised)]):
+        assert search_words(x, y, phi, True) == search_words(x, y, phi, False), (x, y, phi)
+
+
+def reeds_shepp_word_inputs(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
+    """The goal ``(x, y, phi)`` that :func:`reeds_shepp_word` hands the search for a→b at radius 1 (to rounding)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return c * dx + s * dy, -s * dx + c * dy, float(b[2] - a[2])
+
+
+def test_the_polynomial_arctangent_is_within_its_error() -> None:
+    angles = np.linspace(-np.pi, np.pi, 20001)
+    for radius in (1e-3, 1.0, 7.0):
+        for angle in angles:
+            y, x = radius * math.sin(angle), radius * math.cos(angle)
+            error = abs(_atan2_near(y, x) - math.atan2(y, x))
+            assert min(error, abs(error - 2 * math.pi)) <= ATAN_ERROR / 5, (y, x)
+    assert math.isnan(_atan2_near(0.0, 0.0))
