@@ -164,10 +164,10 @@ def bench_steer(count: int) -> None:
     if not wheel:
         print("  ompl: the planner's backend has no measurements")
         return
-    for name, rounds in wheel.items():
-        sampled = [r[1] for r in rounds if r[1] is not None]
+    for name, theirs in wheel.items():
+        sampled = [r[1] for r in theirs if r[1] is not None]
         curve = "" if not sampled else f"{_rates(sampled)} ({sampled[0].poses / sampled[0].calls:>3.0f} poses)"
-        print(f"  {'ompl wheel ' + name:<24}{'':>31}{curve:>41}{_rates([r[0] for r in rounds]):>28}")
+        print(f"  {'ompl wheel ' + name:<24}{'':>31}{curve:>41}{_rates([r[0] for r in theirs]):>28}")
     _print_goals(ours, wheel)
 
 

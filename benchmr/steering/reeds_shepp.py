@@ -379,6 +379,40 @@ def _formula(kind: int, x: float, y: float, phi: float, sphi: float, cphi: float
 
 
 @njit(cache=True)
+def _group_floor(kind: int, x: float, y: float, phi: float, sphi: float, cphi: float) -> float:
+    """A lower bound (turning radii) on the length of every candidate of formula ``kind`` >= 2 under the four
+    symmetries at the goal ``(x, y, phi)``, inf when none can exist: the formulas' own first bounds, whose circle
+    distances take two values among the four symmetries and whose headings are ±phi (see the formulas)."""
+    if kind == 2 or kind == 5:
+        a = (x - sphi) ** 2 + (y - 1.0 + cphi) ** 2
+        b = (x + sphi) ** 2 + (-y - 1.0 + cphi) ** 2
+    else:
+        a = (x + sphi) ** 2 + (y - 1.0 - cphi) ** 2
+        b = (x - sphi) ** 2 + (-y - 1.0 - cphi) ** 2
+    low, high = min(a, b), max(a, b)
+    below, above = 1.0 - PRUNE_SLACK, 1.0 + PRUNE_SLACK  # the formulas test roots: keep a margin for rounding
+    if kind == 2:  # L+R-L: |u| >= rho / 2 for rho <= 4
+        return math.inf if low > 16.0 * above else max(0.5 * math.sqrt(low), _turn_either(phi))
+    if kind == 3:
+        return math.inf if low > 4.0 * above else 0.0
+    if kind == 4:
+        exists = 4.0 * below <= a <= 20.0 * above or 4.0 * below <= b <= 20.0 * above
+        return 0.0 if exists else math.inf
+    if kind == 5:
+        if high < 8.0 * below:
+            return math.inf
+        turn = min(_turn_either(phi - HALF_PI), _turn_either(-phi - HALF_PI))
+        return max(math.sqrt(max(low - 4.0, 0.0)) - 2.0, 0.0) + turn
+    if kind == 6:
+        if high < 4.0 * below:
+            return math.inf
+        return max(math.sqrt(low) - 2.0, 0.0) + min(_turn_left(phi - HALF_PI), _turn_left(-phi - HALF_PI))
+    if high < 20.0 * below:
+        return math.inf
+    return max(math.sqrt(max(low - 4.0, 0.0)) - 4.0, 0.0) + _turn_either(phi)
+
+
+@njit(cache=True)
 def _layout(kind: int, t: float, u: float, v: float) -> tuple:
     """The five segment lengths of layout ``kind`` (see ``GROUPS``)."""
     if kind == 0:
@@ -421,6 +455,8 @@ def search_words(x: float, y: float, phi: float, prune: bool) -> tuple:
             continue
         bound = lmin if prune else math.inf
         gx, gy = (xb, yb) if GROUPS[g, 1] else (x, y)
+        if prune and formula >= 2 and _beaten(lmin, _group_floor(formula, gx, gy, phi, sphi, cphi)):
+            continue
         for symmetry in range(4):
             timeflip = symmetry == 1 or symmetry == 3
             reflect = symmetry >= 2
