@@ -10,6 +10,13 @@ Shepp's 48 words. The first strictly shortest candidate wins, with OMPL's bookke
 family starts from the best length so far less its fixed quarter turns), so the word, its length and its poses are
 OMPL's (bit for bit on every pair tested).
 
+The search skips a candidate unsolved when a lower bound on its length shows it cannot beat the best so far, or its
+existence test surely fails (:func:`search_words`): a whole formula's four symmetries at once by their circle
+distances and headings, then each candidate by the heading its free arcs must turn plus its straight (square roots
+only), then by its arcs from polynomial arctangents within ``ATAN_ERROR`` rad. A skipped candidate would have been
+rejected, so the result is the whole search's to the bit; on random pairs about 3 of the 44 are solved, and the
+search takes about half the time of the whole one.
+
 Segment lengths are in units of the turning radius; poses and distances in metres and radians.
 """
 
@@ -241,11 +248,15 @@ def _lp_rm_l(x: float, y: float, phi: float, sphi: float, cphi: float, bound: fl
         # |u| = 2 asin(u1 / 4) >= u1 / 2; t + |u| + v = phi (mod 2 pi)
         if _beaten(bound, max(0.5 * u1, _turn_either(phi))):
             return False, 0.0, 0.0, 0.0
-        u = -2.0 * math.asin(0.25 * u1)
-        if bound < math.inf:
-            near = _atan2_near(eta, xi) + 0.5 * u + math.pi
-            if _hopeless(bound, -u, _angle_range(near, ATAN_ERROR), _angle_range(phi - near + u, ATAN_ERROR), 0.0):
+        if bound < math.inf:  # asin(q) = atan2(q, sqrt(1 - q^2)), so u too from the polynomial, within 2 errors
+            q = 0.25 * u1
+            u_near = -2.0 * _atan2_near(q, math.sqrt(max(0.0, 1.0 - q * q)))
+            near = _atan2_near(eta, xi) + 0.5 * u_near + math.pi
+            t_range = _angle_range(near, 2.0 * ATAN_ERROR)
+            v_range = _angle_range(phi - near + u_near, 4.0 * ATAN_ERROR)
+            if _hopeless(bound, max(-u_near - 2.0 * ATAN_ERROR, 0.0), t_range, v_range, 0.0):
                 return False, 0.0, 0.0, 0.0
+        u = -2.0 * math.asin(0.25 * u1)
         theta = math.atan2(eta, xi)
         t = _mod2pi(theta + 0.5 * u + math.pi)
         v = _mod2pi(phi - t + u)
