@@ -30,10 +30,15 @@ K_ALPHA, K_BETA, K_RHO, K_V, V_MAX, RHO_END, DT, AXIS, MAX_STEPS = range(9)
 
 @njit(cache=True)
 def _wrap(angle: float) -> float:
-    """``angle`` (rad) in [-π, π) (the modulo only when ``angle`` is outside: the same value either way)."""
+    """``angle`` (rad) in [-π, π): ``(angle + π) mod 2π − π``, the modulo by one exact subtraction or the same
+    rounded addition when ``angle`` is within 3π of 0 (the same value either way)."""
     shifted = angle + math.pi
     if 0.0 <= shifted < 2.0 * math.pi:
         return shifted - math.pi
+    if 2.0 * math.pi <= shifted < 4.0 * math.pi:  # exact (Sterbenz), as fmod is
+        return shifted - 2.0 * math.pi - math.pi
+    if -2.0 * math.pi <= shifted < 0.0:  # fmod leaves it, the modulo adds 2 pi
+        return shifted + 2.0 * math.pi - math.pi
     return shifted % (2.0 * math.pi) - math.pi
 
 
