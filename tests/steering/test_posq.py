@@ -55,3 +55,27 @@ def test_unstable_gains_are_refused() -> None:
         PosqSteer(k_alpha=0.5)
     with pytest.raises(ValueError, match="dt"):
         PosqSteer(dt=0.0)
+
+
+def test_the_fast_wrap_is_the_modulo_to_the_bit() -> None:
+    """The roll-out's wrap skips the modulo within 3 pi of 0; its values are the modulo's exactly."""
+    from benchmr.steering.posq import _wrap
+
+    rng = np.random.default_rng(1)
+    edges = [k * math.pi + d for k in range(-5, 6) for d in (0.0, 1e-15, -1e-15)]
+    edges += [math.nextafter(k * math.pi, s) for k in range(-5, 6) for s in (-math.inf, math.inf)] + [-0.0]
+    for angle in [*rng.uniform(-5 * math.pi, 5 * math.pi, 20000), *edges]:
+        expected = (angle + math.pi) % (2.0 * math.pi) - math.pi
+        assert _wrap(angle) == expected and math.copysign(1, _wrap(angle)) == math.copysign(1, expected), angle
+
+
+def test_the_distance_is_the_stored_roll_outs_length() -> None:
+    """The distance's roll-out (no states kept) and the stored one agree: its length plus the closing segment."""
+    steer = PosqSteer()
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        a = np.r_[rng.uniform(0, 20, 2), rng.uniform(-math.pi, math.pi)]
+        b = np.r_[rng.uniform(0, 20, 2), rng.uniform(-math.pi, math.pi)]
+        states, length, reached = steer.rollout(a, b)
+        assert reached
+        assert steer.distance(a, b) == length + math.hypot(*(b[:2] - states[-1, :2]))
