@@ -37,6 +37,24 @@ from benchmr.trust import RefusedConfig, composition_deadline, end_composition
 
 #: the file that marks a finished job of a sweep (read by the sweeper: a rerun skips the job)
 JOB_MARKER = ".benchmr-job.json"
+#: the resolver that turns ``experiment.version`` into the sweep folder's last part (see :func:`default_sweep_dir`)
+VERSION_RESOLVER = "benchmr_version_folder"
+
+
+def version_folder(version: Any) -> str:
+    """``/v<version>`` below an experiment's folder, ``""`` without a version: each version of an experiment file
+    writes its own folder and leaves the others' untouched."""
+    if version is None:
+        return ""
+    text = str(version)
+    if not text or "/" in text or "\\" in text or text.startswith("."):
+        raise ConfigError(f"experiment.version: expected a version number or name without '/' or a leading '.', "
+                          f"got {text!r}")
+    return f"/v{text}"
+
+
+if not OmegaConf.has_resolver(VERSION_RESOLVER):  # in every process that resolves a job's folder (workers too)
+    OmegaConf.register_new_resolver(VERSION_RESOLVER, version_folder)
 
 
 def job_seeds(cfg: DictConfig) -> list[int] | None:
@@ -282,9 +300,12 @@ def _clock(seconds: float) -> str:
 
 
 def default_sweep_dir(arguments: list[str]) -> str:
-    """A stable sweep folder named from the command line, so that running the same sweep again resumes it.
+    """A stable sweep folder named from the command line and the experiment's version, so that running the same
+    sweep again resumes it and a new ``experiment.version`` starts a new folder.
 
-    ``+sweep=NAME`` gives ``outputs/sweeps/NAME``; further overrides add a short hash of them.
+    ``+sweep=NAME`` gives ``outputs/sweeps/NAME/v<experiment.version>`` (``outputs/sweeps/NAME`` when the
+    experiment has no version); further overrides (but ``experiment.version``) add a short hash of them. The
+    version is left to Hydra to resolve (:data:`VERSION_RESOLVER`): the experiment file or the command line sets it.
     """
     name = "cli"
     others = []
@@ -292,11 +313,12 @@ def default_sweep_dir(arguments: list[str]) -> str:
         key, _, value = argument.lstrip("+~").partition("=")
         if key == "sweep":
             name = value
-        elif not argument.startswith("-") and not key.startswith(("hydra.", "hydra/", "control.", "report.")):
+        elif not argument.startswith("-") and key != "experiment.version" \
+                and not key.startswith(("hydra.", "hydra/", "control.", "report.")):
             others.append(argument)
     if others or name == "cli":
         name += "-" + hashlib.sha256("\n".join(sorted(others)).encode()).hexdigest()[:8]
-    return f"outputs/sweeps/{name}"
+    return f"outputs/sweeps/{name}${{{VERSION_RESOLVER}:${{experiment.version}}}}"
 
 
 def _existing_record(folder: Path) -> dict[str, Any] | None:
@@ -466,7 +488,8 @@ def main() -> None:
         # beside the other overrides, so that Hydra's argument parser reads it with them
         overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]
         position = overrides[-1] + 2 if overrides else len(sys.argv)
-        sys.argv.insert(position, f"hydra.sweep.dir={default_sweep_dir(arguments)}")
+        folder = default_sweep_dir(arguments).replace("\\", "\\\\").replace("'", "\\'")
+        sys.argv.insert(position, f"hydra.sweep.dir='{folder}'")  # quoted: Hydra resolves the version in it
     refused = read_data_dirs(arguments)  # the only source of control.data_dirs
     if refused is not None:
         print(f"benchmr: {refused}", file=sys.stderr)

@@ -126,7 +126,7 @@ def test_benchmr_installed_from_the_wheel_runs_a_sweep_from_an_empty_folder(whee
     short = next(r for r in records if r["components"]["planner"]["name"] == "rrt_short")
     assert short["config"]["planner"]["params"]["range"] == 2.0
     assert short["config"]["experiment"] == {"name": "tiny", "version": 1}
-    assert (paper / "outputs" / "sweeps" / "tiny" / "report" / "index.md").is_file()
+    assert (paper / "outputs" / "sweeps" / "tiny" / "v1" / "report" / "index.md").is_file()  # versioned
     assert sorted(p.name for p in paper.iterdir()) == ["conf", "outputs", "sweeps"]
 
 

@@ -106,9 +106,9 @@ def test_user_sweep_folder_is_found(tmp_path: Path) -> None:
 
 
 def test_sweep_folder_is_named_from_the_command() -> None:
-    assert default_sweep_dir(["-m", "+sweep=quickstart"]) == "outputs/sweeps/quickstart"
-    assert default_sweep_dir(["-m", "+sweep=quickstart", "hydra.launcher.n_jobs=4", "control.seeds=[1]"]) == \
-        "outputs/sweeps/quickstart"
+    versioned = "outputs/sweeps/quickstart${benchmr_version_folder:${experiment.version}}"  # /v<version>
+    assert default_sweep_dir(["-m", "+sweep=quickstart"]) == versioned
+    assert default_sweep_dir(["-m", "+sweep=quickstart", "hydra.launcher.n_jobs=4", "control.seeds=[1]"]) == versioned
     one = default_sweep_dir(["-m", "planner=rrt,kpiece", "steer=dubins"])
     assert one == default_sweep_dir(["-m", "steer=dubins", "planner=rrt,kpiece"])
     assert one != default_sweep_dir(["-m", "planner=rrt", "steer=dubins"])

@@ -31,6 +31,48 @@ DRAWING_ORDER = ("anytime", "distributions", "critical_difference", "paths", "su
 Progress = Callable[[str], None] | None
 
 
+def version_folders(folder: Path) -> list[Path]:
+    """The experiment's version folders in ``folder`` (``v<version>``, each a sweep of its own: it holds Hydra's
+    ``multirun.yaml``), oldest first (numeric versions by number, then the others by name)."""
+    if not folder.is_dir():
+        return []
+    found = [p for p in folder.iterdir() if p.is_dir() and p.name.startswith("v") and len(p.name) > 1
+             and (p / "multirun.yaml").is_file()]
+    return sorted(found, key=lambda p: (not p.name[1:].isdigit(), int(p.name[1:]) if p.name[1:].isdigit() else 0,
+                                        p.name))
+
+
+def sweep_folder(folder: Path) -> tuple[Path, str | None]:
+    """The sweep folder to report for ``folder``: its newest version folder when it holds versions
+    (``outputs/sweeps/quickstart`` -> ``outputs/sweeps/quickstart/v2``), else ``folder`` itself (a version folder,
+    a folder given with ``hydra.sweep.dir``, or one written before results were versioned); and a line saying
+    which version was chosen, or None."""
+    versions = version_folders(folder)
+    if not versions:
+        return folder, None
+    chosen = versions[-1]
+    others = ", ".join(p.name for p in versions[:-1])
+    return chosen, (f"{folder} holds {len(versions)} version{'s' if len(versions) > 1 else ''} of the experiment: "
+                    f"reporting the newest, {chosen.name}" + (f" (the others: {others}; give one's folder to "
+                                                              "report it)" if others else ""))
+
+
+def superseded_records(root: Path) -> list[str]:
+    """The records that reruns replaced, kept in ``<root>/superseded/<UTC start of the rerun>/``: one line each,
+    ``superseded/<start>/<record>: <why>`` (from each folder's ``reasons.txt``)."""
+    from benchmr.records import SUPERSEDED
+
+    lines = []
+    for reasons in sorted((root / SUPERSEDED).glob("*/reasons.txt")):
+        try:
+            text = reasons.read_text()
+        except OSError:
+            continue
+        base = reasons.parent.relative_to(root).as_posix()
+        lines += [f"{base}/{line}" for line in text.splitlines() if line.strip()]
+    return lines
+
+
 def report_items(figures: Sequence[str] | None) -> list[str]:
     """The figures and tables to produce: all of them for ``None``; an unknown name is a ``ValueError``."""
     if figures is None:
@@ -157,6 +199,9 @@ def _generate(
         if progress is not None:
             progress(f"{text} ({time.perf_counter() - started:.1f} s)")
 
+    root, chosen = sweep_folder(root)
+    if chosen is not None and progress is not None:
+        progress(chosen)
     collection = collect_records(root)
     say(f"read {collection.record_count} records")
     folder = Path(output) if output is not None else root / "report"
@@ -212,6 +257,7 @@ def _generate(
         sweep_dir=root,
         runs=collection.runs,
         files=[p for p in written if p.suffix in (".parquet", ".csv", ".md", ".tex")],
+        superseded=superseded_records(root),
     )
     (folder / HTML_FILE).write_text(page)
     say(f"wrote {folder / HTML_FILE}")
@@ -334,6 +380,12 @@ def _index(
     if left_out:
         lines += ["", "## Left out", ""]
         lines += [f"- **{name}**: {why}" for name, why in left_out.items()]
+    replaced = superseded_records(root)
+    if replaced:
+        lines += ["", "## Superseded records", "",
+                  f"{len(replaced)} earlier record{'s' if len(replaced) > 1 else ''} that reruns replaced (their "
+                  "config or inputs changed), kept and not counted above:", ""]
+        lines += [f"- `{line}`" for line in replaced]
     return "\n".join(lines) + "\n"
 
 

@@ -144,9 +144,11 @@ def html_page(
     sweep_dir: Path,
     runs: pd.DataFrame,
     files: Sequence[Path],
+    superseded: Sequence[str] = (),
 ) -> str:
     """The page: ``overview`` lines, the summary, the figures (``name -> (png, notes)``, embedded), what was left
-    out, the command and experiment file of the sweep, the machine and versions, and links to the table files."""
+    out, the records that reruns replaced (``superseded``: one line each), the command and experiment file of the
+    sweep, the machine and versions, and links to the table files."""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -190,6 +192,12 @@ def html_page(
     if left_out:
         parts += ["<h2>Left out</h2>", "<ul>"]
         parts += [f"<li><b>{html.escape(name)}</b>: {_inline(why)}</li>" for name, why in left_out.items()]
+        parts.append("</ul>")
+    if superseded:
+        parts += ["<h2>Superseded records</h2>",
+                  f"<p>{len(superseded)} earlier record{'s' if len(superseded) > 1 else ''} that reruns replaced "
+                  "(their config or inputs changed), kept and not counted above:</p>", "<ul>"]
+        parts += [f"<li><code>{html.escape(line)}</code></li>" for line in superseded]
         parts.append("</ul>")
     parts += ["<h2>Files</h2>", "<ul>"]
     parts += [f'<li><a href="{html.escape(p.name)}">{html.escape(p.name)}</a></li>' for p in files]

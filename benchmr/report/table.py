@@ -62,13 +62,19 @@ class Collection:
     skipped: list[tuple[Path, str]] = field(default_factory=list)  # (file, why it was left out)
 
 
+def _version_folder(folder: Path) -> bool:
+    """Whether ``folder`` is a version of the experiment, a sweep of its own (``v<version>/multirun.yaml``) inside a
+    folder of the layout before versions: its records are not the folder's."""
+    return folder.name.startswith("v") and (folder / "multirun.yaml").is_file()
+
+
 def record_files(sweep_dir: Path) -> Iterator[Path]:
     """Every ``record.json`` below ``sweep_dir``, sorted, skipping hidden folders (``.hydra``, ``.cache``...) and
     the records that reruns replaced (``superseded/``; give such a folder itself to read them)."""
     for path in sorted(sweep_dir.rglob(RECORD_FILE)):
         relative = path.relative_to(sweep_dir)
         if any(part.startswith(".") for part in relative.parts) or relative.parts[0] == SUPERSEDED \
-                or not path.is_file():
+                or not path.is_file() or _version_folder(sweep_dir / relative.parts[0]):
             continue
         yield path
 
