@@ -389,9 +389,46 @@ def _index(
     return "\n".join(lines) + "\n"
 
 
+def _opened(path: Path) -> Path:
+    """A sweep folder as given, or a result bundle's archive unpacked beside it (:func:`.bundle.unpack`)."""
+    from benchmr.report.bundle import ARCHIVE_SUFFIX, unpack
+
+    return unpack(path) if path.is_file() and path.name.endswith(ARCHIVE_SUFFIX) else path
+
+
+def _bundle(sweep_dir: Path, target: Path, items: list[str], width: float | None, jobs: int | None,
+            progress: Progress) -> int:
+    """``--bundle``: copy the sweep into a bundle, draw its report and Planner Arena database there, pack it."""
+    import shutil
+
+    from benchmr.report import plannerarena
+    from benchmr.report.bundle import ARCHIVE_SUFFIX, DATABASE_FILE, pack, write_bundle
+    from benchmr.report.table import CACHE_FOLDER
+
+    root, chosen = sweep_folder(sweep_dir)
+    if chosen is not None and progress is not None:
+        progress(chosen)
+    if not root.is_dir():
+        raise FileNotFoundError(f"{root}: no such sweep folder")
+    folder, files, experiment = write_bundle(root, target)
+    if progress is not None:
+        progress(f"copied {files} files of {root} into {folder}"
+                 + ("" if experiment is None else f", and its experiment file {experiment.name}"))
+    report, collection = _generate(folder, items, None, width, jobs, progress)
+    database = plannerarena.write_database(plannerarena.experiments(collection.runs, collection.progress),
+                                           folder / DATABASE_FILE)
+    shutil.rmtree(folder / CACHE_FOLDER, ignore_errors=True)  # the report's reading cache: not the reader's
+    print(console_summary(collection.runs))
+    print(f"report: {report / HTML_FILE}; Planner Arena database: {database}")
+    written = pack(folder, target) if target.name.endswith(ARCHIVE_SUFFIX) else folder
+    print(f"bundle: {written} (benchmr-report {written} redraws from it)")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``benchmr-report SWEEP_DIR [SWEEP_DIR_B] [--figures a,b] [--output DIR] [--plannerarena FILE.db]
-    [--ompl-log DIR]``: write the report (or, with two sweeps, their comparison) and print a summary."""
+    [--ompl-log DIR] [--bundle OUT]``: write the report (or, with two sweeps, their comparison; or a result bundle,
+    :mod:`benchmr.report.bundle`) and print a summary. SWEEP_DIR may be a bundle's ``.tar.gz``."""
     parser = argparse.ArgumentParser(prog="benchmr-report", description="Tables and figures from a sweep's records.")
     parser.add_argument(
         "sweep_dirs",
@@ -436,6 +473,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
     )
+    parser.add_argument(
+        "--bundle",
+        type=Path,
+        default=None,
+        metavar="OUT",
+        help="write a result bundle into the new folder OUT (OUT.tar.gz: an archive): the records, configs, "
+        "experiment file, package versions, the report and the Planner Arena database; benchmr-report OUT "
+        "redraws from it",
+    )
     add_version(parser)
     arguments = parser.parse_args(argv)
     if len(arguments.sweep_dirs) > 2:
@@ -445,8 +491,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"--jobs: expected a number of processes of 1 or more, got {arguments.jobs}")
     progress: Progress = None if arguments.quiet else (lambda line: print(f"benchmr-report: {line}", file=sys.stderr,
                                                                          flush=True))
+    if arguments.bundle is not None and len(arguments.sweep_dirs) != 1:
+        parser.error("--bundle: give one sweep folder")
     try:
         items = report_items(figures)
+        arguments.sweep_dirs = [_opened(path) for path in arguments.sweep_dirs]
+        if arguments.bundle is not None:
+            return _bundle(arguments.sweep_dirs[0], arguments.bundle, items,
+                           None if arguments.width is None else COLUMN_WIDTHS[arguments.width], arguments.jobs,
+                           progress)
         if len(arguments.sweep_dirs) == 2:
             from benchmr.report.compare import COMPARE_FILE, compare_sweeps
 

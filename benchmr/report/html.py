@@ -74,6 +74,9 @@ def sweep_command(sweep_dir: Path) -> tuple[str | None, Path | None]:
             if candidate.is_file():
                 experiment = candidate
                 break
+        bundled = sweep_dir / "experiment" / f"{match.group(1)}.yaml"  # a result bundle's copy (report/bundle.py)
+        if experiment is None and bundled.is_file():
+            experiment = bundled
     return command, experiment
 
 
