@@ -10,16 +10,32 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from benchmr.metrics.definitions import METRICS, Metric, metric, names, select
-from benchmr.metrics.formulas import (
-    CUSP_ANGLE_THRESHOLD,
-    TRIPLE_SPACING,
-    curvature_triples,
-    densify_straight,
-    evaluate,
-    path_metric_names,
-)
+
+if TYPE_CHECKING:
+    from benchmr.metrics.formulas import (
+        CUSP_ANGLE_THRESHOLD,
+        TRIPLE_SPACING,
+        curvature_triples,
+        densify_straight,
+        evaluate,
+        path_metric_names,
+    )
+
+#: the names :mod:`benchmr.metrics.formulas` gives, imported on first use (it compiles numba kernels: reading
+#: records and drawing reports, which need only the definitions, do not import numba)
+_FORMULAS = ("CUSP_ANGLE_THRESHOLD", "TRIPLE_SPACING", "curvature_triples", "densify_straight", "evaluate",
+             "path_metric_names")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _FORMULAS:
+        from benchmr.metrics import formulas
+
+        return getattr(formulas, name)
+    raise AttributeError(f"module 'benchmr.metrics' has no attribute {name!r}")
 
 __all__ = [
     "CUSP_ANGLE_THRESHOLD",

@@ -18,7 +18,15 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from benchmr.report import statistics
-from benchmr.report.figures.common import MAX_FACETS, FigureSkipped, ReportData, grouped, planner_colours, require_runs
+from benchmr.report.figures.common import (
+    MAX_FACETS,
+    FigureSkipped,
+    ReportData,
+    grouped,
+    log_time_axis,
+    planner_colours,
+    require_runs,
+)
 from benchmr.report.table import succeeded, varying
 
 #: points of the common time grid the runs' best costs are sampled on
@@ -249,7 +257,7 @@ def anytime_figure(data: ReportData) -> Figure:
         solved_ax.tick_params(labelsize=7)
         grid = next(iter(curves.values())).grid
         for ax in (cost_ax, solved_ax):
-            ax.set_xscale("log")
+            log_time_axis(ax.xaxis)
             ax.set_xlim(float(grid[0]), float(grid[-1]))
             ax.grid(alpha=0.3, which="both")
     for k in range(len(panels), nrows * ncols):

@@ -15,9 +15,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 from matplotlib import colormaps, rc_context
+from matplotlib.axis import Axis
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
-from matplotlib.ticker import MaxNLocator, ScalarFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter, ScalarFormatter
 
 from benchmr.metrics import definitions
 from benchmr.records import read_record
@@ -186,6 +187,19 @@ MIN_HEIGHT_SCALE = 0.6
 #: matplotlib settings every figure file is written with (one place): TrueType (Type 42) fonts in PDF and
 #: PostScript, never Type 3 (which IEEE's PDF checker refuses)
 FILE_SETTINGS: dict[Any, Any] = {"pdf.fonttype": 42, "ps.fonttype": 42}
+
+
+def log_time_axis(axis: Axis) -> None:
+    """A logarithmic axis of times: major ticks labelled as plain numbers (``0.01``, ``0.1``, ``1``: no mathtext,
+    which costs a second to set up per drawing process), minor ticks at 2 and 5 × 10^k only and unlabelled (labels
+    of 2, 3, ... 9 × 10^k crowd a narrow panel, and each tick costs drawing time)."""
+    if axis.axis_name == "x":
+        axis.axes.set_xscale("log")
+    else:
+        axis.axes.set_yscale("log")
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def fit_width(figure: Figure, width: float) -> None:
