@@ -128,6 +128,7 @@ def draw_figure(data: ReportData, name: str, folder: Path, width: float | None) 
     report of the sweep are removed)."""
     started = time.perf_counter()
     data.notes = []
+    data.width = width
     try:
         figure = FIGURES[name](data)
     except FigureSkipped as skipped:

@@ -23,7 +23,9 @@ from benchmr.report.figures.common import (
     FigureSkipped,
     ReportData,
     grouped,
+    legend_columns,
     log_time_axis,
+    panel_columns,
     planner_colours,
     require_runs,
 )
@@ -209,9 +211,9 @@ def anytime_figure(data: ReportData) -> Figure:
         data.notes.append(f"anytime: only the first {MAX_FACETS} of {len(panels)} (env, steer) panels are drawn")
         panels = panels[:MAX_FACETS]
     colours = planner_colours(list(raw["planner"].unique()))
-    ncols = 2 if len(panels) == 4 else min(3, len(panels))
+    ncols, panel_width = panel_columns(data, 2 if len(panels) == 4 else min(3, len(panels)), 4.2, least=3.0)
     nrows = math.ceil(len(panels) / ncols)
-    figure = Figure(figsize=(4.2 * ncols, 4.5 * nrows + 0.5), layout="constrained")
+    figure = Figure(figsize=(panel_width * ncols, 4.5 * nrows + 0.5), layout="constrained")
     axes = figure.subplots(2 * nrows, ncols, squeeze=False, height_ratios=[2.2, 1.0] * nrows)
     relative = False
     for k, panel in enumerate(panels):
@@ -266,7 +268,7 @@ def anytime_figure(data: ReportData) -> Figure:
     figure.legend(
         handles=[Patch(facecolor=c, label=p) for p, c in colours.items()],
         loc="outside upper center",
-        ncols=min(len(colours), 5),
+        ncols=legend_columns(data, min(len(colours), 5), list(colours)),
         fontsize=8,
         frameon=False,
         title="\n".join(

@@ -62,6 +62,7 @@ class ReportData:
     progress: pd.DataFrame
     sweep_dir: Path
     notes: list[str] = field(default_factory=list)
+    width: float | None = None  # in: the width the figure is drawn for (one or two columns); None: its own
     _environments: dict[str, tuple[Environment | None, str]] = field(default_factory=dict, repr=False)
 
     def record(self, relative_path: str) -> dict[str, Any]:
@@ -92,6 +93,30 @@ def _rebuild_environment(record: dict[str, Any]) -> tuple[Environment | None, st
 
 
 FigureFunction = Callable[[ReportData], Figure]
+#: the narrowest a panel is made when a figure's panels are reflowed to a column's width (inches)
+MIN_PANEL_WIDTH = 1.7
+
+
+def legend_columns(data: ReportData, wanted: int, entries: Sequence[str] = ()) -> int:
+    """Columns of a legend: ``wanted`` for the figure's own width; for ``data.width`` (a paper column), as many as
+    fit that width, at a generous 0.075 in per character of the longest entry plus 0.5 in for its mark."""
+    if data.width is None:
+        return wanted
+    longest = max((len(entry) for entry in entries), default=12)
+    return max(1, min(wanted, int(data.width // (0.075 * longest + 0.5))))
+
+
+def panel_columns(data: ReportData, wanted: int, panel_width: float,
+                  least: float = MIN_PANEL_WIDTH) -> tuple[int, float]:
+    """(columns of panels, each panel's width in inches): ``wanted`` columns of ``panel_width`` for the figure's own
+    width; for ``data.width`` (a paper column), as many columns of at least ``least`` inches as fit (at most
+    ``wanted``), sharing that width."""
+    if data.width is None:
+        return wanted, panel_width
+    columns = max(1, min(wanted, int(data.width // min(panel_width, least))))
+    while columns > 1 and data.width / columns < least:
+        columns -= 1
+    return columns, data.width / columns
 
 
 @contextmanager
@@ -221,7 +246,10 @@ def save_figure(figure: Figure, folder: Path, name: str, width: float | None = N
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / f"{name}.png", folder / f"{name}.pdf"]
     if width is not None:
+        from benchmr.report.figures.fitting import fit_texts
+
         fit_width(figure, width)
+        fit_texts(figure)  # narrowed: labels wrapped or made smaller until none overlaps or leaves the figure
     with rc_context(FILE_SETTINGS):
         figure.savefig(paths[0], dpi=PNG_DPI)
         figure.set_layout_engine("none")

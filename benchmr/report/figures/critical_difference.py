@@ -10,7 +10,14 @@ from collections.abc import Mapping
 from matplotlib.figure import Figure
 
 from benchmr.metrics import definitions
-from benchmr.report.figures.common import MAX_FACETS, FigureSkipped, ReportData, planner_colours, require_runs
+from benchmr.report.figures.common import (
+    MAX_FACETS,
+    FigureSkipped,
+    ReportData,
+    panel_columns,
+    planner_colours,
+    require_runs,
+)
 
 
 def cliques(mean_ranks: Mapping[str, float], critical_difference: float) -> list[tuple[str, ...]]:
@@ -45,9 +52,9 @@ def critical_difference_figure(data: ReportData) -> Figure:
         results = results[: MAX_FACETS * 2]
     planners = sorted({p for _, result in results for p in result.mean_ranks})
     colours = planner_colours(planners)
-    ncols = min(2, len(results))
+    ncols, panel_width = panel_columns(data, min(2, len(results)), 5.6, least=3.4)
     nrows = math.ceil(len(results) / ncols)
-    figure = Figure(figsize=(5.6 * ncols, 2.3 * nrows), layout="constrained")
+    figure = Figure(figsize=(panel_width * ncols, 2.3 * nrows), layout="constrained")
     axes = figure.subplots(nrows, ncols, squeeze=False).ravel()
     for ax in axes[len(results) :]:
         ax.set_visible(False)
@@ -77,7 +84,8 @@ def critical_difference_figure(data: ReportData) -> Figure:
         p_text = "p < 0.001" if result.p < 0.001 else f"p = {result.p:.3f}"
         ax.set_title(
             f"{definitions.metric(result.metric).label}{' · ' + where if where else ''}\n"
-            f"Friedman χ² = {result.statistic:.2f}, {p_text}, N = {result.blocks} scenario-seed blocks",
+            f"Friedman χ² = {result.statistic:.2f}, {p_text},{' ' if data.width is None else chr(10)}"
+            f"N = {result.blocks} scenario-seed blocks",
             fontsize=8,
         )
     figure.suptitle(

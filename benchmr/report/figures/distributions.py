@@ -24,6 +24,7 @@ from benchmr.report.figures.common import (
     choose_facet,
     found_rows,
     is_count,
+    panel_columns,
     parameter_label,
     planner_colours,
     planner_handles,
@@ -131,6 +132,7 @@ def distributions_figure(data: ReportData) -> Figure:
     boxes = len(order) * (len(planners) if grouped else 1)
     panel_width = max(2.8, 0.3 * boxes + 1.2)
     ncols = 4 if panel_width <= 4.5 else 2 if panel_width <= 9 else 1
+    ncols, panel_width = panel_columns(data, ncols, panel_width)  # a paper column's width: fewer columns
     metrics = list(DISTRIBUTION_METRICS.items())
     nrows = math.ceil((len(metrics) + 1) / ncols)  # one slot for the legend
     figure = Figure(figsize=(panel_width * ncols, 2.7 * nrows), layout="constrained")

@@ -22,6 +22,8 @@ from benchmr.report.figures.common import (
     found_rows,
     grouped,
     is_count,
+    legend_columns,
+    panel_columns,
     parameter_label,
     planner_colours,
     planner_handles,
@@ -124,8 +126,13 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
     if faceted:
         data.notes.append(f"metric_vs_parameter: a row of panels per {', '.join(faceted)}")
     columns = {"success_share": "successes (% of runs)", **PARAMETER_METRICS}
-    figure = Figure(figsize=(3.4 * len(columns), 2.9 * len(panels) + 0.7), layout="constrained")
-    axes = figure.subplots(len(panels), len(columns), squeeze=False)
+    ncols, panel_width = panel_columns(data, len(columns), 3.4)  # a paper column: the metrics in rows of ncols
+    per_panel = math.ceil(len(columns) / ncols)
+    figure = Figure(figsize=(panel_width * ncols, 2.9 * len(panels) * per_panel + 0.7), layout="constrained")
+    grid = figure.subplots(len(panels) * per_panel, ncols, squeeze=False)
+    for extra in range(len(columns), per_panel * ncols):
+        for row in range(len(panels)):
+            grid[row * per_panel + extra // ncols, extra % ncols].set_visible(False)
     for row, (parameter, facet, table) in enumerate(panels):
         values = np.sort(table[parameter].unique().astype(float))
         spread = float(values[-1] - values[0]) or 1.0
@@ -133,7 +140,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
         offsets = {line: (i - (len(lines) - 1) / 2) * step for i, line in enumerate(lines)}
         facet_text = ", ".join(f"{c} {v}" for c, v in facet.items())
         for col, (metric, label) in enumerate(columns.items()):
-            ax = axes[row, col]
+            ax = grid[row * per_panel + col // ncols, col % ncols]
             shown = []
             for (planner, path), line in grouped(table, ["planner", "path"]).items():
                 line = line.sort_values(parameter)
@@ -180,7 +187,7 @@ def metric_vs_parameter_figure(data: ReportData) -> Figure:
     figure.legend(
         handles=handles,
         loc="outside upper center",
-        ncols=min(len(handles), 6),
+        ncols=legend_columns(data, min(len(handles), 6), [str(h.get_label()) for h in handles]),
         fontsize=8,
         frameon=False,
         title="path metrics over the successes (exact, collision-free) only: mean ± std, the lower bar clipped at 0 "

@@ -18,6 +18,7 @@ from benchmr.report.figures.common import (
     FigureSkipped,
     ReportData,
     found_rows,
+    legend_columns,
     planner_colours,
     require_runs,
     value_text,
@@ -195,7 +196,7 @@ def paths_figure(data: ReportData) -> Figure:
     figure.legend(
         handles=handles,
         loc="outside lower center",
-        ncols=min(len(handles), 6),
+        ncols=legend_columns(data, min(len(handles), 6), [str(h.get_label()) for h in handles]),
         fontsize=8,
         frameon=False,
         title=f"thick: each planner's first run; thin: up to {RUNS_PER_PLANNER_DRAWN - 1} more seeds"

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from benchmr.metrics.definitions import MetricMapping
-from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, require_runs
+from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, legend_columns, require_runs
 from benchmr.report.statistics import wilson_interval
 from benchmr.report.table import collided, succeeded, variant_view, varying
 
@@ -76,9 +76,13 @@ def success_figure(data: ReportData) -> Figure:
     width = max(3.2, 0.95 * len(planners) + 1.0)
     side_by_side = len(steers) == 1  # the variants in a row; otherwise a row per variant
     nrows, ncols = (1, len(variants)) if side_by_side else (len(variants), len(steers))
+    stacked = data.width is not None and width * ncols > data.width  # a paper column: one panel per row
+    if stacked:
+        assert data.width is not None
+        side_by_side, width, nrows, ncols = False, data.width, len(variants) * len(steers), 1
     figure = Figure(figsize=(width * ncols, 3.3 * nrows + 0.4), layout="constrained")
     grid = figure.subplots(nrows, ncols, squeeze=False, sharey=True)
-    axes = grid.T if side_by_side else grid
+    axes = grid.T if side_by_side else grid.reshape(len(variants), len(steers)) if stacked else grid
     labels = [label for label, _ in measures().values()]
     blues = sns.color_palette("Blues", len(SUCCESS_MEASURES) + 1)[1:]
     palette = dict(zip(labels, [*blues, (0.30, 0.65, 0.30), (0.84, 0.24, 0.20)], strict=True))
@@ -141,7 +145,7 @@ def success_figure(data: ReportData) -> Figure:
     figure.legend(
         handles=[Patch(facecolor=colour, edgecolor="black", linewidth=0.5, label=m) for m, colour in palette.items()],
         loc="outside upper center",
-        ncols=min(len(palette), 3),
+        ncols=legend_columns(data, min(len(palette), 3), list(palette)),
         fontsize=8,
         frameon=False,
         title="error bars: Wilson's 95 % interval",

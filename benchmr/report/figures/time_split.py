@@ -13,7 +13,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from benchmr.report.figures.common import FigureSkipped, ReportData, require_runs
+from benchmr.report.figures.common import FigureSkipped, ReportData, legend_columns, require_runs
 from benchmr.report.table import varying
 
 #: the measured parts of the planning time: the table's column -> (the runs table's metric, the words of the figure)
@@ -64,8 +64,13 @@ def time_split_figure(data: ReportData) -> Figure:
     missing = [[words for (_, words), ok in zip(PARTS.values(), row, strict=True) if not ok] for row in measured]
     hatched = np.array([bool(names) for names in missing])
     colours = ["C3", "C1"]
-    figure = Figure(figsize=(9.0, 0.32 * len(table) + 1.8), layout="constrained")
-    absolute, relative = figure.subplots(1, 2, sharey=True)
+    if data.width is None or data.width >= 6.0:
+        figure = Figure(figsize=(9.0, 0.32 * len(table) + 1.8), layout="constrained")
+        absolute, relative = figure.subplots(1, 2, sharey=True)
+    else:  # a paper column: seconds above, shares below
+        figure = Figure(figsize=(data.width, 2 * (0.32 * len(table) + 1.0) + 1.4), layout="constrained")
+        absolute, relative = figure.subplots(2, 1, sharey=True)
+        relative.tick_params(labelleft=True)
     for ax, values, unit in (
         (absolute, parts, "mean time (s)"),
         (relative, shares, "share of the mean planning time (%)"),
@@ -99,8 +104,10 @@ def time_split_figure(data: ReportData) -> Figure:
                              label="rest, with the times not measured"))  # fmt: skip
     note = ("* a part is not measured (null in the records): it is inside the hatched rest, not drawn as 0 %"
             if hatched.any() else "")  # fmt: skip
-    figure.legend(handles=handles, loc="outside upper center", ncols=len(handles), fontsize=8, frameon=False,
-                  title="\n".join(textwrap.wrap(note, 110)) or None, title_fontsize=7)  # fmt: skip
+    wrap = 110 if data.width is None else max(30, int(data.width * 15))  # characters of the note per line
+    figure.legend(handles=handles, loc="outside upper center", fontsize=8, frameon=False,
+                  ncols=legend_columns(data, len(handles), [str(h.get_label()) for h in handles]),
+                  title="\n".join(textwrap.wrap(note, wrap)) or None, title_fontsize=7)  # fmt: skip
     for column, (_, words) in PARTS.items():
         unmeasured = [label for label, ok in zip(labels, table[f"{column}_measured"], strict=True) if not ok]
         if unmeasured:
