@@ -64,7 +64,8 @@ def clashes(figure: Figure) -> list[str]:
             found.append("a legend leaves the figure")
         found += [f"{text!r} under a legend" for text, extent in texts if extent.overlaps(box.padded(-0.5))]
     for i, (first, a) in enumerate(texts):
-        found += [f"{first!r} over {second!r}" for second, b in texts[i + 1:] if a.padded(-0.5).overlaps(b.padded(-0.5))]
+        found += [f"{first!r} over {second!r}" for second, b in texts[i + 1:]
+                  if a.padded(-0.5).overlaps(b.padded(-0.5))]
     return found
 
 
