@@ -8,13 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import Composer
+from limits import UNREACHED_LIMIT_S
 from omegaconf import OmegaConf, open_dict
 
 from benchmr.records import read_record, run_id
 from benchmr.run import SeedIdentity, compose_scenario, identity_config, run
 
+#: RRT stops at its first solution: the time limit is never reached, so no verdict depends on the machine's speed
 QUICK = ("env=random_outdoor", "env.width=30", "env.height=30", "env.obstacle_ratio=0.05", "robot=point",
-         "planner=rrt", "steer=reeds_shepp", "time_limit=0.5", "seed=2")
+         "planner=rrt", "steer=reeds_shepp", f"time_limit={UNREACHED_LIMIT_S}", "seed=2")
 
 
 def test_one_run_writes_a_valid_record(compose_run: Composer, tmp_path: Path) -> None:

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from limits import CHILD_HARD_LIMIT_S
+from limits import CHILD_HARD_LIMIT_S, UNREACHED_LIMIT_S
 from plugins import ManhattanSteer
 
 from benchmr.backends.ompl.planners import OmplPlanner
@@ -56,7 +56,8 @@ def plan(ompl_name: str, steer: SteerFunction, time_limit: float, seed: int = 1)
 @pytest.mark.parametrize("ompl_name", ["RRT", "RRTstar"])
 def test_a_numba_steer_function_plans_along_its_own_curves(ompl_name: str) -> None:
     steer = ManhattanSteer()
-    result, steer_calls = plan(ompl_name, steer, time_limit=0.5 if ompl_name == "RRT" else 1.0)
+    # RRT stops at its first solution (its limit is never reached); RRT* plans for its whole limit
+    result, steer_calls = plan(ompl_name, steer, time_limit=UNREACHED_LIMIT_S if ompl_name == "RRT" else 1.0)
     assert result.status == "exact", result.message
     waypoints = result.waypoints
     task = scenario()
@@ -115,7 +116,7 @@ def test_prm_with_a_python_objective_plans_without_deadlocking() -> None:
 
 
 def test_a_plain_python_steer_function_plans_through_the_bridge() -> None:
-    result, steer_calls = plan("RRTConnect", PythonLine(), time_limit=1.0)
+    result, steer_calls = plan("RRTConnect", PythonLine(), time_limit=UNREACHED_LIMIT_S)  # ends at its first solution
     assert result.status == "exact", result.message
     dense = PythonLine().densify(result.waypoints, 0.1, 0.0)  # the planning step: the poses it tested
     assert scenario().collision_checker.are_free(dense).all()
