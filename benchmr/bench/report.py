@@ -60,9 +60,9 @@ def _line(what: str, wall: float, cpu: float) -> None:
 
 def bench_report(sweep_dir: str, runs: int) -> None:
     """Print the report's time on ``sweep_dir`` (see the module docstring)."""
-    from benchmr.report.generate import default_jobs
+    from benchmr.report.generate import default_jobs, sweep_folder
 
-    sweep = Path(sweep_dir)
+    sweep, _ = sweep_folder(Path(sweep_dir))  # an experiment's folder: its newest version
     if not sweep.is_dir():
         raise SystemExit(f"benchmr-bench report: no sweep folder {sweep}")
     with tempfile.TemporaryDirectory(prefix="benchmr-bench-report-") as folder:

@@ -163,6 +163,9 @@ def compare_sweeps(
 ) -> tuple[Path, tuple[Collection, Collection]]:
     """Write the comparison of sweeps ``a`` and ``b`` (figures side by side, ``compare.md``, ``index.html``) into
     ``output`` (``<a>/report-vs-<b's folder name>`` by default); return the folder and both collections."""
+    from benchmr.report.generate import sweep_folder
+
+    a, b = sweep_folder(a)[0], sweep_folder(b)[0]  # an experiment's folder: its newest version
     collections = collect_records(a), collect_records(b)
     labels = sweep_labels(a, b)
     folder = output if output is not None else a / f"report-vs-{b.resolve().name}"

@@ -68,11 +68,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=2, help="timings per size")
     parser.add_argument("--work", type=Path, default=None, help="where the synthetic sweeps go (default: a temp dir)")
     arguments = parser.parse_args(argv)
+    from benchmr.report.generate import sweep_folder
+
+    source, _ = sweep_folder(arguments.source)  # an experiment's folder: its newest version
     work = arguments.work or Path(tempfile.mkdtemp(prefix="benchmr-scale-"))
     print(f"{'records':>8}  {'report s':>24}  load average before -> after (1 min)")
     for count in (int(text) for text in arguments.records.split(",")):
         folder = work / f"records-{count}"
-        synthesise(arguments.source, folder, count)
+        synthesise(source, folder, count)
         times = []
         before = os.getloadavg()[0]
         for _ in range(arguments.repeat):
