@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 from matplotlib import colormaps, rc_context
-from matplotlib.axis import Axis
+from matplotlib.axis import Axis, XAxis
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter, ScalarFormatter
@@ -218,7 +218,7 @@ def log_time_axis(axis: Axis) -> None:
     """A logarithmic axis of times: major ticks labelled as plain numbers (``0.01``, ``0.1``, ``1``: no mathtext,
     which costs a second to set up per drawing process), minor ticks at 2 and 5 × 10^k only and unlabelled (labels
     of 2, 3, ... 9 × 10^k crowd a narrow panel, and each tick costs drawing time)."""
-    if axis.axis_name == "x":
+    if isinstance(axis, XAxis):
         axis.axes.set_xscale("log")
     else:
         axis.axes.set_yscale("log")
