@@ -40,7 +40,7 @@ def package_lock() -> str:
     """Python's version and platform, then every installed distribution as ``name==version``, sorted by name."""
     versions: dict[str, str] = {}
     for distribution in metadata.distributions():
-        name = distribution.metadata["Name"] if "Name" in distribution.metadata else None
+        name = distribution.name  # the metadata's Name (None for a broken installation)
         if name:
             versions.setdefault(str(name).lower().replace("_", "-"), f"{name}=={distribution.version}")
     header = [f"# python {platform.python_version()} ({sys.implementation.name}) on {platform.platform()}",
