@@ -182,12 +182,13 @@ def test_a_second_sweep_into_the_same_folder_says_so_and_exits(tmp_path: Path) -
         process.communicate(timeout=60)
 
 
-def test_progress_bar_reads_the_progress_file(tmp_path: Path) -> None:
+def test_progress_bar_reads_the_progress_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from hydra_plugins.benchmr_plugins.sweeper import ProgressBar
 
     progress = tmp_path / ".progress"
     progress.write_bytes(b"s....")
-    line = ProgressBar(progress, 10, time.time() - 8).line()
+    monkeypatch.setattr(time, "time", lambda: 1_000_000.0)  # the clock stands still: no verdict on the machine's speed
+    line = ProgressBar(progress, 10, 1_000_000.0 - 8).line()
     assert "#" * 15 + "." * 15 in line
     assert "[5/10 runs, 0:00:08 elapsed, ETA 0:00:10]" in line
 
