@@ -31,6 +31,48 @@ DRAWING_ORDER = ("anytime", "distributions", "critical_difference", "paths", "su
 Progress = Callable[[str], None] | None
 
 
+def version_folders(folder: Path) -> list[Path]:
+    """The experiment's version folders in ``folder`` (``v<version>``, each a sweep of its own: it holds Hydra's
+    ``multirun.yaml``), oldest first (numeric versions by number, then the others by name)."""
+    if not folder.is_dir():
+        return []
+    found = [p for p in folder.iterdir() if p.is_dir() and p.name.startswith("v") and len(p.name) > 1
+             and (p / "multirun.yaml").is_file()]
+    return sorted(found, key=lambda p: (not p.name[1:].isdigit(), int(p.name[1:]) if p.name[1:].isdigit() else 0,
+                                        p.name))
+
+
+def sweep_folder(folder: Path) -> tuple[Path, str | None]:
+    """The sweep folder to report for ``folder``: its newest version folder when it holds versions
+    (``outputs/sweeps/quickstart`` -> ``outputs/sweeps/quickstart/v2``), else ``folder`` itself (a version folder,
+    a folder given with ``hydra.sweep.dir``, or one written before results were versioned); and a line saying
+    which version was chosen, or None."""
+    versions = version_folders(folder)
+    if not versions:
+        return folder, None
+    chosen = versions[-1]
+    others = ", ".join(p.name for p in versions[:-1])
+    return chosen, (f"{folder} holds {len(versions)} version{'s' if len(versions) > 1 else ''} of the experiment: "
+                    f"reporting the newest, {chosen.name}" + (f" (the others: {others}; give one's folder to "
+                                                              "report it)" if others else ""))
+
+
+def superseded_records(root: Path) -> list[str]:
+    """The records that reruns replaced, kept in ``<root>/superseded/<UTC start of the rerun>/``: one line each,
+    ``superseded/<start>/<record>: <why>`` (from each folder's ``reasons.txt``)."""
+    from benchmr.records import SUPERSEDED
+
+    lines = []
+    for reasons in sorted((root / SUPERSEDED).glob("*/reasons.txt")):
+        try:
+            text = reasons.read_text()
+        except OSError:
+            continue
+        base = reasons.parent.relative_to(root).as_posix()
+        lines += [f"{base}/{line}" for line in text.splitlines() if line.strip()]
+    return lines
+
+
 def report_items(figures: Sequence[str] | None) -> list[str]:
     """The figures and tables to produce: all of them for ``None``; an unknown name is a ``ValueError``."""
     if figures is None:
@@ -86,6 +128,7 @@ def draw_figure(data: ReportData, name: str, folder: Path, width: float | None) 
     report of the sweep are removed)."""
     started = time.perf_counter()
     data.notes = []
+    data.width = width
     try:
         figure = FIGURES[name](data)
     except FigureSkipped as skipped:
@@ -157,6 +200,9 @@ def _generate(
         if progress is not None:
             progress(f"{text} ({time.perf_counter() - started:.1f} s)")
 
+    root, chosen = sweep_folder(root)
+    if chosen is not None and progress is not None:
+        progress(chosen)
     collection = collect_records(root)
     say(f"read {collection.record_count} records")
     folder = Path(output) if output is not None else root / "report"
@@ -212,6 +258,7 @@ def _generate(
         sweep_dir=root,
         runs=collection.runs,
         files=[p for p in written if p.suffix in (".parquet", ".csv", ".md", ".tex")],
+        superseded=superseded_records(root),
     )
     (folder / HTML_FILE).write_text(page)
     say(f"wrote {folder / HTML_FILE}")
@@ -334,12 +381,55 @@ def _index(
     if left_out:
         lines += ["", "## Left out", ""]
         lines += [f"- **{name}**: {why}" for name, why in left_out.items()]
+    replaced = superseded_records(root)
+    if replaced:
+        lines += ["", "## Superseded records", "",
+                  f"{len(replaced)} earlier record{'s' if len(replaced) > 1 else ''} that reruns replaced (their "
+                  "config or inputs changed), kept and not counted above:", ""]
+        lines += [f"- `{line}`" for line in replaced]
     return "\n".join(lines) + "\n"
+
+
+def _opened(path: Path) -> Path:
+    """A sweep folder as given, or a result bundle's archive unpacked beside it (:func:`.bundle.unpack`)."""
+    from benchmr.report.bundle import ARCHIVE_SUFFIX, unpack
+
+    return unpack(path) if path.is_file() and path.name.endswith(ARCHIVE_SUFFIX) else path
+
+
+def _bundle(sweep_dir: Path, target: Path, items: list[str], width: float | None, jobs: int | None,
+            progress: Progress) -> int:
+    """``--bundle``: copy the sweep into a bundle, draw its report and Planner Arena database there, pack it."""
+    import shutil
+
+    from benchmr.report import plannerarena
+    from benchmr.report.bundle import ARCHIVE_SUFFIX, DATABASE_FILE, pack, write_bundle
+    from benchmr.report.table import CACHE_FOLDER
+
+    root, chosen = sweep_folder(sweep_dir)
+    if chosen is not None and progress is not None:
+        progress(chosen)
+    if not root.is_dir():
+        raise FileNotFoundError(f"{root}: no such sweep folder")
+    folder, files, experiment = write_bundle(root, target)
+    if progress is not None:
+        progress(f"copied {files} files of {root} into {folder}"
+                 + ("" if experiment is None else f", and its experiment file {experiment.name}"))
+    report, collection = _generate(folder, items, None, width, jobs, progress)
+    database = plannerarena.write_database(plannerarena.experiments(collection.runs, collection.progress),
+                                           folder / DATABASE_FILE)
+    shutil.rmtree(folder / CACHE_FOLDER, ignore_errors=True)  # the report's reading cache: not the reader's
+    print(console_summary(collection.runs))
+    print(f"report: {report / HTML_FILE}; Planner Arena database: {database}")
+    written = pack(folder, target) if target.name.endswith(ARCHIVE_SUFFIX) else folder
+    print(f"bundle: {written} (benchmr-report {written} redraws from it)")
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``benchmr-report SWEEP_DIR [SWEEP_DIR_B] [--figures a,b] [--output DIR] [--plannerarena FILE.db]
-    [--ompl-log DIR]``: write the report (or, with two sweeps, their comparison) and print a summary."""
+    [--ompl-log DIR] [--bundle OUT]``: write the report (or, with two sweeps, their comparison; or a result bundle,
+    :mod:`benchmr.report.bundle`) and print a summary. SWEEP_DIR may be a bundle's ``.tar.gz``."""
     parser = argparse.ArgumentParser(prog="benchmr-report", description="Tables and figures from a sweep's records.")
     parser.add_argument(
         "sweep_dirs",
@@ -384,6 +474,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--ompl-log", type=Path, default=None, metavar="DIR", help="also write OMPL's benchmark log files into DIR"
     )
+    parser.add_argument(
+        "--bundle",
+        type=Path,
+        default=None,
+        metavar="OUT",
+        help="write a result bundle into the new folder OUT (OUT.tar.gz: an archive): the records, configs, "
+        "experiment file, package versions, the report and the Planner Arena database; benchmr-report OUT "
+        "redraws from it",
+    )
     add_version(parser)
     arguments = parser.parse_args(argv)
     if len(arguments.sweep_dirs) > 2:
@@ -393,8 +492,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"--jobs: expected a number of processes of 1 or more, got {arguments.jobs}")
     progress: Progress = None if arguments.quiet else (lambda line: print(f"benchmr-report: {line}", file=sys.stderr,
                                                                          flush=True))
+    if arguments.bundle is not None and len(arguments.sweep_dirs) != 1:
+        parser.error("--bundle: give one sweep folder")
     try:
         items = report_items(figures)
+        arguments.sweep_dirs = [_opened(path) for path in arguments.sweep_dirs]
+        if arguments.bundle is not None:
+            return _bundle(arguments.sweep_dirs[0], arguments.bundle, items,
+                           None if arguments.width is None else COLUMN_WIDTHS[arguments.width], arguments.jobs,
+                           progress)
         if len(arguments.sweep_dirs) == 2:
             from benchmr.report.compare import COMPARE_FILE, compare_sweeps
 
