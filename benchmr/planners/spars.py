@@ -46,6 +46,7 @@ from benchmr.planners import cycles, spars_core
 from benchmr.planners.base import Planner, PlanResult, PlanStatus, Problem, WaypointPath
 from benchmr.planners.est import integer, number
 from benchmr.planners.native_rrt import NativeBackend, specialized_module
+from benchmr.planners.spars_core import COLLISION_TICKS as COLLISION_TICKS_SLOT
 from benchmr.planners.spars_core import (
     CONNECTED_ITERATION,
     CONNECTED_TICKS,
@@ -67,7 +68,6 @@ from benchmr.planners.spars_core import (
     STOP,
     TESTED,
 )
-from benchmr.planners.spars_core import COLLISION_TICKS as COLLISION_TICKS_SLOT
 from benchmr.sampling import check_sampler
 from benchmr.sampling.halton import seed_offset
 from benchmr.scenario import Scenario
@@ -184,7 +184,7 @@ class NativeSPARS(Planner):
     def roadmap_path(self, source: int, target: int) -> tuple[list[int], float | None]:
         """The shortest path through the last solve's sparse graph from node ``source`` to ``target`` (node indices,
         its length in m by the steer distances), or ``([], None)`` when they are not connected."""
-        poses, _, head, to, weight, nxt = self.last_roadmap[:6]
+        head, to, weight, nxt = self.last_roadmap[2:6]
         dist = {source: 0.0}
         prev: dict[int, int] = {}
         heap = [(0.0, source)]
@@ -223,6 +223,8 @@ class NativeSPARS(Planner):
                 "iterations": int(c[ITERATIONS]), "samples": int(c[SAMPLES]),
                 "consecutive_failures": int(c[FAILURES]), "motions_checked": int(c[MOTIONS]),
                 "connected_at_iteration": int(c[CONNECTED_ITERATION]),
+                "connected_after_s": (float(c[CONNECTED_TICKS]) / cycles.calibrate()
+                                      if c[CONNECTED_ITERATION] >= 0 else None),
                 "stopped_by": STOP_REASONS.get(int(c[STOP]), "unknown")}
 
     def parameters(self, problem: Problem) -> dict[str, Any]:

@@ -394,7 +394,7 @@ def build(steer_params: np.ndarray, collision_args: tuple, symmetric: bool, star
             rep = _ints(rep, dcap, -1)
             rnext = _ints(rnext, dcap, -1)
             rprev = _ints(rprev, dcap, -1)
-        k = int(math.ceil(e_const * math.log(nd + 1.0))) + 1
+        k = int(math.ceil(e_const * math.log(nd + 1.0))) + 1  # noqa: RUF046 - numba's ceil is a float
         if dense and nde + 2 * k + 8 >= decap:
             decap = max(2 * decap, nde + 4 * k + 16)
             dto = _ints(dto, decap, -1)
