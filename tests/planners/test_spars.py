@@ -142,7 +142,9 @@ def test_the_same_seed_gives_the_same_roadmap(name: str) -> None:
     second, b = _solved(name, _walled(LinearSteer(), seed=5))
     third, _ = _solved(name, _walled(LinearSteer(), seed=6))
     assert np.array_equal(first.last_roadmap[0], second.last_roadmap[0])
-    assert np.array_equal(a.waypoints, b.waypoints) and a.parameters == b.parameters
+    assert np.array_equal(a.waypoints, b.waypoints)
+    timeless = [{k: v for k, v in r.parameters["roadmap"].items() if k != "connected_after_s"} for r in (a, b)]
+    assert timeless[0] == timeless[1]
     assert not np.array_equal(first.last_roadmap[0], third.last_roadmap[0])
 
 
@@ -165,6 +167,26 @@ def test_every_path_rechecks_free_and_the_record_keeps_the_roadmap(name: str) ->
             v = int(to[e])
             assert problem.motion_free(poses[u], poses[v]) and problem.motion_free(poses[v], poses[u])
             e = int(planner.last_roadmap[5][e])
+
+
+@pytest.mark.parametrize("name", sorted(PLANNERS))
+def test_the_quality_criterion_adds_only_free_edges(name: str) -> None:
+    """The quality (spanner) criterion fires (SPARS: with δ = 0.02 of the extent, its dense graph's interfaces
+    are wide enough; at OMPL's 0.001 they rarely are), and every sparse edge it leaves is a free motion both ways;
+    stopped by an iteration count."""
+    problem = _walled(LinearSteer(), seed=4)
+    planner = PLANNERS[name](stretch_factor=1.5, sparse_delta_fraction=0.1, dense_delta_fraction=0.02,
+                             max_iterations=2500)
+    result = planner.solve(problem)
+    _recheck(result, problem)
+    assert planner.roadmap()["additions"]["quality"] > 0
+    poses, _, head, to, _, nxt = planner.last_roadmap[:6]
+    for u in range(poses.shape[0]):
+        e = int(head[u])
+        while e >= 0:
+            v = int(to[e])
+            assert problem.motion_free(poses[u], poses[v]) and problem.motion_free(poses[v], poses[u]), (u, v)
+            e = int(nxt[e])
 
 
 def test_stop_at_first_solution_stops_when_start_and_goal_connect() -> None:
