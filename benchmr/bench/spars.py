@@ -2,7 +2,7 @@
 spars,spars2,prm_star``, the default), run exactly as ``benchmr`` runs them: on each seed the planners run one after
 the other on the same map, so that the machine's load falls on all of them alike. Prints per planner the runs
 solved, the roadmap's size (SPARS: sparse and dense nodes and edges; PRM*: its nodes, OMPL's count), the time until
-start and goal were connected (SPARS: the roadmap's own clock; PRM*: its first solution in the anytime progress),
+start and goal were connected (SPARS: the roadmap's own clock; OMPL's PRM* does not report it),
 the planning time (wall: SPARS stops at ``max_failures`` or the time limit, PRM* at the time limit) and the CPU
 time of the planner's solve in the run's child, and the path length."""
 
@@ -76,14 +76,12 @@ def bench_spars(overrides: Sequence[str], runs: int) -> None:
                     keep(planner, "connected", roadmap["connected_after_s"])
                 else:
                     keep(planner, "nodes", raw.get("nodes"))
-                    progress = record.get("progress") or []
-                    keep(planner, "connected", progress[0]["time"] if progress else None)
                 if record["status"] == "solved":
                     keep(planner, "length", raw.get("path_length"))
     cfg, choices = next(iter(setups.values()))
     print(f"{', '.join(planners)} with {choices['steer']}, {choices['robot']} in {choices['env']}, {runs} seeds "
           f"(a new environment per seed, the planners one after the other on each), time limit {cfg.time_limit} s; "
-          f"medians")
+          f"medians (start-goal connected: the spanners' own clock; OMPL's PRM* does not report it)")
     for planner in planners:
         row = rows[planner]
         size = (f"sparse {_median(row.get('sparse_nodes', []))} nodes / {_median(row.get('sparse_edges', []))} edges"

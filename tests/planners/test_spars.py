@@ -232,7 +232,8 @@ def test_the_car_plans_free_paths_on_grids_and_polygons(name: str, steer: Compil
     """Reeds-Shepp (symmetric) and Dubins (asymmetric: both directions of every edge checked) with the box robot,
     on the walled grid and on a polygon world; the coverage guards keep the visibility criterion."""
     for problem in (_walled(steer, seed=0, car=True), _polygons(steer, seed=0)):
-        planner, result = _solved(name, problem, max_failures=300)
+        planner = PLANNERS[name](max_iterations=1500)  # with the car, coverage saturates slowly: stop by count
+        result = planner.solve(problem)
         _recheck(result, problem)
         assert all(problem.motion_free(a, b) for a, b in itertools.pairwise(result.waypoints))
         _coverage_pairs_ok(planner, problem, planner.deltas(problem)[0])
