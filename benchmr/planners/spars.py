@@ -17,9 +17,11 @@ stores per node v of S and pair (r, r') of its neighbours two interface points (
 witness within δ of it seen by r or r') and tests the stretch on them (OMPL's ``InterfaceData``).
 
 Distances are the steer function's own, and edges are the steer function's curves, checked with the planning
-core's counted motion check (margin included). A roadmap is undirected: with a steer function whose curve b→a is
-not the reversed curve a→b (Dubins, CC-Dubins, POSQ) an edge needs both motions free, and the roadmap distance is
-the larger of the two steer distances.
+core's counted motion check (margin included). A roadmap is undirected, so the planners refuse a one-way steer
+function (Dubins, CC-Dubins, POSQ: the curve b→a is not the reversed curve a→b): the core would need both motions
+of an edge free and take the larger distance, and then the way back between near poses, a loop longer than Δ,
+leaves almost every sample a guard without edges (measured, Dubins r = 4 m on a 40 × 40 m map: 1,403 sparse nodes,
+10 edges after 1,500 iterations).
 
 One query per run, as OMPL's ``solve()``: start and goal are the first two nodes of S; the roadmap grows until
 ``max_failures`` consecutive samples add nothing to S (SPARS counts a sample that fails every criterion, SPARS2 every
@@ -144,6 +146,13 @@ class NativeSPARS(Planner):
         if not isinstance(steer, CompiledSteer):
             raise ValueError(f"planner {self.name} needs a compiled steer function (numba kernels); "
                              f"{steer.name!r} is not one")
+        if not steer.symmetric:
+            raise ValueError(
+                f"planner {self.name} builds an undirected roadmap, which the one-way steer function "
+                f"{steer.name!r} does not connect: its way back between near poses is a loop longer than the "
+                f"visibility range, so almost every sample becomes a guard without edges (measured: dubins r = 4 m, "
+                f"1,500 iterations, 1,403 sparse nodes, 10 edges). Use steer=reeds_shepp, cc_reeds_shepp, "
+                f"hc_reeds_shepp or linear")
 
     def extent(self, problem: Problem) -> float:
         """The maximum extent (m): the diagonal of the environment's bounds."""

@@ -225,12 +225,18 @@ def _polygons(steer: CompiledSteer, seed: int) -> Problem:
     return Problem(scenario, steer, scenario.collision_checker, PathLength(), UNREACHED_LIMIT_S, 0.1, seed)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("steer", [ReedsSheppSteer(4.0), DubinsSteer(4.0)], ids=["reeds_shepp", "dubins"])
 @pytest.mark.parametrize("name", sorted(PLANNERS))
-def test_the_car_plans_free_paths_on_grids_and_polygons(name: str, steer: CompiledSteer) -> None:
-    """Reeds-Shepp (symmetric) and Dubins (asymmetric: both directions of every edge checked) with the box robot,
-    on the walled grid and on a polygon world; the coverage guards keep the visibility criterion."""
+def test_one_way_steer_functions_are_refused_with_the_reason(name: str) -> None:
+    with pytest.raises(ValueError, match=r"undirected roadmap.*'dubins'.*steer=reeds_shepp"):
+        PLANNERS[name]().check_compatible(DubinsSteer(4.0))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(PLANNERS))
+def test_the_car_plans_free_paths_on_grids_and_polygons(name: str) -> None:
+    """Reeds-Shepp curves with the box robot, on the walled grid and on a polygon world; the coverage guards keep
+    the visibility criterion."""
+    steer = ReedsSheppSteer(4.0)
     for problem in (_walled(steer, seed=0, car=True), _polygons(steer, seed=0)):
         planner = PLANNERS[name](max_iterations=1500)  # with the car, coverage saturates slowly: stop by count
         result = planner.solve(problem)
