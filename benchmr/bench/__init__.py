@@ -14,6 +14,7 @@
     benchmr-bench report outputs/sweeps/quickstart --runs 3      # benchmr-report's time, and where it goes
     benchmr-bench tree_growth                                    # native_rrt_star's rates at 1, 4 and 16 s
     benchmr-bench cforest --runs 20                              # cforest 1 and 2 threads vs RRT*, paired test
+    benchmr-bench spars env=random_indoor robot=car steer=reeds_shepp time_limit=5 --runs 10  # vs prm_star
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -34,6 +35,7 @@ from benchmr.bench.propagation import bench_propagation
 from benchmr.bench.report import bench_report
 from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
+from benchmr.bench.spars import bench_spars
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
 from benchmr.bench.tree_growth import bench_tree_growth
@@ -60,6 +62,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "report": lambda a: _report(a),
     "tree_growth": lambda a: bench_tree_growth(a.overrides),
     "cforest": lambda a: bench_cforest(a.overrides, a.runs),
+    "spars": lambda a: bench_spars(a.overrides, a.runs),
 }
 
 
