@@ -9,9 +9,12 @@ then makes every promising vertex consistent (its cost-to-come g equal to the le
 in-edges), least key first, so the tree always holds the shortest paths of the graph to the promising vertices.
 
 SST follows OMPL's geometric ``SST``: best-first selection among active nodes within ``selection_radius`` of a
-sample (else the nearest), extension by at most ``range``, and a witness set of radius ``pruning_radius`` whose
-witnesses keep one active node each (the cheapest that reached it); replaced nodes become inactive and inactive
-leaves are pruned. Both record each improvement of their best cost with its time.
+sample (else the nearest), extension by at most ``range`` (half of the time a random propagation, OMPL's
+monteCarloProp), and a witness set of radius ``pruning_radius`` whose witnesses keep one active node each (the
+cheapest that reached it); replaced nodes become inactive and inactive leaves are pruned, as the paper has it
+(OMPL 2.0's SST never marks a replaced node inactive, so it prunes nothing).
+
+Both record each improvement of their best cost with its time.
 """
 
 from __future__ import annotations
@@ -52,16 +55,17 @@ class NativeSST(NativeRRT):
     """SST (Li, Littlefield & Bekris 2016), as OMPL's geometric ``SST`` (see the module doc).
 
     Args:
-        range, goal_bias, max_nodes, sampler: as :class:`benchmr.planners.native_rrt.NativeRRT`.
-        selection_radius: δ_BN (m, steer distance): the best-first selection's radius around a sample.
-        pruning_radius: δ_s (m, steer distance): a witness's radius.
+        range, goal_bias, max_nodes, sampler: as :class:`benchmr.planners.native_rrt.NativeRRT` (``range``
+            defaults to OMPL's SST's 5 m, which OMPL does not self-configure).
+        selection_radius: δ_BN (m, steer distance): the best-first selection's radius around a sample (OMPL: 5).
+        pruning_radius: δ_s (m, steer distance): a witness's radius (OMPL: 3).
     """
 
     name = "sst"
     optimizing = True
 
-    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, selection_radius: float = 0.2,
-                 pruning_radius: float = 0.1, max_nodes: int = 500_000, sampler: str = "uniform") -> None:
+    def __init__(self, range: float = 5.0, goal_bias: float = 0.05, selection_radius: float = 5.0,
+                 pruning_radius: float = 3.0, max_nodes: int = 500_000, sampler: str = "uniform") -> None:
         super().__init__(range, goal_bias, max_nodes, sampler)
         self.selection_radius = _number(selection_radius, "selection_radius", self.name, 0.0, open_low=True)
         self.pruning_radius = _number(pruning_radius, "pruning_radius", self.name, 0.0, open_low=True)

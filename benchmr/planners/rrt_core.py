@@ -32,8 +32,14 @@ from benchmr.steering.reeds_shepp import reeds_shepp_distance
 NODES, TESTED, STEER_CALLS, STEER_TICKS, COLLISION_TICKS, BEST, PROGRESS, ITERATIONS, FULL, SAMPLES = range(10)
 # further slots of SST and RRT#: motions (edges) checked, SST's active nodes and witnesses, RRT#'s graph edges
 MOTIONS, ACTIVE, WITNESSES, EDGES = range(10, 14)
+# the profile of RRT*'s loop (:func:`grow`): ticks in neighbour queries (nearest and k-nearest, their steer distances
+# included), the steer distances those queries computed, ticks in passing cost changes down rewired subtrees
+NEAR_TICKS, NEAR_MEASURED, SUBTREE_TICKS = range(14, 17)
+# draws that coincide with a node already in the tree (RRT, RRT*, RRT#: a goal draw once the goal pose is in the
+# tree), which add no node: a copy of a node would only crowd the k nearest of every later node near it
+DUPLICATES = 17
 #: the length of ``counters``
-COUNTERS = 14
+COUNTERS = 18
 
 
 @njit(cache=True)
@@ -90,10 +96,28 @@ def _distance(a: np.ndarray, b: np.ndarray, params: np.ndarray, counters: np.nda
 
 @njit(cache=True)
 def lower_bound(a: np.ndarray, b: np.ndarray, radius: float, heading_weight: float) -> float:
-    """A lower bound (m) of the steer distance a→b: max(‖Δp‖, radius·|Δθ|) + heading_weight·|Δθ|, with ``radius``
-    the smallest turning radius of the curves (0 when unbounded) and |Δθ| the wrapped heading change."""
+    """A lower bound (m) of the steer distance a→b: max(‖Δp‖, radius·|Δθ|, :func:`lateral_bound`) +
+    heading_weight·|Δθ|, with ``radius`` the smallest turning radius of the curves (0 when unbounded) and |Δθ| the
+    wrapped heading change."""
     turn = abs(_wrap(b[2] - a[2]))
-    return max(math.hypot(b[0] - a[0], b[1] - a[1]), radius * turn) + heading_weight * turn
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    bound = max(math.hypot(dx, dy), radius * turn)
+    if radius > 0.0:
+        # the offset of each end from the other's heading line (m)
+        offset = max(abs(dy * math.cos(a[2]) - dx * math.sin(a[2])), abs(dy * math.cos(b[2]) - dx * math.sin(b[2])))
+        bound = max(bound, lateral_bound(offset, radius))
+    return bound + heading_weight * turn
+
+
+@njit(cache=True)
+def lateral_bound(offset: float, radius: float) -> float:
+    """The shortest length (m) of a curve of curvature at most 1/``radius`` (m; cusps allowed) that ends ``offset``
+    (m) away from its start's heading line: the heading turns at most s/radius in a length s, so the offset grows
+    at most by sin(min(s/radius, π/2)) per metre, which gives radius·acos(1 − offset/radius) up to offset = radius
+    and offset + (π/2 − 1)·radius beyond."""
+    if offset <= radius:
+        return radius * math.acos(1.0 - offset / radius)
+    return offset + (0.5 * math.pi - 1.0) * radius
 
 
 @njit(cache=True)
@@ -112,6 +136,9 @@ def metric_bound(kind: int, a: np.ndarray, b: np.ndarray, metric_params: np.ndar
 FIRST_SIDE, LAST_SIDE, MAX_PER_CELL = 4, 1024, 4
 #: rows of a tree's arrays before the first doubling
 FIRST_CAPACITY = 256
+#: RRT*'s k-nearest search is first limited to this multiple of the previous search's k-th distance (and searched
+#: again without a limit when fewer than k nodes lie below it): the limit prunes the search from its first ring
+K_LIMIT_MARGIN = 1.3
 
 
 @njit(cache=True)
@@ -185,12 +212,13 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
                heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray, side: int,
                cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> tuple:
     """The (at most) ``k`` indexed nodes nearest to ``query`` by steer distance node→query with a distance below
-    ``limit`` (m; inf: no limit): (indices, distances), ascending; exact.
+    ``limit`` (m; inf: no limit): (indices, distances), ascending (ties: the lower index first); exact.
 
     The buckets are visited in rings of growing Chebyshev radius around the query's bucket; the search stops when
     the Euclidean distance to the unvisited buckets reaches the k-th best distance found (every steer distance is
-    at least the Euclidean distance of the positions). In a bucket, a node whose :func:`lower_bound` (or
-    :func:`metric_bound`) reaches the k-th best is skipped without computing its steer distance.
+    at least the Euclidean distance of the positions). A visited node whose :func:`lower_bound` is below the k-th
+    best goes into a heap of candidates; after each ring the candidates whose bound is below the ring's are
+    measured, least bound first, each skipped when its bound (or :func:`metric_bound`) reaches the k-th best.
     """
     found = np.full(max(k, 0), -1, dtype=np.int64)
     dists = np.full(max(k, 0), np.inf)
@@ -199,10 +227,11 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
         return found[:0], dists[:0]
     c0 = _cell(query[0], query[1], bounds, side)
     ci, cj = c0 % side, c0 // side
-    # the nodes of the visited buckets whose lower bound is below the k-th best, not yet measured
-    cand_lb = np.empty(64)
-    cand_node = np.empty(64, dtype=np.int64)
-    n_cand = 0
+    # a heap (least lower bound on top) of the visited nodes not yet measured whose bound is below the k-th best
+    heap_lb = np.empty(64)
+    heap_node = np.empty(64, dtype=np.int64)
+    n_heap = 0
+    bound = limit
     r = 0
     while True:
         for j in range(max(cj - r, 0), min(cj + r, side - 1) + 1):
@@ -212,33 +241,26 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
                     continue
                 node = cell_head[j * side + i]
                 while node >= 0:
-                    lb = lower_bound(poses[node], query, radius, heading_weight)
-                    if lb < (dists[k - 1] if size == k else limit):
-                        if n_cand == cand_lb.shape[0]:
-                            cand_lb = grown_floats(cand_lb, 2 * n_cand)
-                            cand_node = grown_ints(cand_node, 2 * n_cand, -1)
-                        cand_lb[n_cand] = lb
-                        cand_node[n_cand] = node
-                        n_cand += 1
+                    dx, dy = query[0] - poses[node, 0], query[1] - poses[node, 1]
+                    # the cheap parts of the lower bound first: distance, then the heading change
+                    if dx * dx + dy * dy < bound * bound and (radius + heading_weight) * abs(
+                            _wrap(query[2] - poses[node, 2])) < bound:
+                        lb = lower_bound(poses[node], query, radius, heading_weight)
+                        if lb < bound:
+                            if n_heap == heap_lb.shape[0]:
+                                heap_lb = grown_floats(heap_lb, 2 * n_heap)
+                                heap_node = grown_ints(heap_node, 2 * n_heap, -1)
+                            n_heap = _heap_push(heap_lb, heap_node, n_heap, lb, node)
                     node = cell_next[node]
         ring = _ring_bound(query, bounds, side, ci, cj, r)
         # every node not yet visited has a lower bound >= ring: measure the candidates below it, least bound first
-        order = np.argsort(cand_lb[:n_cand])
-        rest = n_cand
-        for o in range(n_cand):
-            lb = cand_lb[order[o]]
-            bound = dists[k - 1] if size == k else limit
-            if lb >= bound:
-                rest = o
-                break
-            if lb >= ring:
-                rest = o
-                break
-            node = cand_node[order[o]]
+        while n_heap > 0 and heap_lb[0] < ring and heap_lb[0] < bound:
+            node = heap_node[0]
+            n_heap = _heap_pop(heap_lb, heap_node, n_heap)
             if metric != 0 and metric_bound(metric, poses[node], query, metric_params) >= bound:
                 continue
             d = _distance(poses[node], query, params, counters)
-            if d < bound:
+            if d < bound or (d == bound and size == k and node < found[k - 1]):
                 m = size if size < k else k - 1
                 while m > 0 and (dists[m - 1] > d or (dists[m - 1] == d and found[m - 1] > node)):
                     dists[m] = dists[m - 1]
@@ -248,20 +270,8 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
                 found[m] = node
                 if size < k:
                     size += 1
-        # keep the candidates at or above the ring's bound (and below the k-th best) for the next ring
-        bound = dists[k - 1] if size == k else limit
-        kept = 0
-        if rest < n_cand:
-            left = order[rest:n_cand]
-            lbs = cand_lb[left]
-            nodes = cand_node[left]
-            for o in range(lbs.shape[0]):
-                if lbs[o] >= bound:
-                    break
-                cand_lb[kept] = lbs[o]
-                cand_node[kept] = nodes[o]
-                kept += 1
-        n_cand = kept
+                if size == k:
+                    bound = dists[k - 1]
         if ring >= bound:
             break
         r += 1
@@ -355,6 +365,64 @@ def _pass_down(node: int, delta: float, cost: np.ndarray, first_child: np.ndarra
 
 
 @njit(cache=True)
+def _k_nearest_guessed(poses: np.ndarray, query: np.ndarray, k: int, guess: float, params: np.ndarray, radius: float,
+                       heading_weight: float, metric: int, metric_params: np.ndarray, bounds: np.ndarray, side: int,
+                       cell_head: np.ndarray, cell_next: np.ndarray, counters: np.ndarray) -> tuple:
+    """The ``k`` nearest indexed nodes (:func:`near_nodes`), searched first below ``guess`` (m) and again without a
+    limit when fewer than k lie below it (exact either way): (indices, distances, the next search's guess,
+    :data:`K_LIMIT_MARGIN` × the k-th distance)."""
+    found, dists = near_nodes(poses, query, k, guess, params, radius, heading_weight, metric, metric_params, bounds,
+                              side, cell_head, cell_next, counters)
+    if found.shape[0] < k:
+        found, dists = near_nodes(poses, query, k, math.inf, params, radius, heading_weight, metric, metric_params,
+                                  bounds, side, cell_head, cell_next, counters)
+    return found, dists, K_LIMIT_MARGIN * dists[-1] if dists.shape[0] > 0 else math.inf
+
+
+@njit(cache=True)
+def _done(began: int, limit_ticks: int, solved_enough: bool, count: int, capacity: int, max_nodes: int,
+          counters: np.ndarray) -> bool:
+    """Whether a tree's loop stops: its time is up, its solution suffices, or it is full (``counters[FULL]`` set)."""
+    if cycles.ticks() - began >= limit_ticks or solved_enough:
+        return True
+    if count >= capacity >= max_nodes:
+        counters[FULL] = 1
+        return True
+    return False
+
+
+@njit(cache=True)
+def _sample(query: np.ndarray, goal: np.ndarray, goal_bias: float, bounds: np.ndarray, halton: bool,
+            halton_offset: int, samples: int, drawn: np.ndarray) -> int:
+    """Write into ``query`` the goal (probability ``goal_bias``) or the next state sample (:func:`draw_pose`, the
+    ``samples + 1``-th; kept in ``drawn`` while it has room); returns the state samples drawn so far."""
+    if goal_bias > 0.0 and np.random.random() < goal_bias:
+        query[:] = goal
+        return samples
+    samples += 1
+    draw_pose(query, bounds, halton, halton_offset + samples)
+    if samples <= drawn.shape[0]:
+        drawn[samples - 1] = query
+    return samples
+
+
+@njit(cache=True)
+def _towards(a: np.ndarray, b: np.ndarray, d: float, length: float, params: np.ndarray, out: np.ndarray,
+             one: np.ndarray, counters: np.ndarray) -> float:
+    """Write into ``out`` the end of the steer curve a→b cut at ``length`` (m; ``d`` its steer distance, b itself
+    when d <= length); returns the steer distance a→out."""
+    if d <= length:
+        out[:] = b
+        return d
+    one[0] = length / d
+    started = cycles.ticks()
+    out[:] = INTERPOLATE(a, b, one, params)[0]
+    counters[STEER_TICKS] += cycles.ticks() - started
+    counters[STEER_CALLS] += 1
+    return _distance(a, out, params, counters)
+
+
+@njit(cache=True)
 def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray, goal: np.ndarray,
          bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float, extension: float,
          goal_bias: float, star: bool, rewire_factor: float, radius: float, heading_weight: float, metric: int,
@@ -389,6 +457,7 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
     best_node, best_cost = -1, math.inf
     n_progress = 0
     k_rrt = rewire_factor * math.e * (1.0 + 1.0 / 3.0)
+    k_limit = math.inf
     query = np.empty(3)
     one = np.empty(1)
     iterations = 0
@@ -398,14 +467,10 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
         n_goals = 1
         best_node, best_cost = 0, 0.0
     while True:
-        if cycles.ticks() - began >= limit_ticks:
-            break
-        if best_node >= 0 and (stop_at_first or not star or best_cost <= cost_threshold):
+        if _done(began, limit_ticks, best_node >= 0 and (stop_at_first or not star or best_cost <= cost_threshold),
+                 count, capacity, max_nodes, counters):
             break
         if count >= capacity:
-            if capacity >= max_nodes:
-                counters[FULL] = 1
-                break
             capacity = min(2 * capacity, max_nodes)
             poses = grown_rows(poses, capacity)
             parent = grown_ints(parent, capacity, -1)
@@ -419,39 +484,35 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
             side *= 2
             cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
         iterations += 1
-        if np.random.random() < goal_bias:
-            query[:] = goal
-        else:
-            samples += 1
-            draw_pose(query, bounds, halton, halton_offset + samples)
-            if samples <= drawn.shape[0]:
-                drawn[samples - 1] = query
+        samples = _sample(query, goal, goal_bias, bounds, halton, halton_offset, samples, drawn)
+        started = cycles.ticks()
+        measured = counters[STEER_CALLS]
         found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
                                   metric_params, bounds, side, cell_head, cell_next, counters)
+        counters[NEAR_TICKS] += cycles.ticks() - started
+        counters[NEAR_MEASURED] += counters[STEER_CALLS] - measured
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
             continue
         near, d = found[0], dists[0]
+        if d <= 0.0:
+            counters[DUPLICATES] += 1
+            continue
         new = poses[count]
-        if d > extension:
-            one[0] = extension / d
-            started = cycles.ticks()
-            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
-            counters[STEER_TICKS] += cycles.ticks() - started
-            counters[STEER_CALLS] += 1
-            d = _distance(poses[near], new, steer_params, counters)
-        else:
-            new[:] = query
+        d = _towards(poses[near], query, d, extension, steer_params, new, one, counters)
         counters[MOTIONS] += 1
-        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius,
-                       counters):
+        if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
             continue
         node = count
         chosen, chosen_cost = near, cost[near] + d
         if star and count > 1:
             k = math.ceil(k_rrt * math.log(count + 1.0))
-            neighbours, dists = near_nodes(poses, new, min(k, count), math.inf, steer_params, radius,
-                                           heading_weight, metric, metric_params, bounds, side, cell_head,
-                                           cell_next, counters)
+            started = cycles.ticks()
+            measured = counters[STEER_CALLS]
+            neighbours, dists, k_limit = _k_nearest_guessed(
+                poses, new, min(k, count), k_limit, steer_params, radius, heading_weight, metric, metric_params,
+                bounds, side, cell_head, cell_next, counters)
+            counters[NEAR_TICKS] += cycles.ticks() - started
+            counters[NEAR_MEASURED] += counters[STEER_CALLS] - measured
             through = np.empty(neighbours.shape[0])
             for i in range(neighbours.shape[0]):
                 through[i] = cost[neighbours[i]] + dists[i]
@@ -479,7 +540,9 @@ def grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start
                         _unlink(other, parent, first_child, next_sibling)
                         _link(other, node, parent, first_child, next_sibling)
                         cost[other] = candidate_cost
+                        started = cycles.ticks()
                         _pass_down(other, delta, cost, first_child, next_sibling, stack)
+                        counters[SUBTREE_TICKS] += cycles.ticks() - started
         else:
             _link(node, chosen, parent, first_child, next_sibling)
             cost[node] = chosen_cost
@@ -559,7 +622,9 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
              selection_radius: float, pruning_radius: float) -> tuple:
     """SST (Li, Littlefield & Bekris 2016) as OMPL's geometric ``SST``: each iteration selects, among the active
     nodes within ``selection_radius`` (m, steer distance) of a sample, the one of least cost (else the nearest),
-    extends from it towards the sample by at most ``extension`` (m), and keeps the new node only when it is the
+    extends from it towards the sample by at most ``extension`` (m) or, with probability 1/2, towards another
+    state sample by a length uniform in [0, ``extension``) (OMPL's monteCarloProp), and keeps the new node only
+    when it is the
     first or a cheaper node than the representative of its witness (the nearest witness, a new one when farther
     than ``pruning_radius``); the replaced representative becomes inactive and leaves the index, and inactive
     leaves are pruned up the tree. The best goal node is kept (its path stays in the arrays). Arguments as
@@ -598,14 +663,10 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
     if _reaches_goal(start, goal, tolerance[0], tolerance[1]):
         best_node, best_cost = 0, 0.0
     while True:
-        if cycles.ticks() - began >= limit_ticks:
-            break
-        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+        if _done(began, limit_ticks, best_node >= 0 and (stop_at_first or best_cost <= cost_threshold), count,
+                 capacity, max_nodes, counters):
             break
         if count >= capacity:
-            if capacity >= max_nodes:
-                counters[FULL] = 1
-                break
             capacity = min(2 * capacity, max_nodes)
             poses = grown_rows(poses, capacity)
             parent = grown_ints(parent, capacity, -1)
@@ -625,13 +686,7 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
             w_side = _side_for(n_witnesses, w_side)
             w_head = index_rebuild(w_poses, np.arange(n_witnesses), bounds, w_side, w_next)
         iterations += 1
-        if np.random.random() < goal_bias:
-            query[:] = goal
-        else:
-            samples += 1
-            draw_pose(query, bounds, halton, halton_offset + samples)
-            if samples <= drawn.shape[0]:
-                drawn[samples - 1] = query
+        samples = _sample(query, goal, goal_bias, bounds, halton, halton_offset, samples, drawn)
         near = _best_within(poses, cost, query, selection_radius, steer_params, radius, heading_weight, metric,
                             metric_params, bounds, side, cell_head, cell_next, counters)
         if near < 0:
@@ -644,15 +699,18 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
         if not math.isfinite(d):
             continue
         new = poses[count]
-        if d > extension:
-            one[0] = extension / d
-            started = cycles.ticks()
-            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
-            counters[STEER_TICKS] += cycles.ticks() - started
-            counters[STEER_CALLS] += 1
-            d = _distance(poses[near], new, steer_params, counters)
-        else:
-            new[:] = query
+        # as OMPL's SST: half of the iterations extend towards the sample (cut at ``extension``), the other half
+        # propagate at random (its monteCarloProp): towards a new state sample by a length uniform in [0, extension)
+        length = extension
+        if np.random.random() >= 0.5:
+            samples = _sample(query, goal, 0.0, bounds, halton, halton_offset, samples, drawn)
+            length = np.random.random() * extension
+            d = _distance(poses[near], query, steer_params, counters)
+            if not math.isfinite(d):
+                continue
+        d = _towards(poses[near], query, d, length, steer_params, new, one, counters)
+        if not d > 0.0:  # a copy of the node it extends
+            continue
         counters[MOTIONS] += 1
         if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
             continue
@@ -777,6 +835,7 @@ def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple,
     best_node, best_cost = -1, math.inf
     n_progress = 0
     k_rrt = rewire_factor * math.e * (1.0 + 1.0 / 3.0)
+    k_limit = math.inf
     query = np.empty(3)
     one = np.empty(1)
     iterations = 0
@@ -785,14 +844,10 @@ def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple,
         is_goal[0] = 1
         best_node, best_cost = 0, 0.0
     while True:
-        if cycles.ticks() - began >= limit_ticks:
-            break
-        if best_node >= 0 and (stop_at_first or best_cost <= cost_threshold):
+        if _done(began, limit_ticks, best_node >= 0 and (stop_at_first or best_cost <= cost_threshold), count,
+                 capacity, max_nodes, counters):
             break
         if count >= capacity:
-            if capacity >= max_nodes:
-                counters[FULL] = 1
-                break
             capacity = min(2 * capacity, max_nodes)
             poses = grown_rows(poses, capacity)
             parent = grown_ints(parent, capacity, -1)
@@ -808,35 +863,25 @@ def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple,
             side = _side_for(count, side)
             cell_head = index_rebuild(poses, np.arange(count), bounds, side, cell_next)
         iterations += 1
-        if np.random.random() < goal_bias:
-            query[:] = goal
-        else:
-            samples += 1
-            draw_pose(query, bounds, halton, halton_offset + samples)
-            if samples <= drawn.shape[0]:
-                drawn[samples - 1] = query
+        samples = _sample(query, goal, goal_bias, bounds, halton, halton_offset, samples, drawn)
         found, dists = near_nodes(poses, query, 1, math.inf, steer_params, radius, heading_weight, metric,
                                   metric_params, bounds, side, cell_head, cell_next, counters)
         if found.shape[0] == 0 or not math.isfinite(dists[0]):
             continue
         near, d = found[0], dists[0]
+        if d <= 0.0:
+            counters[DUPLICATES] += 1
+            continue
         new = poses[count]
-        if d > extension:
-            one[0] = extension / d
-            started = cycles.ticks()
-            new[:] = INTERPOLATE(poses[near], query, one, steer_params)[0]
-            counters[STEER_TICKS] += cycles.ticks() - started
-            counters[STEER_CALLS] += 1
-            d = _distance(poses[near], new, steer_params, counters)
-        else:
-            new[:] = query
+        d = _towards(poses[near], query, d, extension, steer_params, new, one, counters)
         counters[MOTIONS] += 1
         if not _motion(steer_params, collision_args, poses[near], new, step, rotation_radius, counters):
             continue
         node = count
         k = min(math.ceil(k_rrt * math.log(count + 1.0)), count)
-        neighbours, dists = near_nodes(poses, new, k, math.inf, steer_params, radius, heading_weight, metric,
-                                       metric_params, bounds, side, cell_head, cell_next, counters)
+        neighbours, dists, k_limit = _k_nearest_guessed(poses, new, k, k_limit, steer_params, radius, heading_weight,
+                                                        metric, metric_params, bounds, side, cell_head, cell_next,
+                                                        counters)
         if n_edges + 2 * (neighbours.shape[0] + 1) > e_capacity:
             e_capacity = 2 * e_capacity + 2 * (neighbours.shape[0] + 1)
             e_next = grown_ints(e_next, e_capacity, -1)

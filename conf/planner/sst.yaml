@@ -1,12 +1,17 @@
 # SST, Stable Sparse RRT (Li, Littlefield & Bekris 2016), benchmr's own compiled planner, following OMPL's geometric
-# SST: best-first selection among the active nodes within selection_radius of a sample, extension by at most
-# range, witnesses of radius pruning_radius with one active node each, pruning of inactive leaves. Any compiled
-# steer function (distances are its own, m). Keeps improving until the time limit (or the objective's cost
-# threshold); records each improvement of its best cost. Parameters: OMPL's SST names and defaults.
+# SST (ompl::geometric::SST): best-first selection among the active nodes within selection_radius of a sample,
+# extension towards it by at most range or, half of the time, a random propagation (OMPL's monteCarloProp: towards
+# another state sample by a length uniform in [0, range)), witnesses of radius pruning_radius with one active node
+# each. One difference from OMPL (2.0): OMPL's SST never marks a replaced representative inactive (its linkRep only
+# relinks), so it prunes nothing; benchmr follows the paper: the replaced node becomes inactive (no longer selected)
+# and inactive leaves are pruned up the tree. Any compiled steer function (distances are its own, m). Keeps improving
+# until the time limit (or the objective's cost threshold); records each improvement of its best cost.
+# Parameters: OMPL's SST names and defaults (SST.h: goalBias_ .05, maxDistance_ 5, selectionRadius_ 5,
+# pruningRadius_ 3; OMPL's SST does not self-configure its range).
 _target_: benchmr.planners.native_optimal.NativeSST
-range: 0.0              # m of steer distance per extension; 0: 0.2 x the diagonal of the environment's bounds
+range: 5.0              # m of steer distance per extension (OMPL's maxDistance_); 0: 0.2 x the diagonal of the bounds
 goal_bias: 0.05         # probability of drawing the goal pose
 sampler: uniform        # uniform or halton (Bench-MR's deterministic sampling, index offset from the seed)
-selection_radius: 0.2   # delta_BN (m, steer distance)
-pruning_radius: 0.1     # delta_s (m, steer distance)
+selection_radius: 5.0   # delta_BN (m, steer distance)
+pruning_radius: 3.0     # delta_s (m, steer distance)
 max_nodes: 500000       # capacity of the tree (its arrays start small and double); the planner stops when it is full

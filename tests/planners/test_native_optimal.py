@@ -110,6 +110,28 @@ def test_sst_keeps_one_active_node_per_witness_and_never_worsens() -> None:
         assert active[parent[node]] != 2 or active[node] == 2  # a pruned node has only pruned children
 
 
+def test_sst_with_ompls_defaults_prunes_on_an_open_map() -> None:
+    """OMPL's SST defaults (selection 5 m, pruning 3 m, range 5 m; 0.2 and 0.1 m before, with which nearly every
+    node had a witness of its own) on an open 50 m map: at most one active node per witness, and many nodes
+    replaced (inactive) and pruned."""
+    grid = GridEnvironment(np.zeros((50, 50), dtype=bool), cell_size=1.0, start=[5.0, 5.0, 0.0],
+                           goal=[45.0, 45.0, 0.0], name="open")
+    scenario = Scenario(grid, point_robot(), Pose(5.0, 5.0, 0.0), Pose(45.0, 45.0, 0.0), GoalTolerance(0.5, 0.3))
+    problem = Problem(scenario, ReedsSheppSteer(4.0), scenario.collision_checker, PathLength(), 60.0, 0.1, 0)
+    planner = NativeSST(max_nodes=2000)
+    assert (planner.selection_radius, planner.pruning_radius, planner.range, planner.goal_bias) == (5.0, 3.0, 5.0,
+                                                                                                      0.05)
+    result = planner.solve(problem)
+    active, rep, witnesses = planner.last_tree[3:]
+    count = result.nodes
+    assert count == 2000
+    reps = rep[rep >= 0].tolist()
+    assert len(reps) == len(set(reps))  # a node represents at most one witness
+    assert set(np.nonzero(active == 1)[0].tolist()) == set(reps)  # every active node is a witness's one
+    assert 0 < len(witnesses) < count // 4
+    assert np.count_nonzero(active != 1) > count // 2 and np.count_nonzero(active == 2) > 0
+
+
 def test_rrt_sharp_keeps_its_path_consistent_and_never_worsens() -> None:
     steer = ReedsSheppSteer(4.0)
     problem = _walled(steer)
