@@ -45,7 +45,7 @@ from benchmr.planners.density_core import (
     STEER_TICKS,
     TESTED,
 )
-from benchmr.planners.native_rrt import NativeBackend, specialized_module
+from benchmr.planners.native_rrt import NativeBackend, motion_kernel, specialized_module
 from benchmr.sampling import check_sampler
 from benchmr.sampling.halton import seed_offset
 from benchmr.scenario import Scenario
@@ -156,7 +156,7 @@ class NativeEST(Planner):
         halton = self.sampler == "halton"
         offset = seed_offset(problem.seed) if halton else 0
         result: tuple[np.ndarray, ...] = core.expand(
-            steer.params, problem.checker.kernel(problem.motion.margin).args, np.asarray(scenario.start, dtype=float),
+            steer.params, motion_kernel(problem, self.name).args, np.asarray(scenario.start, dtype=float),
             np.asarray(scenario.goal, dtype=float), bounds, tolerance, problem.motion_check_step,
             problem.rotation_radius, self.extension(problem), self.goal_bias, side, nx, ny, *self._gnat(problem),
             int(limit_s * cycles.calibrate()), max_iterations, self.max_nodes, problem.seed, halton, offset,
@@ -170,7 +170,7 @@ class NativeEST(Planner):
     def _core(self, problem: Problem) -> Any:
         self.check_compatible(problem.steer)
         assert isinstance(problem.steer, CompiledSteer)
-        return specialized_density_core(problem.steer.kernel(), problem.checker.kernel(problem.motion.margin))
+        return specialized_density_core(problem.steer.kernel(), motion_kernel(problem, self.name))
 
     def warm_up(self, problem: Problem) -> None:
         """Compile (or load from numba's cache) the compiled loop for ``problem``'s kernels; plans nothing much."""

@@ -209,6 +209,16 @@ def specialized_module(core: ModuleType, dependencies: list[str], steer: SteerKe
     return module
 
 
+def motion_kernel(problem: Problem, who: str) -> CollisionKernel:
+    """The collision kernel of ``problem``'s motion check (its footprint inflated by the motion check's margin), the
+    one every native planner tests poses with, so that its motions pass the re-check as the core's do."""
+    kernel = problem.motion.kernel
+    if kernel is None:
+        raise ValueError(f"planner {who} needs a collision checker with a compiled kernel; "
+                         f"{type(problem.checker).__name__} has none")
+    return kernel
+
+
 def _number(value: Any, key: str, who: str, low: float, high: float = math.inf, open_low: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise ValueError(f"planner {who}: {key} must be a finite number, got {value!r}")
@@ -276,7 +286,7 @@ class NativeRRT(Planner):
         assert isinstance(problem.steer, CompiledSteer)
         scenario = problem.scenario
         steer = problem.steer.kernel()
-        collision = problem.checker.kernel(problem.motion.margin)  # the motion check's margin (its only use)
+        collision = motion_kernel(problem, self.name)
         box = scenario.environment.bounds
         bounds = np.array([box.x_min, box.y_min, box.x_max, box.y_max], dtype=float)
         extension = self.extension(problem)

@@ -22,6 +22,7 @@ from benchmr.planners import cycles
 from benchmr.planners.base import Problem
 from benchmr.planners.density_core import GOAL_SIDE, START_SIDE
 from benchmr.planners.est import NativeEST
+from benchmr.planners.native_rrt import motion_kernel
 from benchmr.sampling.halton import seed_offset
 
 
@@ -47,7 +48,7 @@ class NativeSBL(NativeEST):
         halton = self.sampler == "halton"
         result: tuple[np.ndarray, ...] = core.sbl(
             problem.steer.kernel().params,  # type: ignore[attr-defined]
-            problem.checker.kernel(problem.motion.margin).args,  # the motion check's margin, as the core's
+            motion_kernel(problem, self.name).args,  # the motion check's kernel, as the core's
             np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float),
             np.array([box.x_min, box.y_min, box.x_max, box.y_max], dtype=float), problem.motion_check_step,
             problem.rotation_radius, self.extension(problem), side, nx, ny, int(limit_s * cycles.calibrate()),

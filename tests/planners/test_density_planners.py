@@ -136,6 +136,19 @@ def test_every_path_rechecks_free_with_the_car(name: str, steer: CompiledSteer) 
 
 
 @pytest.mark.parametrize("name", sorted(PLANNERS))
+def test_poses_are_tested_with_the_motion_checks_kernel(name: str) -> None:
+    """The planners test poses with the motion check's kernel (its margin), the one the core's motion check and the
+    re-check's margin are built for: with it swapped for one of a 50 m margin nothing is free and the trivial
+    problem fails. (Before, EST tested with the margin-0 kernel: an EST path on random_polygons seed 5, car,
+    Reeds-Shepp, grazed an obstacle between check poses.)"""
+    scenario = trivial_scenario()
+    problem = Problem(scenario, LinearSteer(), scenario.collision_checker, PathLength(), 30.0, 0.1, 0)
+    assert PLANNERS[name](max_iterations=2000).solve(problem).status == "exact"
+    problem.motion.kernel = scenario.collision_checker.kernel(50.0)
+    assert PLANNERS[name](max_iterations=2000).solve(problem).status == "failed"
+
+
+@pytest.mark.parametrize("name", sorted(PLANNERS))
 def test_halton_sampling_is_deterministic_and_reported(name: str) -> None:
     scenario = trivial_scenario()
     problem = Problem(scenario, ReedsSheppSteer(4.0), scenario.collision_checker, PathLength(), 5.0, 0.1, 3)

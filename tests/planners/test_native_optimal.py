@@ -89,6 +89,29 @@ def test_the_bucket_grid_finds_the_exact_nearest_within_a_limit(steer: CompiledS
     assert counters[core.STEER_CALLS] < 40 * len(poses) / 4  # the grid spared most steer calls
 
 
+@pytest.mark.parametrize("steer", [DubinsSteer(4.0), ReedsSheppSteer(4.0), CCDubinsSteer(kappa=0.25),
+                                   CCReedsSheppSteer(kappa=0.25), HCReedsSheppSteer(kappa=0.25)],
+                         ids=["dubins", "reeds_shepp", "cc_dubins", "cc_reeds_shepp", "hc_reeds_shepp"])
+def test_the_lower_bound_stays_below_the_steer_distance(steer: CompiledSteer) -> None:
+    """The neighbour search's lower bound (straight line, turning, lateral offset) never exceeds the steer
+    distance, and its lateral part is tighter than the straight line and the turn on many pairs."""
+    from benchmr.planners import rrt_core
+
+    metric = steer.nearest_metric
+    radius = float(metric.turning_radius or 0.0)
+    assert radius > 0.0
+    rng = np.random.default_rng(4)
+    tighter = 0
+    for _ in range(600):
+        a = np.r_[rng.uniform(0, 10, 2), rng.uniform(-math.pi, math.pi)]
+        b = np.r_[a[:2] + rng.normal(0.0, rng.choice([0.5, 2.0, 6.0]), 2), rng.uniform(-math.pi, math.pi)]
+        bound = rrt_core.lower_bound(a, b, radius, steer.heading_weight)
+        assert bound <= steer.distance(a, b) + 1e-9
+        turn = abs(rrt_core._wrap(b[2] - a[2]))
+        tighter += bound > max(math.hypot(*(b[:2] - a[:2])), radius * turn) + steer.heading_weight * turn + 1e-9
+    assert tighter > 600 // 4
+
+
 def test_sst_keeps_one_active_node_per_witness_and_never_worsens() -> None:
     steer = ReedsSheppSteer(4.0)
     problem = _walled(steer)
