@@ -13,6 +13,7 @@
     benchmr-bench verdict --count 2100                           # collision_free against an exact swept area
     benchmr-bench report outputs/sweeps/quickstart --runs 3      # benchmr-report's time, and where it goes
     benchmr-bench tree_growth                                    # native_rrt_star's rates at 1, 4 and 16 s
+    benchmr-bench tree_sizes                                     # its loop's CPU at 4,000 / 12,000 / 27,000 nodes
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -34,7 +35,7 @@ from benchmr.bench.rrt import bench_rrt
 from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
-from benchmr.bench.tree_growth import bench_tree_growth
+from benchmr.bench.tree_growth import bench_tree_growth, bench_tree_sizes
 from benchmr.bench.verdict import bench_verdict
 from benchmr.cli import add_version, import_from_working_directory
 from benchmr.records import machine_provenance
@@ -57,6 +58,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "verdict": lambda a: bench_verdict(a.overrides, a.count or 2100),
     "report": lambda a: _report(a),
     "tree_growth": lambda a: bench_tree_growth(a.overrides),
+    "tree_sizes": lambda a: bench_tree_sizes(a.overrides),
 }
 
 

@@ -52,3 +52,53 @@ def bench_tree_growth(overrides: Sequence[str]) -> None:
                      f"{cpu / max(nodes, 1) * 1e6:.0f} µs per node" if cpu else ""))
     print(f"  checks per second at {LIMITS[-1]:g} s / at {LIMITS[0]:g} s: {rates[-1] / rates[0]:.2f} "
           f"(per CPU second: {cpu_rates[-1] / cpu_rates[0]:.2f})")
+
+
+#: tree sizes of :func:`bench_tree_sizes`: about what native_rrt_star reaches in 1, 4 and 16 s on a quiet machine
+SIZES = (4000, 12000, 27000)
+
+
+def bench_tree_sizes(overrides: Sequence[str]) -> None:
+    """``benchmr-bench tree_sizes``: native_rrt_star's compiled loop run in this process until its tree holds 4,000,
+    12,000 and 27,000 nodes (a time limit far above), by CPU time: checks per CPU second, CPU per node over each
+    step of growth, and the loop's profile counters (the share of neighbour searches, the steer distances they
+    computed a node, the share of passing cost changes down rewired subtrees)."""
+    import time
+
+    from benchmr.core.problem import Problem
+    from benchmr.planners import cycles, rrt_core
+    from benchmr.planners.native_rrt import NativeRRT
+    from benchmr.run import compose_scenario
+
+    cfg, choices = compose_run([*SETUP, *overrides])
+    scenario = compose_scenario(cfg, choices)
+    steer = build(cfg.steer, "steer", choices["steer"])
+    planner = build(cfg.planner, "planner", choices["planner"])
+    assert isinstance(planner, NativeRRT)
+    step = float(cfg.get("motion_check_step") or scenario.environment.motion_check_step)
+    problem = Problem(scenario, steer, scenario.collision_checker, build(cfg.objective, "objective",
+                                                                          choices["objective"]), 1e3, step, cfg.seed)
+    call = planner._caller(problem)
+    call(0.0, 2)  # compile (or load) first
+    rate = cycles.calibrate()
+    print(f"{choices['planner']} with {choices['steer']}, {choices['robot']} in {choices['env']}, seed {cfg.seed}, "
+          f"motion check step {step} m; CPU time of the compiled loop by tree size")
+    previous = None
+    for size in SIZES:
+        wall, cpu = time.perf_counter(), time.process_time()
+        counters = call(1e3, size)[4]
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        nodes, checks = int(counters[rrt_core.NODES]), int(counters[rrt_core.TESTED])
+        ticks = wall * rate
+        line = (f"  {nodes:>6} nodes: CPU {cpu:.2f} s, {checks / cpu:.3g} checks per CPU s, {checks / nodes:.0f} "
+                f"checks a node, {counters[rrt_core.NEAR_MEASURED] / nodes:.0f} neighbour-search steer distances a "
+                f"node; neighbour searches {counters[rrt_core.NEAR_TICKS] / ticks:.0%}, subtree cost updates "
+                f"{counters[rrt_core.SUBTREE_TICKS] / ticks:.0%} of the wall time; {counters[rrt_core.DUPLICATES]} "
+                f"draws on a node")
+        if previous is not None:
+            grown, spent, checked = nodes - previous[0], cpu - previous[1], checks - previous[2]
+            line += f" | growing from {previous[0]}: {spent / grown * 1e6:.0f} µs CPU a node, {checked / spent:.3g} " \
+                    "checks per CPU s"
+        print(line, flush=True)
+        previous = (nodes, cpu, checks)
+
