@@ -55,8 +55,8 @@ class NativeSST(NativeRRT):
     """SST (Li, Littlefield & Bekris 2016), as OMPL's geometric ``SST`` (see the module doc).
 
     Args:
-        range, goal_bias, max_nodes, sampler: as :class:`benchmr.planners.native_rrt.NativeRRT` (``range``
-            defaults to OMPL's SST's 5 m, which OMPL does not self-configure).
+        range, goal_bias, max_nodes, sampler: as :class:`benchmr.planners.native_rrt.NativeRRT` (``range`` 0 is
+            self-configured, as for benchmr's other planners; OMPL's SST keeps a fixed 5 m).
         selection_radius: δ_BN (m, steer distance): the best-first selection's radius around a sample (OMPL: 5).
         pruning_radius: δ_s (m, steer distance): a witness's radius (OMPL: 3).
     """
@@ -64,7 +64,7 @@ class NativeSST(NativeRRT):
     name = "sst"
     optimizing = True
 
-    def __init__(self, range: float = 5.0, goal_bias: float = 0.05, selection_radius: float = 5.0,
+    def __init__(self, range: float = 0.0, goal_bias: float = 0.05, selection_radius: float = 5.0,
                  pruning_radius: float = 3.0, max_nodes: int = 500_000, sampler: str = "uniform") -> None:
         super().__init__(range, goal_bias, max_nodes, sampler)
         self.selection_radius = _number(selection_radius, "selection_radius", self.name, 0.0, open_low=True)

@@ -155,16 +155,15 @@ def test_sst_keeps_one_active_node_per_witness_and_never_worsens() -> None:
 
 
 def test_sst_with_ompls_defaults_prunes_on_an_open_map() -> None:
-    """OMPL's SST defaults (selection 5 m, pruning 3 m, range 5 m; 0.2 and 0.1 m before, with which nearly every
+    """OMPL's SST defaults (selection 5 m, pruning 3 m; range 5 m, OMPL's; 0.2 and 0.1 m before, with which every
     node had a witness of its own) on an open 50 m map: at most one active node per witness, and many nodes
     replaced (inactive) or pruned."""
     grid = GridEnvironment(np.zeros((50, 50), dtype=bool), cell_size=1.0, start=[5.0, 5.0, 0.0],
                            goal=[45.0, 45.0, 0.0], name="open")
     scenario = Scenario(grid, point_robot(), Pose(5.0, 5.0, 0.0), Pose(45.0, 45.0, 0.0), GoalTolerance(0.5, 0.3))
     problem = Problem(scenario, ReedsSheppSteer(4.0), scenario.collision_checker, PathLength(), 60.0, 0.1, 0)
-    planner = NativeSST(max_nodes=2000)
-    assert (planner.selection_radius, planner.pruning_radius, planner.range, planner.goal_bias) == (5.0, 3.0, 5.0,
-                                                                                                      0.05)
+    planner = NativeSST(range=5.0, max_nodes=2000)  # OMPL's fixed range too
+    assert (planner.selection_radius, planner.pruning_radius, planner.goal_bias) == (5.0, 3.0, 0.05)
     result = planner.solve(problem)
     active, rep, witnesses = planner.last_tree[3:]
     count = result.nodes
