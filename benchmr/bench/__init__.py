@@ -15,6 +15,7 @@
     benchmr-bench tree_growth                                    # native_rrt_star's rates at 1, 4 and 16 s
     benchmr-bench cforest --runs 20                              # cforest 1 and 2 threads vs RRT*, paired test
     benchmr-bench spars env=random_indoor robot=car steer=reeds_shepp time_limit=5 --runs 10  # vs prm_star
+    benchmr-bench tree_sizes                                     # its loop's CPU at 4,000 / 12,000 / 27,000 nodes
 
 Every command composes benchmr's config with the given overrides (the same names as ``benchmr``), so any
 environment and robot can be measured. Numbers are wall-clock on this machine; the CPU model is printed.
@@ -38,7 +39,7 @@ from benchmr.bench.rrt_star_checks import bench_rrt_star_checks
 from benchmr.bench.spars import bench_spars
 from benchmr.bench.steer import bench_steer
 from benchmr.bench.sweep import bench_sweep
-from benchmr.bench.tree_growth import bench_tree_growth
+from benchmr.bench.tree_growth import bench_tree_growth, bench_tree_sizes
 from benchmr.bench.verdict import bench_verdict
 from benchmr.cli import add_version, import_from_working_directory
 from benchmr.records import machine_provenance
@@ -63,6 +64,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "tree_growth": lambda a: bench_tree_growth(a.overrides),
     "cforest": lambda a: bench_cforest(a.overrides, a.runs),
     "spars": lambda a: bench_spars(a.overrides, a.runs),
+    "tree_sizes": lambda a: bench_tree_sizes(a.overrides),
 }
 
 

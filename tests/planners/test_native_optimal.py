@@ -89,6 +89,50 @@ def test_the_bucket_grid_finds_the_exact_nearest_within_a_limit(steer: CompiledS
     assert counters[core.STEER_CALLS] < 40 * len(poses) / 4  # the grid spared most steer calls
 
 
+@pytest.mark.parametrize("steer", [DubinsSteer(4.0), ReedsSheppSteer(4.0), CCDubinsSteer(kappa=0.25),
+                                   CCReedsSheppSteer(kappa=0.25), HCReedsSheppSteer(kappa=0.25)],
+                         ids=["dubins", "reeds_shepp", "cc_dubins", "cc_reeds_shepp", "hc_reeds_shepp"])
+def test_the_lower_bound_stays_below_the_steer_distance(steer: CompiledSteer) -> None:
+    """The neighbour search's lower bound (straight line, turning, lateral offset) never exceeds the steer
+    distance, and its lateral part is tighter than the straight line and the turn on many pairs."""
+    from benchmr.planners import rrt_core
+
+    metric = steer.nearest_metric
+    radius = float(metric.turning_radius or 0.0)
+    assert radius > 0.0
+    rng = np.random.default_rng(4)
+    tighter = 0
+    for _ in range(600):
+        a = np.r_[rng.uniform(0, 10, 2), rng.uniform(-math.pi, math.pi)]
+        b = np.r_[a[:2] + rng.normal(0.0, rng.choice([0.5, 2.0, 6.0]), 2), rng.uniform(-math.pi, math.pi)]
+        bound = rrt_core.lower_bound(a, b, radius, steer.heading_weight)
+        assert bound <= steer.distance(a, b) + 1e-9
+        turn = abs(rrt_core._wrap(b[2] - a[2]))
+        tighter += bound > max(math.hypot(*(b[:2] - a[:2])), radius * turn) + steer.heading_weight * turn + 1e-9
+    assert tighter > 600 // 4
+
+
+def test_the_k_nearest_measure_few_steer_distances() -> None:
+    """Reeds-Shepp, r = 4 m, 3,000 random poses in 20 m: a 30-nearest search computes fewer than 2.5 k steer
+    distances (measured 50; with the bound of the straight line and the turn alone, 110 nodes lie below the k-th
+    distance, and each of them is measured)."""
+    steer = ReedsSheppSteer(4.0)
+    kernel = steer.kernel()
+    core = specialized_core(kernel, trivial_scenario().collision_checker.kernel())
+    rng = np.random.default_rng(1)
+    poses = np.column_stack([rng.uniform(0, 20, (3000, 2)), rng.uniform(-math.pi, math.pi, 3000)])
+    bounds = np.array([0.0, 0.0, 20.0, 20.0])
+    cell_next = np.empty(len(poses), dtype=np.int64)
+    cell_head = core.index_rebuild(poses, np.arange(len(poses)), bounds, 16, cell_next)
+    counters = np.zeros(core.COUNTERS, dtype=np.int64)
+    for _ in range(40):
+        query = np.r_[rng.uniform(2, 18, 2), rng.uniform(-math.pi, math.pi)]
+        found, _ = core.near_nodes(poses, query, 30, math.inf, kernel.params, 4.0, 0.0, 0, np.array([4.0]), bounds,
+                                   16, cell_head, cell_next, counters)
+        assert len(found) == 30
+    assert counters[core.STEER_CALLS] < 40 * 2.5 * 30
+
+
 def test_sst_keeps_one_active_node_per_witness_and_never_worsens() -> None:
     steer = ReedsSheppSteer(4.0)
     problem = _walled(steer)
@@ -108,6 +152,27 @@ def test_sst_keeps_one_active_node_per_witness_and_never_worsens() -> None:
     for node in range(1, count):
         assert cost[node] == pytest.approx(cost[parent[node]] + steer.distance(poses[parent[node]], poses[node]))
         assert active[parent[node]] != 2 or active[node] == 2  # a pruned node has only pruned children
+
+
+def test_sst_with_ompls_defaults_prunes_on_an_open_map() -> None:
+    """OMPL's SST defaults (selection 5 m, pruning 3 m; range 5 m, OMPL's; 0.2 and 0.1 m before, with which every
+    node had a witness of its own) on an open 50 m map: at most one active node per witness, and many nodes
+    replaced (inactive) or pruned."""
+    grid = GridEnvironment(np.zeros((50, 50), dtype=bool), cell_size=1.0, start=[5.0, 5.0, 0.0],
+                           goal=[45.0, 45.0, 0.0], name="open")
+    scenario = Scenario(grid, point_robot(), Pose(5.0, 5.0, 0.0), Pose(45.0, 45.0, 0.0), GoalTolerance(0.5, 0.3))
+    problem = Problem(scenario, ReedsSheppSteer(4.0), scenario.collision_checker, PathLength(), 60.0, 0.1, 0)
+    planner = NativeSST(range=5.0, max_nodes=2000)  # OMPL's fixed range too
+    assert (planner.selection_radius, planner.pruning_radius, planner.goal_bias) == (5.0, 3.0, 0.05)
+    result = planner.solve(problem)
+    active, rep, witnesses = planner.last_tree[3:]
+    count = result.nodes
+    assert count == 2000
+    reps = rep[rep >= 0].tolist()
+    assert len(reps) == len(set(reps))  # a node represents at most one witness
+    assert set(np.nonzero(active == 1)[0].tolist()) == set(reps)  # every active node is a witness's one
+    assert 0 < len(witnesses) < 0.9 * count  # measured 1,512 (with 0.2 / 0.1 m: 2,000)
+    assert np.count_nonzero(active != 1) > count // 5 and np.count_nonzero(active == 2) > 0  # 488 and 322 (0, 0)
 
 
 def test_rrt_sharp_keeps_its_path_consistent_and_never_worsens() -> None:
