@@ -94,7 +94,13 @@ def test_one_thread_is_a_pruned_rrt_star_and_the_same_seed_repeats() -> None:
     radius = 4.0
     for node in np.nonzero(parent[: counters[NODES]] == -2)[0]:
         turn = abs((poses[node, 2] - start[2] + math.pi) % (2 * math.pi) - math.pi)
-        come = max(math.hypot(*(poses[node, :2] - start[:2])), radius * turn)
+        dx, dy = poses[node, :2] - start[:2]
+        # the farther end's offset from the other's heading line: a curve of curvature <= 1/radius needs at least
+        # radius·acos(1 - offset/radius) to reach it (offset + (π/2 - 1)·radius beyond one radius)
+        offset = max(abs(dy * math.cos(start[2]) - dx * math.sin(start[2])),
+                     abs(dy * math.cos(poses[node, 2]) - dx * math.sin(poses[node, 2])))
+        lateral = radius * math.acos(1 - offset / radius) if offset <= radius else offset + (math.pi / 2 - 1) * radius
+        come = max(math.hypot(dx, dy), radius * turn, lateral)
         go = max(0.0, math.hypot(*(goal[:2] - poses[node, :2])) - scenario.goal_tolerance.position)
         assert come + go >= first.cost - 1e-9
     # the live nodes form one tree from the root, the best path's nodes among them
