@@ -66,7 +66,12 @@ RECORD_FIELDS: dict[str, tuple[str, str]] = {
                  "reference_length (m or null), motion_check_step (m), dense_check_step (m), collision_margin "
                  "(m: the collision_free re-check's footprint inflation, half dense_check_step; absent in older "
                  "records, which re-checked the poses alone), motion_check_margin (m: the planners' motion "
-                 "check's, half motion_check_step plus collision_margin)"),
+                 "check's, half motion_check_step plus collision_margin); id (16 hex: the scenario's stable id "
+                 "over the map's "
+                 "content, the poses and the robot), split ('choose' or 'held_out', fixed by the id) and difficulty "
+                 "({ratio, clearance m, turns, route_length m, straight_line m}: benchmr.scenario_set; null fields "
+                 "without a grid route); id, split and difficulty are absent in older records and null where they "
+                 "could not be computed"),
     "metrics": ("object", "{raw: metric block, smoothed: metric block or null when no smoother ran}"),
     "planner_parameters": ("object", "the planner's effective parameters, as the planner reports them"),
     "progress": ("list", "anytime progress: [{time (s since the solve started), best_cost}] for optimizing planners"),

@@ -56,9 +56,81 @@ def point_robot(name: str = "point", turning_radius: float = 4.0, wheelbase: flo
     return Robot(name=name, footprint=None, turning_radius=turning_radius, wheelbase=wheelbase)
 
 
+#: sides of the polygon that stands for a round footprint (``robot_radius``): it circumscribes the circle
+CIRCLE_SIDES = 16
+#: the file endings of a footprint YAML (else a footprint file is an SVG)
+YAML_ENDINGS = (".yaml", ".yml")
+
+
+def circle_footprint(radius: float, sides: int = CIRCLE_SIDES) -> np.ndarray:
+    """A regular polygon (m) that circumscribes the circle of ``radius`` about the body origin (conservative)."""
+    corner = radius / math.cos(math.pi / sides)
+    angles = 2.0 * math.pi * (np.arange(sides) + 0.5) / sides
+    return np.column_stack([corner * np.cos(angles), corner * np.sin(angles)])
+
+
+def _radius(value: object, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{where}: expected a radius > 0 (m), got {value!r}")
+    return float(value)
+
+
+def _vertex_list(value: object, where: str) -> np.ndarray:
+    """``[[x, y], ...]`` (m) as a ``(K, 2)`` array; ROS also writes it as a string ``"[[x, y], ...]"``."""
+    import yaml
+
+    if isinstance(value, str):
+        try:
+            value = yaml.safe_load(value)
+        except yaml.YAMLError:
+            value = None
+    ok = isinstance(value, list) and len(value) >= 3 and all(
+        isinstance(v, list) and len(v) == 2
+        and all(isinstance(c, int | float) and not isinstance(c, bool) and math.isfinite(c) for c in v)
+        for v in value)
+    if not ok:
+        raise ValueError(f"{where}: expected a polygon [[x, y], ...] of at least 3 vertices (m, body frame)")
+    return np.asarray(value, dtype=float)
+
+
+def _find_key(document: object, keys: tuple[str, ...], depth: int = 0) -> tuple[str, object] | None:
+    """The first of ``keys`` in a (nested: nav2's ``ros__parameters``) YAML mapping, breadth first."""
+    if not isinstance(document, dict) or depth > 8:
+        return None
+    for key in keys:
+        if key in document:
+            return key, document[key]
+    for value in document.values():
+        found = _find_key(value, keys, depth + 1)
+        if found is not None:
+            return found
+    return None
+
+
+def read_footprint_yaml(path: Path) -> np.ndarray:
+    """The footprint (m, body frame) of a YAML file in ROS's costmap convention: ``footprint: [[x, y], ...]`` (a
+    list or its string form) or ``robot_radius: r`` (a round robot: :func:`circle_footprint`), at the top or
+    nested (nav2's ``local_costmap: {ros__parameters: {footprint: ...}}``); ``footprint`` wins over the radius."""
+    import yaml
+
+    try:
+        document = yaml.safe_load(path.read_text())
+    except (yaml.YAMLError, UnicodeDecodeError):
+        raise ValueError(f"{path}: not a YAML file (expected 'footprint: [[x, y], ...]' or 'robot_radius: r')") \
+            from None
+    found = _find_key(document, ("footprint",)) or _find_key(document, ("robot_radius",))
+    if found is None:
+        raise ValueError(f"{path}: footprint: no 'footprint' or 'robot_radius' key (expected 'footprint: "
+                         "[[x, y], ...]' in metres, body frame, or 'robot_radius: r')")
+    key, value = found
+    if key == "robot_radius":
+        return circle_footprint(_radius(value, f"{path}: robot_radius"))
+    return _vertex_list(value, f"{path}: footprint")
+
+
 def polygon_robot(
     name: str,
-    footprint: str | list[list[float]],
+    footprint: str | float | list[list[float]],
     turning_radius: float = 4.0,
     wheelbase: float = 1.1,
     scale: float = 1.0,
@@ -67,12 +139,17 @@ def polygon_robot(
 
     Args:
         footprint: an SVG file (a shipped name such as ``"car.svg"`` or a path) whose first shape is the
-            footprint, or an explicit list of ``[x, y]`` vertices (m) in the body frame.
+            footprint, a YAML file in ROS's convention (:func:`read_footprint_yaml`), a radius (m: a round robot,
+            :func:`circle_footprint`), or an explicit list of ``[x, y]`` vertices (m) in the body frame.
         scale: factor applied to the footprint (Bench-MR's ``env.polygon.scaling``).
 
     As in Bench-MR, an SVG footprint is centred on the mean of its vertices.
     """
-    if isinstance(footprint, str):
+    if isinstance(footprint, str) and footprint.lower().endswith(YAML_ENDINGS):
+        vertices = read_footprint_yaml(resolve_data_file(footprint, "polygon_mazes", "footprint"))
+    elif isinstance(footprint, int | float) and not isinstance(footprint, bool):
+        vertices = circle_footprint(_radius(footprint, f"robot {name!r}: footprint"))
+    elif isinstance(footprint, str):
         from benchmr.svg import load_svg_polygons
 
         polygons = load_svg_polygons(resolve_data_file(footprint, "polygon_mazes", "footprint"))

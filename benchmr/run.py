@@ -777,7 +777,19 @@ def _scenario_summary(scenario: Scenario, cfg: DictConfig | Mapping[str, Any]) -
         "dense_check_step": environment.dense_check_step,
         "collision_margin": sweep_margin(environment.dense_check_step),
         "motion_check_margin": _safe_margin(cfg, scenario),
+        **_scenario_identity(scenario),
     }
+
+
+def _scenario_identity(scenario: Scenario) -> dict[str, Any]:
+    """The record's ``scenario.id``, ``.split`` and ``.difficulty`` (:mod:`benchmr.scenario_set`); null when the
+    measures cannot be computed (the run goes on: they describe the scenario, they do not decide the run)."""
+    from benchmr.scenario_set import scenario_block
+
+    try:
+        return scenario_block(scenario)
+    except Exception:  # noqa: BLE001 - a measure that fails leaves the record's block null
+        return {"id": None, "split": None, "difficulty": None}
 
 
 def _safe_margin(cfg: DictConfig | Mapping[str, Any], scenario: Scenario) -> float | None:

@@ -18,6 +18,7 @@ import math
 import struct
 import zlib
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -214,6 +215,8 @@ class ImageGrid(GridEnvironment):
         width, height: grid size in cells; one alone keeps the image's aspect ratio; neither keeps its size.
         cell_size: edge length (m) of one cell.
         start, goal: ``[x, y, yaw]`` poses (m, m, rad); ``None`` lets the grid choose its defaults.
+        poses: start/goal pairs ``[{start: [x, y, yaw], goal: [x, y, yaw]}, ...]`` (m, m, rad), e.g. the ones
+            ``benchmr-choose`` generates; ``scenario`` picks one (from 0), ``start``/``goal`` replace its poses.
     """
 
     def __init__(
@@ -225,7 +228,18 @@ class ImageGrid(GridEnvironment):
         cell_size: float = 1.0,
         start: list[float] | None = None,
         goal: list[float] | None = None,
+        poses: list[Any] | None = None,
+        scenario: int = 0,
     ) -> None:
+        if poses:
+            from benchmr.environments.svg_world import parse_poses
+
+            pairs = parse_poses(poses, "env image_grid")
+            if isinstance(scenario, bool) or not isinstance(scenario, int) or not -len(pairs) <= scenario < len(pairs):
+                raise ValueError(f"env image_grid: scenario {scenario!r} is out of range (valid: "
+                                 f"{-len(pairs)}..{len(pairs) - 1}, an index into 'poses')")
+            start = list(pairs[scenario][0]) if start is None else start
+            goal = list(pairs[scenario][1]) if goal is None else goal
         if not (math.isfinite(cell_size) and cell_size > 0):
             raise ValueError(f"env.cell_size must be a positive length (m), got {cell_size!r}")
         path = resolve_data_file(source, DATA_FOLDER, "source")
