@@ -7,7 +7,10 @@ parameters as ``<group>.<key>.<subkey>``; lists are left out), every metric of
 :data:`benchmr.records.METRIC_BLOCK` (:mod:`benchmr.metrics.definitions`) under its own name,
 ``reference_length`` (m) and ``reference_ratio`` (path_length / reference_length), the provenance (``host``,
 ``cpu``, ...), ``scenario_id`` (a short hash of the environment config and the start/goal poses: the runs of one
-scenario share it) and ``record`` (the record's path, relative to the sweep folder).
+scenario share it), ``scenario.id`` and ``scenario.split`` (the stable id and the choose / held-out split of
+:mod:`benchmr.scenario_set`), ``difficulty.ratio``, ``difficulty.clearance`` (m), ``difficulty.turns`` (the
+scenario's difficulty measures; None in older records), ``first_solution_time`` (s: the first progress entry of
+an optimizing planner, else None) and ``record`` (the record's path, relative to the sweep folder).
 """
 
 from __future__ import annotations
@@ -257,6 +260,18 @@ def scenario_id(record: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:10]
 
 
+#: the difficulty measures of a record's ``scenario.difficulty`` (benchmr.scenario_set) as table columns
+DIFFICULTY_COLUMNS = ("ratio", "clearance", "turns")
+
+
+def difficulty_columns(scenario: Mapping[str, Any]) -> dict[str, Any]:
+    """``scenario.id``, ``scenario.split`` and ``difficulty.<measure>`` of a record's scenario (None when absent:
+    older records, or no grid route)."""
+    difficulty = scenario.get("difficulty") or {}
+    return {"scenario.id": scenario.get("id"), "scenario.split": scenario.get("split"),
+            **{f"difficulty.{name}": difficulty.get(name) for name in DIFFICULTY_COLUMNS}}
+
+
 def _rounded(pose: Any) -> Any:
     return [round(float(v), 6) for v in pose] if isinstance(pose, list) else pose
 
@@ -280,6 +295,9 @@ def flatten_record(record: Mapping[str, Any], relative_path: str = "") -> list[d
         base.update(_flat_scalars((components.get(group) or {}).get("params") or {}, group))
     base["reference_length"] = reference
     base["scenario_id"] = scenario_id(record)
+    base.update(difficulty_columns(scenario))
+    progress = record.get("progress") or []
+    base["first_solution_time"] = progress[0].get("time") if progress else None
     base.update(
         {
             "host": provenance.get("host"),
@@ -345,6 +363,10 @@ def _typed_runs(runs: pd.DataFrame) -> pd.DataFrame:
         "reference_length",
         "reference_ratio",
         "scenario_id",
+        "scenario.id",
+        "scenario.split",
+        *(f"difficulty.{name}" for name in DIFFICULTY_COLUMNS),
+        "first_solution_time",
         "host",
         "cpu",
         "git_revision",
@@ -361,7 +383,8 @@ def _typed_runs(runs: pd.DataFrame) -> pd.DataFrame:
         runs[column] = runs[column].astype("boolean")
     for column in INT_METRICS:
         runs[column] = pd.to_numeric(runs[column]).astype("Int64")
-    for column in (*NUMBER_METRICS, "reference_length", "reference_ratio", "wall_time", "time_limit"):
+    for column in (*NUMBER_METRICS, "reference_length", "reference_ratio", "wall_time", "time_limit",
+                   "first_solution_time", *(f"difficulty.{name}" for name in DIFFICULTY_COLUMNS)):
         runs[column] = pd.to_numeric(runs[column]).astype(float)
     runs["seed"] = runs["seed"].astype(int)
     for column in params:
