@@ -75,7 +75,9 @@ METRICS: dict[str, tuple[str, str, str]] = {
 }
 #: seconds a run costs beyond its time limit (composition, evaluation, the record), and the sweep's start-up
 RUN_OVERHEAD = 0.4
-STARTUP = 25.0
+STARTUP = 20.0
+#: seconds kept at the end for ranking, the example paths and the page
+FINISH = 8.0
 #: share of the budget the sweeps may use (the rest: start-up, pairs, the page)
 SWEEP_SHARE = 0.75
 #: reversing steer functions and forward-only ones
@@ -184,7 +186,7 @@ def robot_overrides(settings: dict[str, Any], env_option: str) -> list[str]:
         shown = str(float(footprint))
     else:
         shown = str(Path(str(footprint)).expanduser().absolute())
-    return ["robot=car", f"robot.footprint={shown}", f"robot.turning_radius={turning}"]
+    return ["robot=car", f"robot.footprint={shown}", f"robot.turning_radius={turning}", "+robot.name=your_robot"]
 
 
 def steer_options(settings: dict[str, Any]) -> list[str]:
@@ -509,24 +511,25 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
         common.append(f"control.data_dirs=[{','.join(map(str, settings['control']['data_dirs']))}]")
     phase_one = [*common, f"planner={','.join(planners)}", f"steer={','.join(steers)}",
                  f"smoother={','.join(smoothers)}", pose_override(environment, env_option, choose_pairs)]
-    reserve = (deadline - time.monotonic()) * (confirm_count * len(held_pairs)) / max(
-        candidates_count * len(choose_pairs) + confirm_count * len(held_pairs), 1)
-    code_one, seconds_one = run_sweep(phase_one, deadline - reserve - 10.0, log)
+    left = deadline - time.monotonic() - FINISH
+    share = (confirm_count * len(held_pairs)) / max(candidates_count * len(choose_pairs)
+                                                    + confirm_count * len(held_pairs), 1)
+    reserve = STARTUP + share * max(left - 2 * STARTUP, 0.0) if held_pairs else 0.0
+    code_one, seconds_one = run_sweep(phase_one, deadline - FINISH - reserve, log)
     rows = result_rows(sweep_dir)
     ranked = rank(rows, [p.id for p in choose_pairs]) if len(rows) else []
     metrics = list(settings["metrics"])
     front = pareto_front(ranked, metrics)
     chosen = recommend(ranked, front, metrics)
     code_two: int | None = None
-    if chosen is not None and held_pairs and time.monotonic() < deadline - 15.0:
-        top = [chosen] + [c for c in ranked if c is not chosen][: confirm_count - 1]
-        for combination in top:  # one sweep per candidate: each its own planner, steer and smoother
-            if time.monotonic() >= deadline - 15.0:
-                break
-            phase_two = [*common, f"planner={combination.planner}", f"steer={combination.steer}",
-                         f"smoother={combination.smoother}",
-                         pose_override(environment, env_option, held_pairs)]
-            code_two, _ = run_sweep(phase_two, deadline - 10.0, log)
+    if chosen is not None and held_pairs and time.monotonic() < deadline - STARTUP:
+        # one sweep: the chosen planner and the best others with the chosen steer function and smoother
+        others = [c.planner for c in ranked if (c.steer, c.smoother) == (chosen.steer, chosen.smoother)
+                  and c.planner != chosen.planner]
+        confirmed_planners = [chosen.planner, *dict.fromkeys(others)][:confirm_count]
+        phase_two = [*common, f"planner={','.join(confirmed_planners)}", f"steer={chosen.steer}",
+                     f"smoother={chosen.smoother}", pose_override(environment, env_option, held_pairs)]
+        code_two, _ = run_sweep(phase_two, deadline - FINISH, log)
         rows = result_rows(sweep_dir)
     held = rank(rows, [p.id for p in held_pairs]) if len(rows) else []
     confirm = confirmation(chosen, held) if chosen else {"confirmed": None, "why": "nothing was chosen"}
@@ -556,9 +559,20 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     pictures = draw_examples(output, rows, chosen, base) if chosen is not None and len(rows) else []
     result["examples"] = pictures
     result["elapsed_s"] = time.monotonic() - started
-    (output / "recommendation.json").write_text(json.dumps(result, indent=1, default=str))
+    (output / "recommendation.json").write_text(json.dumps(_plain_json(result), indent=1, default=str))
     write_page(output, result, ranked, front, held, pictures)
     return result
+
+
+def _plain_json(value: Any) -> Any:
+    """``value`` with NaN and infinities as null (strict JSON)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _plain_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain_json(v) for v in value]
+    return value
 
 
 def main(argv: Sequence[str] | None = None) -> int:
