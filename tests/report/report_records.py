@@ -11,6 +11,8 @@ are simple functions of (planner, ratio, seed), so that the tests can state the 
 * ratio 0.1, seed 1, rrt: the raw path is exact but in collision (status colliding: not a success).
 * smoothed path: length raw - 5, always collision free and as exact as the raw one.
 * reference_length 45 m everywhere.
+* scenario difficulty: ratio 1 + obstacle ratio + 0.05 seed, clearance 2 - obstacle ratio - 0.1 seed m, turns
+  = seed.
 """
 
 from __future__ import annotations
@@ -159,6 +161,11 @@ def make_record(planner: str, ratio: float, seed: int, status: str | None = None
             "reference_length": REFERENCE,
             "motion_check_step": 0.5,
             "dense_check_step": 0.1,
+            # the difficulty of the scenario (benchmr.scenario_set): harder with the obstacle ratio and the seed
+            "id": f"{int(ratio * 10):02d}{seed:014x}",
+            "split": "choose",
+            "difficulty": {"ratio": 1.0 + ratio + 0.05 * seed, "clearance": 2.0 - ratio - 0.1 * seed,
+                           "turns": seed, "route_length": 45.0, "straight_line": 40.0},
         },
         "metrics": {"raw": raw, "smoothed": smoothed},
         "planner_parameters": {"range": 1.0},

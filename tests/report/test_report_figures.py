@@ -68,6 +68,7 @@ def test_the_registry_names_every_figure() -> None:
         "paths",
         "metric_vs_parameter",
         "reference_ratio",
+        "difficulty",
     ]
 
 
@@ -515,3 +516,16 @@ def test_critical_difference_needs_three_planners(data: ReportData) -> None:
     figure = FIGURES["critical_difference"](_subset(data, three))
     titles = [ax.get_title() for ax in figure.axes if ax.get_visible()]
     assert any(title.startswith("path length (m)") and "Friedman" in title for title in titles)
+
+
+def test_difficulty_trends_on_the_synthetic_sweep(data: ReportData) -> None:
+    from benchmr.report.figures import difficulty_trends
+
+    trends = difficulty_trends(data.runs).set_index(["planner", "measure", "outcome"])
+    # rrt_star's path length is 50 + seed and its ratio 1 + obstacle ratio + 0.05 seed: the seed orders both
+    star = trends.loc[("rrt_star", "turns", "path_length")]
+    assert star["rho"] == pytest.approx(1.0) and star["n"] >= 3
+    # rrt fails at the hardest scenario (ratio 1.35) and collides at the easiest (1.15): no monotone trend
+    rrt = trends.loc[("rrt", "ratio", "success")]
+    assert rrt["n"] == 6 and rrt["rho"] == pytest.approx(0.0, abs=1e-12) and rrt["p"] == pytest.approx(1.0)
+    assert set(trends.index.get_level_values("measure")) == {"ratio", "clearance", "turns"}

@@ -1,7 +1,7 @@
 """The report's figures: each a function from the report's tables to a matplotlib figure, registered by name in
 :data:`FIGURES`, one module per figure (:mod:`.success`, :mod:`.distributions`, :mod:`.anytime`,
 :mod:`.time_split`, :mod:`.paths`, :mod:`.metric_vs_parameter`, :mod:`.reference_ratio`,
-:mod:`.critical_difference`) and what they share in
+:mod:`.critical_difference`, :mod:`.difficulty`) and what they share in
 :mod:`.common`.
 
 A figure the data cannot support raises :class:`FigureSkipped` with the reason, and the report notes it in its
@@ -43,6 +43,7 @@ from benchmr.report.figures.common import (
     tidy_value_axis,
 )
 from benchmr.report.figures.critical_difference import cliques, critical_difference_figure
+from benchmr.report.figures.difficulty import difficulty_figure, difficulty_trends
 from benchmr.report.figures.distributions import DISTRIBUTION_METRICS, distribution_groups, distributions_figure
 from benchmr.report.figures.metric_vs_parameter import PARAMETER_METRICS, metric_vs_parameter_figure, parameter_table
 from benchmr.report.figures.paths import MAX_MAP_PANELS, map_panels, map_title, paths_figure
@@ -60,6 +61,7 @@ FIGURES: dict[str, FigureFunction] = {
     "paths": paths_figure,
     "metric_vs_parameter": metric_vs_parameter_figure,
     "reference_ratio": reference_ratio_figure,
+    "difficulty": difficulty_figure,
 }
 
 __all__ = [
@@ -84,6 +86,8 @@ __all__ = [
     "choose_facet",
     "cliques",
     "critical_difference_figure",
+    "difficulty_figure",
+    "difficulty_trends",
     "distribution_groups",
     "distributions_figure",
     "is_count",
