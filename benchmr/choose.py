@@ -94,7 +94,7 @@ def parse_arguments(arguments: Sequence[str]) -> dict[str, Any]:
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
-    settings = OmegaConf.create(DEFAULTS)
+    settings: Any = OmegaConf.create(DEFAULTS)
     OmegaConf.set_struct(settings, True)
     dotlist = []
     for argument in arguments:
@@ -122,7 +122,7 @@ def parse_arguments(arguments: Sequence[str]) -> dict[str, Any]:
         key = getattr(error, "full_key", None) or ""
         raise ChooseError(f"{key}: no such key of benchmr-choose (keys: {', '.join(DEFAULTS)})" if key
                           else str(error).splitlines()[0]) from None
-    plain = OmegaConf.to_container(settings, resolve=True)
+    plain: dict[str, Any] = OmegaConf.to_container(settings, resolve=True)  # type: ignore[assignment]
     assert isinstance(plain, dict)
     if not plain["map"]:
         raise ChooseError("map: expected a map (map=./map.yaml, an image, an SVG world or a shipped env name)")
@@ -328,12 +328,12 @@ def rank(rows: Any, ids: Sequence[str]) -> list[Candidate]:
     out = []
     for (planner, steer, smoother), group in chosen.groupby(["planner", "steer", "smoother"], sort=True):
         wins = group[group["success"]]
-        low, high = wilson_interval(int(len(wins)), len(group))
+        low, high = wilson_interval(len(wins), len(group))
         medians = {}
         for metric, (column, _, _) in METRICS.items():
             values = wins[column].astype(float).to_numpy()
             medians[metric] = median_interval(values) if len(values) else (math.nan, math.nan, math.nan)
-        out.append(Candidate(planner, steer, smoother, len(group), int(len(wins)), low, high, medians))
+        out.append(Candidate(planner, steer, smoother, len(group), len(wins), low, high, medians))
     return sorted(out, key=lambda c: (-c.success, _finite(c.medians["time"][0]), _finite(c.medians["length"][0])))
 
 
@@ -425,7 +425,8 @@ def write_page(output: Path, result: dict[str, Any], candidates: list[Candidate]
     state = {True: "confirmed", False: "not confirmed", None: "not run"}[confirm["confirmed"]]
     figures = "".join(f'<figure><img src="{html.escape(p)}" style="max-width:100%"><figcaption>'
                       f'{html.escape(p)}</figcaption></figure>' for p in pictures)
-    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>benchmr-choose: {html.escape(result['map'])}</title>
+    title = f"benchmr-choose: {html.escape(result['map'])}"
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>{title}</title>
 <style>body{{font-family:sans-serif;max-width:1200px;margin:auto}}table{{border-collapse:collapse}}
 td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}td:first-child{{text-align:left}}</style></head><body>
 <h1>Recommendation for {html.escape(result['map'])}</h1>
@@ -596,7 +597,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     confirm = result["confirmation"]
     print(result["sentence"])
-    print(f"held-out: {'confirmed' if confirm['confirmed'] else 'not confirmed' if confirm['confirmed'] is False else 'not run'}"
+    state = {True: "confirmed", False: "not confirmed", None: "not run"}[confirm["confirmed"]]
+    print(f"held-out: {state}"
           f" ({confirm['why']}); {result['elapsed_s']:.0f} s of {60 * result['budget_minutes']:.0f} s")
     print(f"-> {Path(result['sweep']).parent / 'recommendation.json'}, {Path(result['sweep']).parent / 'index.html'}")
     return 0

@@ -788,7 +788,7 @@ def _scenario_identity(scenario: Scenario) -> dict[str, Any]:
 
     try:
         return scenario_block(scenario)
-    except Exception:  # noqa: BLE001 - a measure that fails leaves the record's block null
+    except Exception:
         return {"id": None, "split": None, "difficulty": None}
 
 

@@ -357,7 +357,7 @@ def generate_pairs(environment: Environment, robot: Robot, count: int, held_out:
         pool = sorted(candidates[split], key=lambda p: (p.difficulty.ratio or 0.0, p.id))
         n = min(wanted[split], len(pool))
         if n:
-            chosen += [pool[int(round(k * (len(pool) - 1) / max(n - 1, 1)))] for k in range(n)]
+            chosen += [pool[round(k * (len(pool) - 1) / max(n - 1, 1))] for k in range(n)]
     return chosen
 
 

@@ -42,7 +42,7 @@ def test_settings_and_bad_keys() -> None:
     assert settings["planners"] == ["rrt"]
     with pytest.raises(ChooseError, match="budgt_minutes: no such key of benchmr-choose"):
         parse_arguments(["map=./m.yaml", "budgt_minutes=2"])
-    with pytest.raises(ChooseError, match="^map: expected a map"):
+    with pytest.raises(ChooseError, match=r"^map: expected a map"):
         parse_arguments([])
     with pytest.raises(ChooseError, match="budget_minutes: expected a number > 0"):
         parse_arguments(["map=x.yaml", "budget_minutes=0"])

@@ -22,6 +22,7 @@ SCRIPTS = {
     "benchmr-report": "benchmr.report:main",
     "benchmr-bench": "benchmr.bench:main",
     "benchmr-check": "benchmr.check:main",
+    "benchmr-choose": "benchmr.choose:main",
 }
 
 

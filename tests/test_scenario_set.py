@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from benchmr.collision.base import motion_check_margin
 from benchmr.environments.grid import GridEnvironment
 from benchmr.geometry import Pose
 from benchmr.robots import point_robot, polygon_robot
@@ -25,7 +26,6 @@ from benchmr.scenario_set import (
     scenario_id,
     split_of,
 )
-from benchmr.collision.base import motion_check_margin
 
 
 def corridor(width_cells: int, length_cells: int = 40, cell: float = 0.5) -> GridEnvironment:

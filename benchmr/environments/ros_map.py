@@ -107,9 +107,8 @@ def read_pixels(path: Path) -> tuple[np.ndarray, int]:
             image.load()
             if image.mode.startswith("I;16") or image.mode == "I":
                 return np.asarray(image, dtype=np.int64), 65535
-            if image.mode == "P":
-                image = image.convert("RGB")
-            array = np.asarray(image, dtype=np.int64)
+            converted = image.convert("RGB") if image.mode == "P" else image
+            array = np.asarray(converted, dtype=np.int64)
     except (UnidentifiedImageError, OSError, SyntaxError):
         raise RosMapError(f"{path}: not a readable image (expected PGM or PNG)") from None
     if array.ndim == 3:

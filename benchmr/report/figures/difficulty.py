@@ -58,7 +58,7 @@ def difficulty_trends(runs: pd.DataFrame) -> pd.DataFrame:
                 if len(xs) >= MIN_TREND_RUNS and np.ptp(xs) > 0 and np.ptp(ys) > 0:
                     result = stats.spearmanr(xs, ys)
                     rho, p = float(result.statistic), float(result.pvalue)
-                out.append({"planner": planner, "measure": name, "outcome": outcome, "n": int(len(xs)),
+                out.append({"planner": planner, "measure": name, "outcome": outcome, "n": len(xs),
                             "rho": rho, "p": p})
     return pd.DataFrame(out, columns=["planner", "measure", "outcome", "n", "rho", "p"])
 
