@@ -146,11 +146,27 @@ def shipped_options(group: str) -> list[str]:
     return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
 
 
+def shipped_target(option: str) -> str:
+    """The ``_target_`` of a shipped env option."""
+    import yaml
+
+    from benchmr.components import CONF_DIR
+
+    document = yaml.safe_load((CONF_DIR / "env" / f"{option}.yaml").read_text()) or {}
+    return str(document.get("_target_", ""))
+
+
 def map_overrides(settings: dict[str, Any]) -> tuple[str, list[str], str]:
     """(env option, its overrides, a name for the output) of ``settings['map']``."""
     value = str(settings["map"])
     if value in shipped_options("env"):
-        return value, [], value
+        target = shipped_target(value)
+        if target.endswith("ImageGrid"):
+            return value, ["env.start=null", "env.goal=null"], value
+        if target.endswith(("SvgWorld", "RosMap")):
+            return value, [], value
+        raise ChooseError(f"map: {value!r} draws or reads its own start and goal (no 'poses'): expected a ROS "
+                          "map.yaml, an image, an SVG world, or a shipped image or SVG environment")
     path = Path(value).expanduser()
     suffix = path.suffix.lower()
     absolute = str(path.absolute())
