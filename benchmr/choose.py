@@ -252,7 +252,7 @@ def pose_override(environment: Any, env_option: str, pairs: Sequence[Any]) -> st
 
 
 # -- sizing and running -----------------------------------------------------------------------------------------
-def size_time_limit(budget_s: float, cores: int, runs: int, settings: dict[str, Any]) -> float:
+def size_time_limit(budget_s: float, cores: float, runs: int, settings: dict[str, Any]) -> float:
     """The time limit (s) at which ``runs`` runs of ``RUN_OVERHEAD`` s overhead fit ``budget_s`` on ``cores``."""
     if settings["time_limit"] is not None:
         return float(settings["time_limit"])
@@ -277,14 +277,35 @@ def run_sweep(arguments: list[str], deadline: float, log: Path) -> tuple[int | N
         try:
             code: int | None = process.wait(timeout=max(1.0, deadline - time.monotonic()))
         except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGTERM)
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
+            _stop(process)
             code = None
+        except BaseException:  # Ctrl-C or SIGTERM of benchmr-choose: its sweep ends with it
+            _stop(process)
+            raise
     return code, time.monotonic() - started
+
+
+def _stop(process: subprocess.Popen[bytes]) -> None:
+    """End the sweep's process group (it leads its own session): SIGTERM, then SIGKILL after 10 s."""
+    try:
+        os.killpg(process.pid, signal.SIGTERM)
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    except ProcessLookupError:
+        pass
+
+
+def effective_cores(cores: int) -> float:
+    """The cores the sweep's workers can expect: ``cores``, scaled down by the machine's load beyond its cores
+    (the 1-minute load average; other processes' work takes its share)."""
+    machine = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        return float(cores)
+    return float(cores) * min(1.0, machine / max(load, 1e-9)) if load > machine else float(cores)
 
 
 # -- ranking ----------------------------------------------------------------------------------------------------
@@ -337,7 +358,9 @@ def result_rows(sweep_dir: Path) -> Any:
 
 
 def rank(rows: Any, ids: Sequence[str]) -> list[Candidate]:
-    """Candidates on the pairs of ``ids``, best first: success, then the median time to the first solution."""
+    """Candidates on the pairs of ``ids``, best first: the lower bound of the success share's Wilson interval (a
+    share of few runs ranks below the same share of many), the share, then the median time to the first
+    solution and the median length."""
     from benchmr.report.statistics import median_interval, wilson_interval
 
     chosen = rows[rows["scenario.id"].isin(list(ids))]
@@ -350,7 +373,8 @@ def rank(rows: Any, ids: Sequence[str]) -> list[Candidate]:
             values = wins[column].astype(float).to_numpy()
             medians[metric] = median_interval(values) if len(values) else (math.nan, math.nan, math.nan)
         out.append(Candidate(planner, steer, smoother, len(group), len(wins), low, high, medians))
-    return sorted(out, key=lambda c: (-c.success, _finite(c.medians["time"][0]), _finite(c.medians["length"][0])))
+    return sorted(out, key=lambda c: (-c.success_low, -c.success, _finite(c.medians["time"][0]),
+                                      _finite(c.medians["length"][0])))
 
 
 def _finite(value: float) -> float:
@@ -373,10 +397,14 @@ def pareto_front(candidates: list[Candidate], metrics: Sequence[str]) -> list[Ca
 
 
 def recommend(candidates: list[Candidate], front: list[Candidate], metrics: Sequence[str]) -> Candidate | None:
-    """Among the front's candidates whose success interval overlaps the best success, the lowest median of the
-    first named metric other than success (time if only success is named)."""
+    """Among the front's candidates with every run done (if any), those whose success interval reaches the lower
+    bound of the best share's, the lowest median of the first named metric other than success (time if only
+    success is named)."""
     if not front:
         return None
+    most = max(c.runs for c in candidates)
+    complete = [c for c in front if c.runs == most]  # a candidate the budget cut short is chosen only if no other
+    front = complete or front
     best = max(c.success for c in front)
     level = max(c.success_low for c in front if c.success == best)
     close = [c for c in front if c.success_high >= level]
@@ -448,7 +476,8 @@ td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}td:first-child{{t
 <h1>Recommendation for {html.escape(result['map'])}</h1>
 <p><b>{html.escape(result['sentence'])}</b></p>
 <p>Held-out confirmation: <b>{state}</b> — {html.escape(confirm['why'])}</p>
-<p>Budget {result['budget_minutes']:g} min on {result['cores']} cores, used {result['elapsed_s']:.0f} s;
+<p>Budget {result['budget_minutes']:g} min on {result['cores']} cores (load average {result['load_average']:.1f}
+at the start: runs sized for {result['effective_cores']:.2g} cores), used {result['elapsed_s']:.0f} s;
 time limit {result['time_limit']:.3g} s per run; {result['pairs']['choose']} choose pairs,
 {result['pairs']['held_out']} held-out pairs, {result['seeds']} seeds. Medians over the successes with 95 %
 order-statistic intervals; success with Wilson's 95 % interval; ★: on the Pareto front over
@@ -520,7 +549,9 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     confirm_count = min(int(settings["confirm"]), candidates_count)
     runs = candidates_count * len(choose_pairs) * seeds + confirm_count * len(held_pairs) * seeds
     sweep_budget = max(1.0, SWEEP_SHARE * (deadline - time.monotonic()) - 2 * STARTUP)
-    time_limit = size_time_limit(sweep_budget, cores, runs, settings)
+    usable_cores = effective_cores(cores)
+    load_at_start = os.getloadavg()[0]
+    time_limit = size_time_limit(sweep_budget, usable_cores, runs, settings)
     common = [*base, f"time_limit={time_limit:.4g}", f"control.seeds=[{','.join(map(str, range(seeds)))}]",
               f"hydra.sweep.dir={sweep_dir}", "hydra.sweeper.report=false", "control.quiet=true",
               f"hydra.launcher.n_jobs={cores}"]
@@ -565,6 +596,8 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
         "seeds": seeds,
         "budget_minutes": float(settings["budget_minutes"]),
         "cores": cores,
+        "effective_cores": usable_cores,
+        "load_average": load_at_start,
         "pairs": {"choose": len(choose_pairs), "held_out": len(held_pairs)},
         "scenarios": [{"id": p.id, "split": p.split, "start": list(p.start), "goal": list(p.goal),
                        "difficulty": p.difficulty.as_record()} for p in pairs],
@@ -592,9 +625,14 @@ def _plain_json(value: Any) -> Any:
     return value
 
 
+def _terminate(signum: int, frame: Any) -> None:
+    raise SystemExit(128 + signum)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point ``benchmr-choose``."""
     started = time.monotonic()
+    signal.signal(signal.SIGTERM, _terminate)  # SIGTERM ends the running sweep too (see run_sweep)
     from benchmr.cli import answer_help_and_version, import_from_working_directory
     from benchmr.data_files import DataPathError, read_data_dirs
 

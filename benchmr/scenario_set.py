@@ -3,8 +3,8 @@
 **Planning grid.** Every measure is computed on one grid per environment: a grid environment's own cells; any
 other environment (polygon worlds) rasterised over its bounds at its resolution (at most
 :data:`MAX_RASTER_CELLS` cells on the long side). A cell's **clearance** is the distance (m) from its centre to
-the nearest obstacle's edge: for grids the distance field (centre to the nearest occupied cell's centre) minus
-half a cell, elsewhere the environment's exact clearance at the centre. The robot's centre may use a cell whose
+the nearest obstacle's edge: the distance field (centre to the nearest occupied cell's centre) minus half a
+cell, of the grid's own cells, or of the raster whose cells are occupied where their centre is not free. The robot's centre may use a cell whose
 clearance is at least the footprint's inscribed radius (0 for a point), less half a cell (a disc that fits).
 
 **Difficulty of a start/goal pair** (:class:`Difficulty`), from the grid A* route (8-connected, no corner cutting)
@@ -52,7 +52,7 @@ HELD_OUT_PERCENT = 30
 #: a taut route's direction change (rad) above which a vertex counts as a turn (10 degrees)
 TURN_ANGLE = math.radians(10.0)
 #: the largest side (cells) of the raster of a non-grid environment
-MAX_RASTER_CELLS = 400
+MAX_RASTER_CELLS = 256
 SPLITS = ("choose", "held_out")
 
 
@@ -128,7 +128,21 @@ def planning_grid(environment: Environment, robot: Robot) -> PlanningGrid:
         xs = x0 + (np.arange(columns) + 0.5) * cell
         ys = y0 + (np.arange(rows) + 0.5) * cell
         grid_x, grid_y = np.meshgrid(xs, ys)
-        clearance = environment.clearance(np.column_stack([grid_x.ravel(), grid_y.ravel()])).reshape(rows, columns)
+        from benchmr.environments.distance import distance_field
+
+        union = getattr(environment, "obstacle_union", None)
+        if union is not None:  # polygon worlds: one vectorised point-in-polygon test
+            import shapely
+
+            occupied = shapely.contains_xy(union, grid_x.ravel(), grid_y.ravel())
+        else:
+            from benchmr.robots import point_robot
+
+            centres = np.column_stack([grid_x.ravel(), grid_y.ravel(), np.zeros(grid_x.size)])
+            occupied = ~np.asarray(environment.collision_checker(point_robot()).are_free(centres), dtype=bool)
+        occupied = np.asarray(occupied, dtype=bool).reshape(rows, columns)
+        clearance = np.maximum(distance_field(occupied) * cell - 0.5 * cell, 0.0)
+        clearance[occupied] = 0.0
         clearance = np.where(np.isfinite(clearance), clearance, 1e9)
     radius = inscribed_radius(robot)
     usable = (clearance > 0) & (clearance >= radius - 0.5 * cell)
@@ -274,21 +288,31 @@ def split_of(identifier: str) -> str:
     return "held_out" if int(identifier, 16) % 100 < HELD_OUT_PERCENT else "choose"
 
 
-#: the last (environment, robot, map digest, planning grid) of :func:`scenario_block`: a sweep's worker keeps the
-#: map of its current job
-_last_grid: tuple[Any, Any, str, PlanningGrid] | None = None
+#: planning grids by (map digest, inscribed radius), the last few: a sweep's worker rebuilds the environment of
+#: each job, often of the same map
+_grids: dict[tuple[str, float], PlanningGrid] = {}
+_GRIDS_KEPT = 4
+#: the last scenario's block (the runs of one job share their scenario)
 _last_block: tuple[Any, dict[str, Any]] | None = None
+
+
+def cached_grid(environment: Environment, robot: Robot) -> tuple[str, PlanningGrid]:
+    """The map's digest and its :func:`planning_grid` for the robot, reused for the same map and robot size."""
+    digest = map_digest(environment)
+    key = (digest, round(inscribed_radius(robot), 9))
+    if key not in _grids:
+        if len(_grids) >= _GRIDS_KEPT:
+            _grids.pop(next(iter(_grids)))
+        _grids[key] = planning_grid(environment, robot)
+    return digest, _grids[key]
 
 
 def scenario_block(scenario: Scenario) -> dict[str, Any]:
     """The record's ``scenario.id``, ``scenario.split`` and ``scenario.difficulty`` of a composed scenario."""
-    global _last_grid, _last_block
+    global _last_block
     if _last_block is not None and _last_block[0] is scenario:
         return _last_block[1]
-    if _last_grid is None or _last_grid[0] is not scenario.environment or _last_grid[1] is not scenario.robot:
-        _last_grid = (scenario.environment, scenario.robot, map_digest(scenario.environment),
-                      planning_grid(scenario.environment, scenario.robot))
-    _, _, digest, grid = _last_grid
+    digest, grid = cached_grid(scenario.environment, scenario.robot)
     identifier = scenario_id(digest, scenario.robot, scenario.start, scenario.goal)
     difficulty, _ = difficulty_on(grid, scenario.start, scenario.goal)
     block = {"id": identifier, "split": split_of(identifier), "difficulty": difficulty.as_record()}
@@ -321,14 +345,13 @@ def generate_pairs(environment: Environment, robot: Robot, count: int, held_out:
     along its first taut segment, the goal's along its last), else the first of 8 headings that is free. Pairs
     closer than a quarter of the map's diagonal (and than two footprint radii) are left out.
     """
-    grid = planning_grid(environment, robot)
+    digest, grid = cached_grid(environment, robot)
     checker = environment.collision_checker(robot)
     margin = motion_check_margin(environment.motion_check_step, environment.dense_check_step)
     rng = np.random.default_rng(seed)
     cells = np.argwhere(grid.usable)
     if len(cells) < 2:
         return []
-    digest = map_digest(environment)
     box = environment.bounds
     minimum = max(0.25 * math.hypot(box.width, box.height), 2.0 * robot.circumscribed_radius)
     wanted = {"choose": count, "held_out": held_out}
