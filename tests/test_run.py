@@ -34,6 +34,13 @@ def test_one_run_writes_a_valid_record(compose_run: Composer, tmp_path: Path) ->
     assert scenario["collision_margin"] == pytest.approx(0.5 * scenario["dense_check_step"])
     assert scenario["motion_check_margin"] == pytest.approx(0.5 * scenario["motion_check_step"]
                                                             + scenario["collision_margin"])
+    # the scenario's stable id, split and difficulty (benchmr.scenario_set), the same as computed here
+    from benchmr.run import compose_scenario
+    from benchmr.scenario_set import scenario_block
+
+    expected = scenario_block(compose_scenario(cfg, choices))
+    assert {key: scenario[key] for key in ("id", "split", "difficulty")} == expected
+    assert scenario["difficulty"]["ratio"] >= 1.0 and scenario["difficulty"]["turns"] >= 0
 
 
 def test_same_seed_same_path(compose_run: Composer, tmp_path: Path) -> None:
