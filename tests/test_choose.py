@@ -124,3 +124,19 @@ def test_choose_end_to_end_on_a_user_ros_map_within_its_budget(tmp_path: Path) -
     assert records
     block = json.loads(records[0].read_text())["scenario"]
     assert block["id"] in {s["id"] for s in result["scenarios"]} and block["difficulty"]["ratio"] >= 1.0
+
+
+def test_maps_by_kind() -> None:
+    from benchmr.choose import map_overrides
+
+    settings = parse_arguments(["map=./floor.png", "map_cell_size=0.1"])
+    option, overrides, name = map_overrides(settings)
+    assert option == "intel_lab" and "env.cell_size=0.1" in overrides and "env.start=null" in overrides
+    assert name == "floor"
+    assert map_overrides(parse_arguments(["map=./m.yaml"]))[0] == "ros_map"
+    assert map_overrides(parse_arguments(["map=warehouse"])) == ("warehouse", [], "warehouse")
+    assert map_overrides(parse_arguments(["map=intel_lab"]))[1] == ["env.start=null", "env.goal=null"]
+    with pytest.raises(ChooseError, match="draws or reads its own start and goal"):
+        map_overrides(parse_arguments(["map=berlin_0_256"]))
+    with pytest.raises(ChooseError, match=r"expected a ROS map\.yaml"):
+        map_overrides(parse_arguments(["map=./notes.txt"]))
