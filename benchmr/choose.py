@@ -59,7 +59,7 @@ DEFAULTS: dict[str, Any] = {
     "metrics": ["success", "time", "length", "curvature", "cusps"],  # the Pareto front's metrics (what matters)
     "confirm": 3,                 # candidates re-run on the held-out pairs
     "time_limit": None,           # s per run; null: sized to the budget
-    "min_time_limit": 0.05,       # s: below this the pairs and seeds are cut instead
+    "min_time_limit": 0.5,        # s: below this, fewer seeds and pairs (down to 1 seed, 2 + 1 pairs) instead
     "max_time_limit": 20.0,       # s
     "output": None,               # folder; null: outputs/choose/<map name>
     "config": None,               # a YAML file with any of these keys (the command line wins)
@@ -77,7 +77,7 @@ METRICS: dict[str, tuple[str, str, str]] = {
 RUN_OVERHEAD = 0.4
 STARTUP = 20.0
 #: seconds kept at the end for ranking, the example paths and the page
-FINISH = 8.0
+FINISH = 20.0
 #: share of the budget the sweeps may use (the rest: start-up, pairs, the page)
 SWEEP_SHARE = 0.75
 #: reversing steer functions and forward-only ones
@@ -258,6 +258,13 @@ def size_time_limit(budget_s: float, cores: float, runs: int, settings: dict[str
         return float(settings["time_limit"])
     per_run = budget_s * cores / max(runs, 1) - RUN_OVERHEAD
     return float(min(settings["max_time_limit"], max(settings["min_time_limit"], per_run)))
+
+
+def _fewer(pairs: list[Any]) -> list[Any]:
+    """One pair less, keeping the spread in difficulty: the pairs are sorted by their ratio; drop the one next to
+    the middle."""
+    middle = len(pairs) // 2
+    return pairs[:middle] + pairs[middle + 1:]
 
 
 def benchmr_command() -> list[str]:
@@ -493,8 +500,9 @@ else its planning time.</p>
     return path
 
 
-def draw_examples(output: Path, rows: Any, chosen: Candidate, base_overrides: list[str], limit: int = 3) -> list[str]:
-    """Draw up to ``limit`` successful paths of the chosen candidate on the map (``examples/*.png``)."""
+def draw_examples(output: Path, rows: Any, chosen: Candidate, deadline: float, limit: int = 3) -> list[str]:
+    """Draw up to ``limit`` successful paths of the chosen candidate on the map (``examples/*.png``), while
+    ``deadline`` (time.monotonic) is more than 3 s away."""
     from benchmr.records import read_record
     from benchmr.run import compose_scenario
     from benchmr.show import draw_scenario
@@ -504,6 +512,8 @@ def draw_examples(output: Path, rows: Any, chosen: Candidate, base_overrides: li
     wins = wins.drop_duplicates("scenario.id").head(limit)
     drawn = []
     for index, (_, row) in enumerate(wins.iterrows()):
+        if time.monotonic() > deadline - 3.0:
+            break
         record = read_record(output / "sweep" / row["record"])
         config = record["config"]
         from omegaconf import OmegaConf
@@ -547,11 +557,27 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     seeds = int(settings["seeds"])
     candidates_count = len(planners) * len(steers) * len(smoothers)
     confirm_count = min(int(settings["confirm"]), candidates_count)
-    runs = candidates_count * len(choose_pairs) * seeds + confirm_count * len(held_pairs) * seeds
     sweep_budget = max(1.0, SWEEP_SHARE * (deadline - time.monotonic()) - 2 * STARTUP)
     usable_cores = effective_cores(cores)
     load_at_start = os.getloadavg()[0]
-    time_limit = size_time_limit(sweep_budget, usable_cores, runs, settings)
+
+    def runs() -> int:
+        return (candidates_count * len(choose_pairs) + confirm_count * len(held_pairs)) * seeds
+
+    # below min_time_limit, fewer seeds, then fewer pairs (at least 2 to choose on and 1 held out), not less time
+    while settings["time_limit"] is None and sweep_budget * usable_cores / runs() - RUN_OVERHEAD \
+            < settings["min_time_limit"]:
+        if seeds > 1:
+            seeds -= 1
+        elif len(choose_pairs) > 2 or len(held_pairs) > 1:
+            if len(choose_pairs) > 2:
+                choose_pairs = _fewer(choose_pairs)
+            if len(held_pairs) > 1:
+                held_pairs = _fewer(held_pairs)
+        else:
+            break
+    pairs = choose_pairs + held_pairs
+    time_limit = size_time_limit(sweep_budget, usable_cores, runs(), settings)
     common = [*base, f"time_limit={time_limit:.4g}", f"control.seeds=[{','.join(map(str, range(seeds)))}]",
               f"hydra.sweep.dir={sweep_dir}", "hydra.sweeper.report=false", "control.quiet=true",
               f"hydra.launcher.n_jobs={cores}"]
@@ -602,11 +628,11 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
         "scenarios": [{"id": p.id, "split": p.split, "start": list(p.start), "goal": list(p.goal),
                        "difficulty": p.difficulty.as_record()} for p in pairs],
         "sweep": str(sweep_dir),
-        "sweep_stopped_at_budget": code_one is None or (code_two is None and bool(held)),
+        "stopped_at_budget": {"choose": code_one is None, "held_out": bool(held_pairs) and code_two is None},
         "sweep_exit_codes": [code_one, code_two],
         "phase_one_seconds": seconds_one,
     }
-    pictures = draw_examples(output, rows, chosen, base) if chosen is not None and len(rows) else []
+    pictures = draw_examples(output, rows, chosen, deadline) if chosen is not None and len(rows) else []
     result["examples"] = pictures
     result["elapsed_s"] = time.monotonic() - started
     (output / "recommendation.json").write_text(json.dumps(_plain_json(result), indent=1, default=str))

@@ -117,7 +117,9 @@ def test_choose_end_to_end_on_a_user_ros_map_within_its_budget(tmp_path: Path) -
     assert result["recommended"] is not None and result["recommended"]["successes"] > 0
     assert result["candidates"]["steers"] == ["reeds_shepp", "dubins"]
     assert "confirmed" in result["confirmation"] and "Held-out confirmation" in page
-    assert result["pairs"] == {"choose": 3, "held_out": 2}
+    # a minute on two cores: fewer pairs rather than time limits below min_time_limit (0.5 s)
+    assert 2 <= result["pairs"]["choose"] <= 3 and 1 <= result["pairs"]["held_out"] <= 2
+    assert result["time_limit"] >= 0.5 or result["pairs"] == {"choose": 2, "held_out": 1}
     assert all(s["split"] in ("choose", "held_out") for s in result["scenarios"])
     assert result["examples"] and all((output / name).is_file() for name in result["examples"])
     records = list((output / "sweep").rglob("record.json"))
