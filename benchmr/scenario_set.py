@@ -4,8 +4,9 @@
 other environment (polygon worlds) rasterised over its bounds at its resolution (at most
 :data:`MAX_RASTER_CELLS` cells on the long side). A cell's **clearance** is the distance (m) from its centre to
 the nearest obstacle's edge: the distance field (centre to the nearest occupied cell's centre) minus half a
-cell, of the grid's own cells, or of the raster whose cells are occupied where their centre is not free. The robot's centre may use a cell whose
-clearance is at least the footprint's inscribed radius (0 for a point), less half a cell (a disc that fits).
+cell, of the grid's own cells, or of the raster whose cells are occupied where their centre lies in an obstacle.
+The robot's centre may use a cell whose clearance is at least the footprint's inscribed radius (0 for a point),
+less half a cell (a disc that fits).
 
 **Difficulty of a start/goal pair** (:class:`Difficulty`), from the grid A* route (8-connected, no corner cutting)
 between the start's and the goal's cells, pulled taut (a vertex is dropped while the straight segment that
