@@ -389,9 +389,10 @@ def _finite(value: float) -> float:
 
 
 def pareto_front(candidates: list[Candidate], metrics: Sequence[str]) -> list[Candidate]:
-    """The candidates no other one beats on every named metric (success higher, the medians lower)."""
+    """The candidates no other one beats on every named metric: success higher (the lower bound of its Wilson
+    interval: 2/2 does not beat 10/10), the medians lower."""
     def values(c: Candidate) -> list[float]:
-        return [(-c.success if m == "success" else _finite(c.medians[m][0])) for m in metrics]
+        return [(-c.success_low if m == "success" else _finite(c.medians[m][0])) for m in metrics]
 
     front = []
     for c in candidates:
@@ -404,17 +405,16 @@ def pareto_front(candidates: list[Candidate], metrics: Sequence[str]) -> list[Ca
 
 
 def recommend(candidates: list[Candidate], front: list[Candidate], metrics: Sequence[str]) -> Candidate | None:
-    """Among the front's candidates with every run done (if any), those whose success interval reaches the lower
-    bound of the best share's, the lowest median of the first named metric other than success (time if only
-    success is named)."""
+    """The front's candidate with the highest lower bound of the success share's Wilson interval (the most success
+    the runs vouch for; among candidates with every run done, if any), ties broken by the lowest median of the first
+    named metric other than success (time if only success is named)."""
     if not front:
         return None
     most = max(c.runs for c in candidates)
     complete = [c for c in front if c.runs == most]  # a candidate the budget cut short is chosen only if no other
     front = complete or front
-    best = max(c.success for c in front)
-    level = max(c.success_low for c in front if c.success == best)
-    close = [c for c in front if c.success_high >= level]
+    best = max(c.success_low for c in front)
+    close = [c for c in front if c.success_low >= best - 1e-12]
     primary = next((m for m in metrics if m != "success"), "time")
     return min(close, key=lambda c: (_finite(c.medians[primary][0]), -c.success))
 

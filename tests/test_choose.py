@@ -65,9 +65,16 @@ def test_pareto_front_recommendation_and_confirmation() -> None:
     none = candidate("none", 0, 10, math.nan, math.nan)
     front = pareto_front([fast, short, worse, none], ["success", "time", "length"])
     assert {c.planner for c in front} == {"fast", "short"}
-    # fast's success interval overlaps short's: the lower median time wins
-    assert recommend([fast, short, worse], front, ["success", "time", "length"]) is fast
-    assert recommend([fast, short, worse], front, ["success", "length"]) is short
+    # 10/10 vouches for more success (Wilson's lower bound) than 9/10, even if slower
+    assert recommend([fast, short, worse], front, ["success", "time", "length"]) is short
+    # equal success: the first named metric decides
+    quick = candidate("quick", 10, 10, 0.2, 25.0)
+    both = pareto_front([short, quick], ["success", "time", "length"])
+    assert recommend([short, quick], both, ["success", "time", "length"]) is quick
+    assert recommend([short, quick], both, ["success", "length"]) is short
+    # a candidate with fewer runs (the budget cut it short) is chosen only when no complete one is on the front
+    lucky = candidate("lucky", 2, 2, 0.01, 10.0)
+    assert recommend([short, lucky], pareto_front([short, lucky], ["success", "time"]), ["success", "time"]) is short
     assert confirmation(fast, [candidate("fast", 4, 4, 0.1, 30.0)])["confirmed"] is True
     held = [candidate("short", 10, 10, 0.5, 20.0), candidate("fast", 0, 10, 0.1, 30.0)]
     assert confirmation(fast, held)["confirmed"] is False
