@@ -73,7 +73,8 @@ METRICS: dict[str, tuple[str, str, str]] = {
     "curvature": ("max_curvature", "max curvature", "1/m"),
     "cusps": ("cusps", "cusps", ""),
 }
-#: seconds a run costs beyond its time limit (composition, evaluation, the record), and the sweep's start-up
+#: seconds a run costs beyond its time limit (composition, evaluation, the record), and the sweep's start-up (on
+#: a loaded machine up to 3 times this: see effective_cores)
 RUN_OVERHEAD = 0.4
 STARTUP = 20.0
 #: seconds kept at the end for ranking, the example paths and the page
@@ -557,8 +558,9 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     seeds = int(settings["seeds"])
     candidates_count = len(planners) * len(steers) * len(smoothers)
     confirm_count = min(int(settings["confirm"]), candidates_count)
-    sweep_budget = max(1.0, SWEEP_SHARE * (deadline - time.monotonic()) - 2 * STARTUP)
     usable_cores = effective_cores(cores)
+    startup = STARTUP * min(3.0, cores / usable_cores)  # a sweep's start-up, slower on a loaded machine
+    sweep_budget = max(1.0, SWEEP_SHARE * (deadline - time.monotonic()) - 2 * startup)
     load_at_start = os.getloadavg()[0]
 
     def runs() -> int:
@@ -588,7 +590,7 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     left = deadline - time.monotonic() - FINISH
     share = (confirm_count * len(held_pairs)) / max(candidates_count * len(choose_pairs)
                                                     + confirm_count * len(held_pairs), 1)
-    reserve = STARTUP + share * max(left - 2 * STARTUP, 0.0) if held_pairs else 0.0
+    reserve = startup + share * max(left - 2 * startup, 0.0) if held_pairs else 0.0
     code_one, seconds_one = run_sweep(phase_one, deadline - FINISH - reserve, log)
     rows = result_rows(sweep_dir)
     ranked = rank(rows, [p.id for p in choose_pairs]) if len(rows) else []
@@ -596,7 +598,7 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     front = pareto_front(ranked, metrics)
     chosen = recommend(ranked, front, metrics)
     code_two: int | None = None
-    if chosen is not None and held_pairs and time.monotonic() < deadline - STARTUP:
+    if chosen is not None and held_pairs and time.monotonic() < deadline - FINISH - startup:
         # one sweep: the chosen planner and the best others with the chosen steer function and smoother
         others = [c.planner for c in ranked if (c.steer, c.smoother) == (chosen.steer, chosen.smoother)
                   and c.planner != chosen.planner]
