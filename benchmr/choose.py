@@ -352,6 +352,8 @@ def result_rows(sweep_dir: Path) -> Any:
 
     from benchmr.report.table import collect, succeeded
 
+    if not sweep_dir.is_dir() or next(sweep_dir.rglob("record.json"), None) is None:
+        return pd.DataFrame()  # the budget ended before the first record
     runs, _ = collect(sweep_dir)
     if runs.empty:
         return runs
@@ -590,7 +592,8 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
     left = deadline - time.monotonic() - FINISH
     share = (confirm_count * len(held_pairs)) / max(candidates_count * len(choose_pairs)
                                                     + confirm_count * len(held_pairs), 1)
-    reserve = startup + share * max(left - 2 * startup, 0.0) if held_pairs else 0.0
+    # the held-out sweep's share, at most 40 % of what is left: the choose pairs come first
+    reserve = min(startup + share * max(left - 2 * startup, 0.0), 0.4 * left) if held_pairs else 0.0
     code_one, seconds_one = run_sweep(phase_one, deadline - FINISH - reserve, log)
     rows = result_rows(sweep_dir)
     ranked = rank(rows, [p.id for p in choose_pairs]) if len(rows) else []
