@@ -77,7 +77,7 @@ METRICS: dict[str, tuple[str, str, str]] = {
 #: a loaded machine up to 3 times this: see effective_cores)
 RUN_OVERHEAD = 0.4
 STARTUP = 20.0
-#: seconds kept at the end for ranking, the example paths and the page
+#: seconds kept at the end for ranking, the example paths and the page (at most 15 % of the budget)
 FINISH = 20.0
 #: share of the budget the sweeps may use (the rest: start-up, pairs, the page)
 SWEEP_SHARE = 0.75
@@ -589,26 +589,28 @@ def choose(settings: dict[str, Any], started: float | None = None) -> dict[str, 
         common.append(f"control.data_dirs=[{','.join(map(str, settings['control']['data_dirs']))}]")
     phase_one = [*common, f"planner={','.join(planners)}", f"steer={','.join(steers)}",
                  f"smoother={','.join(smoothers)}", pose_override(environment, env_option, choose_pairs)]
-    left = deadline - time.monotonic() - FINISH
+    finish = min(FINISH, 0.15 * budget)
+    left = deadline - time.monotonic() - finish
     share = (confirm_count * len(held_pairs)) / max(candidates_count * len(choose_pairs)
                                                     + confirm_count * len(held_pairs), 1)
     # the held-out sweep's share, at most 40 % of what is left: the choose pairs come first
     reserve = min(startup + share * max(left - 2 * startup, 0.0), 0.4 * left) if held_pairs else 0.0
-    code_one, seconds_one = run_sweep(phase_one, deadline - FINISH - reserve, log)
+    code_one, seconds_one = run_sweep(phase_one, deadline - finish - reserve, log)
     rows = result_rows(sweep_dir)
     ranked = rank(rows, [p.id for p in choose_pairs]) if len(rows) else []
     metrics = list(settings["metrics"])
     front = pareto_front(ranked, metrics)
     chosen = recommend(ranked, front, metrics)
     code_two: int | None = None
-    if chosen is not None and held_pairs and time.monotonic() < deadline - FINISH - startup:
+    # the held-out sweep starts if its start-up fits: as long as the first sweep took, at most the estimate
+    if chosen is not None and held_pairs and time.monotonic() + min(startup, seconds_one) < deadline - finish:
         # one sweep: the chosen planner and the best others with the chosen steer function and smoother
         others = [c.planner for c in ranked if (c.steer, c.smoother) == (chosen.steer, chosen.smoother)
                   and c.planner != chosen.planner]
         confirmed_planners = [chosen.planner, *dict.fromkeys(others)][:confirm_count]
         phase_two = [*common, f"planner={','.join(confirmed_planners)}", f"steer={chosen.steer}",
                      f"smoother={chosen.smoother}", pose_override(environment, env_option, held_pairs)]
-        code_two, _ = run_sweep(phase_two, deadline - FINISH, log)
+        code_two, _ = run_sweep(phase_two, deadline - finish, log)
         rows = result_rows(sweep_dir)
     held = rank(rows, [p.id for p in held_pairs]) if len(rows) else []
     confirm = confirmation(chosen, held) if chosen else {"confirmed": None, "why": "nothing was chosen"}
