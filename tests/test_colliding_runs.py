@@ -16,8 +16,8 @@ from sweep_runs import benchmr, records_below, user_planner
 
 from benchmr.report.figures import success_shares
 from benchmr.report.plannerarena import COLLIDING_STATUS, experiments, write_database
-from benchmr.report.table import collect, collided, succeeded, variant_view
-from benchmr.report.tables import statistic_rows, summary_keys, summary_statistics
+from benchmr.report.runs_table import collect, collided, succeeded, variant_view
+from benchmr.report.summary_tables import statistic_rows, summary_keys, summary_statistics
 from benchmr.run import run
 
 #: three seeds of a 50 x 50 corridor grid with 3-cell corridors: the straight start-goal segment crosses walls

@@ -83,8 +83,8 @@ def _steps(sweep: Path, folder: Path) -> None:
     """Each step of the report in this process, one at a time."""
     from benchmr.report.figures import FIGURES, FILE_SETTINGS, PNG_DPI, FigureSkipped, ReportData
     from benchmr.report.generate import TABLES
-    from benchmr.report.table import collect_records
-    from benchmr.report.tables import SummaryNumbers, summary_latex, summary_markdown
+    from benchmr.report.runs_table import collect_records
+    from benchmr.report.summary_tables import SummaryNumbers, summary_latex, summary_markdown
 
     collection, wall, cpu = _timed(lambda: collect_records(sweep))
     _line(f"read {collection.record_count} records", wall, cpu)

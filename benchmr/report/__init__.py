@@ -33,15 +33,15 @@ def generate_report(
 
 
 def collect(sweep_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The ``(runs, progress)`` tables of a sweep folder (see :func:`benchmr.report.table.collect`)."""
-    from benchmr.report.table import collect as collect_tables
+    """The ``(runs, progress)`` tables of a sweep folder (see :func:`benchmr.report.runs_table.collect`)."""
+    from benchmr.report.runs_table import collect as collect_tables
 
     return collect_tables(sweep_dir)
 
 
 def console_summary(runs: pd.DataFrame) -> str:
-    """A one-screen table per planner (see :func:`benchmr.report.tables.console_summary`)."""
-    from benchmr.report.tables import console_summary as summary
+    """A one-screen table per planner (see :func:`benchmr.report.summary_tables.console_summary`)."""
+    from benchmr.report.summary_tables import console_summary as summary
 
     return summary(runs)
 

@@ -2,7 +2,7 @@
 Arena's regression view: every figure drawn for A and for B and put side by side, and a table comparing each
 group's success and medians between the sweeps, with tests (:mod:`benchmr.report.statistics`).
 
-Groups are the summary's (:func:`benchmr.report.tables.summary_keys`) that both sweeps have. The runs of A and B
+Groups are the summary's (:func:`benchmr.report.summary_tables.summary_keys`) that both sweeps have. The runs of A and B
 pair up when they ran the same scenario and seed (same environment config and poses): Wilcoxon's signed-rank test
 then, Mann-Whitney's U test otherwise; Holm-adjusted over the comparisons of one metric; Cliff's delta of B
 against A (negative: B's values lower).
@@ -23,8 +23,8 @@ from benchmr.report import statistics
 from benchmr.report.figures import FIGURES, FigureSkipped, ReportData
 from benchmr.report.figures.common import PNG_DPI
 from benchmr.report.html import HTML_FILE, html_page
-from benchmr.report.table import Collection, collect_records, succeeded
-from benchmr.report.tables import SUMMARY_METRICS, statistic_rows, summary_keys
+from benchmr.report.runs_table import Collection, collect_records, succeeded
+from benchmr.report.summary_tables import SUMMARY_METRICS, statistic_rows, summary_keys
 
 COMPARE_FILE = "compare.md"
 

@@ -18,8 +18,8 @@ from benchmr.cli import add_version
 from benchmr.records import RecordError
 from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
-from benchmr.report.table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
-from benchmr.report.tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
+from benchmr.report.runs_table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
+from benchmr.report.summary_tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
 
 #: report items that are tables, not figures (a sweep file may list them beside the figures)
 TABLES = ("summary",)

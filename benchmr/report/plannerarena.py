@@ -44,7 +44,7 @@ from typing import Any
 
 import pandas as pd
 
-from benchmr.report.table import NO_SMOOTHER, swept_axes, variant_view
+from benchmr.report.runs_table import NO_SMOOTHER, swept_axes, variant_view
 
 #: OMPL's PlannerStatus::StatusType names, by value (ompl/base/PlannerStatus.h), and benchmr's one more: the
 #: ``status`` enum

@@ -23,7 +23,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from benchmr.report.table import record_files
+from benchmr.report.runs_table import record_files
 
 
 def synthesise(source: Path, target: Path, count: int) -> int:

@@ -13,7 +13,8 @@ from benchmr import records
 from benchmr.metrics import definitions, evaluate, table
 from benchmr.metrics.definitions import METRICS, Metric, check_definitions, metric, names, select
 from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, provenance, run_id, validate_record
-from benchmr.report import figures, tables
+from benchmr.report import figures
+from benchmr.report import summary_tables as tables
 
 FAKE = Metric("detour", "number", "m", "detour (m)", "path length minus the straight-line distance", "quality", True,
               shown_in=("distributions", "summary"), decimals=1)

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from benchmr.records import write_record
-from benchmr.report.table import record_files
+from benchmr.report.runs_table import record_files
 
 FIXTURE_DIR = Path(__file__).resolve().parents[1] / "data" / "records"
 TRAJECTORY_STATES = 25

@@ -14,8 +14,8 @@ from scipy import stats
 
 from benchmr.records import write_record
 from benchmr.report.statistics import compare_pairs, holm
-from benchmr.report.table import collect
-from benchmr.report.tables import all_comparisons, compared_axes, summary_keys, summary_markdown
+from benchmr.report.runs_table import collect
+from benchmr.report.summary_tables import all_comparisons, compared_axes, summary_keys, summary_markdown
 from report.report_records import make_record
 
 SEEDS = range(1, 13)

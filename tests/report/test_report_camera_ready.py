@@ -19,7 +19,7 @@ from matplotlib.transforms import Bbox
 
 from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.generate import generate_report
-from benchmr.report.table import collect
+from benchmr.report.runs_table import collect
 
 
 @pytest.fixture
@@ -164,7 +164,7 @@ def test_the_summary_table_fits_a_1400_px_window(sweep: Path, tmp_path: Path) ->
 
 
 def test_every_latex_table_is_shrunk_to_the_text_width_where_wider(sweep: Path) -> None:
-    from benchmr.report.tables import LATEX_FIT_WIDTH, summary_latex
+    from benchmr.report.summary_tables import LATEX_FIT_WIDTH, summary_latex
 
     runs, _ = collect(sweep)
     lines = summary_latex(runs).splitlines()

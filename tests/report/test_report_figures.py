@@ -37,7 +37,7 @@ from benchmr.report.figures import (
 )
 from benchmr.report.figures.common import parameter_label, parameter_unit
 from benchmr.report.statistics import wilson_interval
-from benchmr.report.table import collect, variant_view
+from benchmr.report.runs_table import collect, variant_view
 from report.report_records import make_record
 
 

@@ -11,8 +11,8 @@ import pytest
 
 from benchmr.records import METRIC_BLOCK
 from benchmr.report import generate_report
-from benchmr.report.table import collect, record_files
-from benchmr.report.tables import summary_keys, summary_latex, summary_markdown
+from benchmr.report.runs_table import collect, record_files
+from benchmr.report.summary_tables import summary_keys, summary_latex, summary_markdown
 
 FIXTURE = Path(__file__).resolve().parents[1] / "data" / "records"
 

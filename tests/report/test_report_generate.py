@@ -10,7 +10,7 @@ import pytest
 
 from benchmr.records import write_record
 from benchmr.report import FIGURES, generate_report, main
-from benchmr.report.table import collect
+from benchmr.report.runs_table import collect
 from report.report_records import make_record, write_sweep
 
 

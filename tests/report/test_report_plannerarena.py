@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from benchmr.report.plannerarena import STATUS_VALUES, experiments, progress_period, write_database, write_log
-from benchmr.report.table import collect
+from benchmr.report.runs_table import collect
 
 FIXTURE = Path(__file__).resolve().parents[1] / "data" / "records"
 TABLES = ("experiments", "plannerConfigs", "enums", "runs", "progress")

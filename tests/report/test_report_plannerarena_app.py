@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from benchmr.report.plannerarena import export, progress_period, regular_progress
-from benchmr.report.table import collect
+from benchmr.report.runs_table import collect
 from report.report_records import write_sweep
 
 

@@ -19,7 +19,7 @@ from matplotlib.patches import Patch
 
 from benchmr.report import statistics
 from benchmr.report.figures.common import MAX_FACETS, FigureSkipped, ReportData, grouped, planner_colours, require_runs
-from benchmr.report.table import succeeded, varying
+from benchmr.report.runs_table import succeeded, varying
 
 #: points of the common time grid the runs' best costs are sampled on
 TIME_GRID_POINTS = 200
@@ -78,7 +78,7 @@ def progress_arrays(progress: pd.DataFrame) -> dict[str, tuple[np.ndarray, np.nd
 
 def solution_times(runs: pd.DataFrame, by_run: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, float]:
     """Per run, the time (s) of its first solution: +inf when its final path is not a success (exact and
-    collision-free, :func:`benchmr.report.table.succeeded`), else its first anytime progress entry, else its
+    collision-free, :func:`benchmr.report.runs_table.succeeded`), else its first anytime progress entry, else its
     planning time."""
     success = succeeded(runs)
     times = {}

@@ -21,7 +21,7 @@ from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
 from benchmr.metrics import definitions
 from benchmr.records import read_record
-from benchmr.report.table import planner_choices, swept_parameters, variant_view, varying
+from benchmr.report.runs_table import planner_choices, swept_parameters, variant_view, varying
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

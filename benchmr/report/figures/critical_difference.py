@@ -34,7 +34,7 @@ def critical_difference_figure(data: ReportData) -> Figure:
     """One panel per summary metric and group (steer function, smoother, path variant where they vary): mean ranks
     (1 is best) over the scenario-seed blocks where every planner has a value, Friedman's χ² and p, Nemenyi's
     critical difference."""
-    from benchmr.report.tables import all_friedman
+    from benchmr.report.summary_tables import all_friedman
 
     require_runs(data)
     results = all_friedman(data.runs)

@@ -32,7 +32,7 @@ from benchmr.report.figures.common import (
     tidy_value_axis,
     value_text,
 )
-from benchmr.report.table import collided, counted, succeeded, variant_view
+from benchmr.report.runs_table import collided, counted, succeeded, variant_view
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -29,7 +29,7 @@ from benchmr.report.figures.common import (
     tidy_value_axis,
     value_text,
 )
-from benchmr.report.table import physical_parameters, succeeded, variant_view, varying
+from benchmr.report.runs_table import physical_parameters, succeeded, variant_view, varying
 
 #: the path metrics of ``metric_vs_parameter`` (over the successes only, as Bench-MR's Fig. 11 over exact solutions),
 #: with their labels
@@ -88,7 +88,7 @@ def _parameter_rows(data: ReportData, raw: pd.DataFrame) -> pd.DataFrame:
 def metric_vs_parameter_figure(data: ReportData) -> Figure:
     """The success share and, over the successes only, cusps, path length and normalized curvature against each
     environment parameter that the sweep varies and that is a physical quantity (see
-    :func:`benchmr.report.table.physical_parameters`; indices such as a scenario number are left out with a
+    :func:`benchmr.report.runs_table.physical_parameters`; indices such as a scenario number are left out with a
     note), as Bench-MR's Fig. 11: mean ± standard deviation per planner (colour), the lower bar clipped at 0;
     a row of panels per parameter and per environment, robot and steer function where they vary; smoothed paths
     dashed where smoothers ran. The lines are spread a little along x so that their error bars do not hide each

@@ -22,7 +22,7 @@ from benchmr.report.figures.common import (
     require_runs,
     value_text,
 )
-from benchmr.report.table import swept_axes, varying
+from benchmr.report.runs_table import swept_axes, varying
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

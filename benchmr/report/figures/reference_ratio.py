@@ -9,7 +9,7 @@ import seaborn as sns
 from matplotlib.figure import Figure
 
 from benchmr.report.figures.common import FigureSkipped, ReportData, both_true, planner_colours, quiet_seaborn
-from benchmr.report.table import counted, succeeded
+from benchmr.report.runs_table import counted, succeeded
 
 #: the shortest an any-angle path can be relative to the 8-connected grid optimum between the same cells:
 #: 1 / sqrt(4 - 2 sqrt(2)), where the straight line leaves the grid's directions by 22.5 degrees

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from benchmr.report.figures.common import FigureSkipped, ReportData, require_runs
-from benchmr.report.table import varying
+from benchmr.report.runs_table import varying
 
 #: the measured parts of the planning time: the table's column -> (the runs table's metric, the words of the figure)
 PARTS = {"collision": ("collision_time", "collision checking"), "steering": ("steer_time", "steering")}

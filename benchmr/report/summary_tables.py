@@ -2,7 +2,7 @@
 varies them), with intervals and tests (:mod:`benchmr.report.statistics`).
 
 Which runs count: every run whose status is not invalid_scenario or error. Success is an exact, collision-free
-path (found, within the goal tolerance and passing the dense re-check: :func:`benchmr.report.table.succeeded`);
+path (found, within the goal tolerance and passing the dense re-check: :func:`benchmr.report.runs_table.succeeded`);
 its share gets Wilson's 95 % interval, and the share of colliding paths (exact but failing the re-check) is shown
 beside it. Quality metrics are taken over the successful paths only (an approximate path that stops short of the
 goal would look short, a colliding one that cuts through a wall too: their quality is missing, never pooled);
@@ -28,7 +28,7 @@ import pandas as pd
 from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.metrics.definitions import metric as metric_definition
 from benchmr.report import statistics
-from benchmr.report.table import collided, counted, planner_choices, succeeded, swept_axes, variant_view, varying
+from benchmr.report.runs_table import collided, counted, planner_choices, succeeded, swept_axes, variant_view, varying
 
 #: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
 #: metric's decimals; effort metrics over all the runs that count, the others over the exact paths)
@@ -42,7 +42,7 @@ CENSORED_METRIC = "planning_time"
 def summary_keys(runs: pd.DataFrame) -> list[str]:
     """The grouping of the summary: the environment where it varies (as the paper's tables, one block per
     environment: path lengths of different maps do not pool), the swept parameters
-    (:func:`benchmr.report.table.swept_axes`), the planner, then steer, smoother, objective and the planner's
+    (:func:`benchmr.report.runs_table.swept_axes`), the planner, then steer, smoother, objective and the planner's
     categorical parameters (its sampler) where they vary, then the path variant where smoothers ran."""
     rows = counted(runs)
     keys = (["env"] if varying(rows, "env") else []) + swept_axes(rows) + ["planner"]
@@ -54,7 +54,7 @@ def summary_keys(runs: pd.DataFrame) -> list[str]:
 
 def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
     """The counted runs as rows of the raw variant and, with ``smoothed``, also of the smoothed one (see
-    :func:`benchmr.report.table.variant_view`); the smoothed planning time includes the smoothing time (s)."""
+    :func:`benchmr.report.runs_table.variant_view`); the smoothed planning time includes the smoothing time (s)."""
     frames = []
     for variant in ["raw", "smoothed"] if smoothed else ["raw"]:
         view = variant_view(runs, variant)
@@ -68,7 +68,7 @@ def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
 def statistic_rows(runs: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
     """The rows the statistics are taken over: the counted runs (raw and, where ``keys`` has ``variant``,
     smoothed), each summary metric as a float; quality metrics NaN where the path is not a success
-    (:func:`benchmr.report.table.succeeded`), the planning time +inf (censored) where the run did not succeed."""
+    (:func:`benchmr.report.runs_table.succeeded`), the planning time +inf (censored) where the run did not succeed."""
     rows = variant_rows(runs, smoothed="variant" in keys).copy()
     exact = succeeded(rows)
     for metric, definition in SUMMARY_METRICS.items():

@@ -14,7 +14,7 @@ import pytest
 from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, path_record, write_record
 from benchmr.report.figures import step_values
 from benchmr.report.statistics import wilson_interval
-from benchmr.report.table import (
+from benchmr.report.runs_table import (
     ReportWarning,
     collect,
     collect_records,
@@ -24,7 +24,7 @@ from benchmr.report.table import (
     variant_view,
     write_tables,
 )
-from benchmr.report.tables import (
+from benchmr.report.summary_tables import (
     console_keys,
     console_summary,
     latex_escape,
@@ -340,7 +340,7 @@ def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
 
 
 def test_reading_in_parallel_processes_gives_the_same_tables(sweep: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import benchmr.report.table as table
+    import benchmr.report.runs_table as table
 
     serial = collect_records(sweep)
     monkeypatch.setattr(table, "PARALLEL_READ_MIN", 1)
@@ -357,7 +357,7 @@ def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
 ) -> None:
     import json as json_module
 
-    import benchmr.report.table as table
+    import benchmr.report.runs_table as table
 
     collect_records(sweep)
     assert not (sweep / table.CACHE_FOLDER).exists()  # not a sweep folder Hydra made: nothing written into it
@@ -388,7 +388,7 @@ def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
 def test_a_run_held_twice_is_counted_once_with_a_warning(tmp_path: Path) -> None:
     import shutil
 
-    from benchmr.report.table import ReportWarning, collect_records
+    from benchmr.report.runs_table import ReportWarning, collect_records
     from report.report_records import write_sweep
 
     sweep = write_sweep(tmp_path / "sweep")
