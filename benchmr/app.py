@@ -456,12 +456,23 @@ def _terminate(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
 
+#: ``benchmr -m ... --dry-run``: print the sweep's jobs, runs and CPU-hours and run nothing
+DRY_RUN_FLAG = "--dry-run"
+
+
 def main() -> None:
     """Console entry point. A multirun without ``hydra.sweep.dir`` gets a stable folder (see default_sweep_dir)."""
     arguments = sys.argv[1:]
     answer_help_and_version("benchmr", "", arguments, hydra_help=True)
     import_from_working_directory()
     multirun = any(a in ("-m", "--multirun") for a in arguments)
+    if DRY_RUN_FLAG in arguments:  # Hydra's parser does not know it: the sweeper's option instead
+        if not multirun:
+            print(f"benchmr: {DRY_RUN_FLAG} plans a sweep: add -m (benchmr -m +sweep=NAME {DRY_RUN_FLAG})",
+                  file=sys.stderr)
+            raise SystemExit(2)
+        sys.argv = [a for a in sys.argv if a != DRY_RUN_FLAG] + ["hydra.sweeper.dry_run=true"]
+        arguments = sys.argv[1:]
     if multirun and not any(a.startswith("hydra.sweep.dir=") for a in arguments):
         # beside the other overrides, so that Hydra's argument parser reads it with them
         overrides = [i for i, a in enumerate(arguments) if "=" in a and not a.startswith("-")]

@@ -70,7 +70,7 @@ from benchmr.smoothers.base import Smoother
 from benchmr.steering.base import SteerFunction
 
 #: config keys that control how a run is executed but not what it computes: left out of the run id
-RUN_CONTROL_KEYS = ("control", "report", "show")
+RUN_CONTROL_KEYS = ("control", "report", "show", "claims")
 
 
 @dataclass

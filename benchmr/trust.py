@@ -13,6 +13,8 @@ Experiment files (``sweeps/*.yaml``, shipped or the working directory's) and com
   parameters may not name ``hydra`` keys or groups either.
 - **Defaults lists**: entries name config groups and options inside the config folders (no ``..``, no absolute
   option paths, no interpolation), never Hydra's own groups (``hydra/...``) nor a package at the root or in ``hydra``.
+- **Claims** (:func:`check_claims`): an experiment file's ``claims:`` list is plain data, each claim a mapping of
+  :data:`CLAIM_KEYS` only (the report tests them: :mod:`benchmr.report.claims`), without interpolations.
 - **Resolvers**: only :data:`SHARED_RESOLVERS` (those that read the config itself); ``${oc.env:...}``, ``${now:...}``,
   ``${hydra:...}``, ``${oc.decode:...}`` and any other resolver that reads the machine are refused.
 
@@ -55,6 +57,9 @@ COMMAND_LINE_KEYS = ("show.output",)  # control.data_dirs: refused with its own 
 
 #: the resolvers a shared config file may use: they read only the config itself
 SHARED_RESOLVERS = frozenset({"oc.select", "oc.dict.keys", "oc.dict.values"})
+
+#: the keys a claim of an experiment file's ``claims:`` list may have (see :mod:`benchmr.report.claims`)
+CLAIM_KEYS = ("id", "figure", "words", "metric", "a", "b", "within", "trend", "per", "expect", "note")
 
 #: YAML tags a config file may spell out (the ones plain YAML values have anyway)
 _PLAIN_TAGS = frozenset(f"tag:yaml.org,2002:{name}" for name in ("str", "int", "float", "bool", "null", "seq", "map"))
@@ -208,6 +213,8 @@ def check_shared(cfg: DictConfig | ListConfig, package: str | None, name: str) -
             if str(key) == "hydra" or str(key).startswith("hydra."):
                 _check_hydra(value, str(key), name)
         _check_command_line_keys(placed, name)
+        if "claims" in placed:
+            check_claims(placed["claims"], name)
     for where, text in _strings(plain, ()):
         _check_resolvers(text, where, name)
 
@@ -258,6 +265,32 @@ def _check_params(value: Any, key: str, name: str) -> None:
         if bare == "hydra" or bare.startswith(("hydra.", "hydra/")) or "@" in bare:
             raise RefusedConfig(f"{name}: {key}.{parameter}: refused: the sweep's parameters of a shared config file "
                                 "may not set hydra keys or groups, nor move a config to another package (@)")
+
+
+def check_claims(claims: Any, name: str) -> None:
+    """Raise :class:`RefusedConfig` unless ``claims`` (an experiment file's ``claims:``) is a list of mappings with
+    only :data:`CLAIM_KEYS`, plain values and no interpolations; what the values mean is checked by
+    :func:`benchmr.report.claims.parse_claims`, whose one-line refusal is raised here too."""
+    if claims is None:
+        return
+    if not isinstance(claims, list):
+        raise RefusedConfig(f"{name}: claims: expected a list of claims (mappings), got {type(claims).__name__}")
+    for index, claim in enumerate(claims):
+        if not isinstance(claim, dict):
+            raise RefusedConfig(f"{name}: claims[{index}]: expected a mapping with keys among "
+                                f"{', '.join(CLAIM_KEYS)}, got {type(claim).__name__}")
+        for key in map(str, claim):
+            if key not in CLAIM_KEYS:
+                raise RefusedConfig(f"{name}: claims[{index}].{key}: no such claim key (expected one of "
+                                    f"{', '.join(CLAIM_KEYS)})")
+        for where, _ in _strings(claim, (f"claims[{index}]",)):
+            raise RefusedConfig(f"{name}: {where}: a claim is plain data: no interpolation (${{...}})")
+    from benchmr.report.claims import ClaimError, parse_claims
+
+    try:
+        parse_claims(claims)
+    except ClaimError as exc:
+        raise RefusedConfig(f"{name}: {exc}") from None
 
 
 def check_defaults(defaults: Any, name: str) -> None:

@@ -30,6 +30,9 @@ experiment:               # set by an experiment file in sweeps/ (part of the ru
   name: null
   version: null
 
+claims: []                # an experiment file's claims of the paper, tested by the report (benchmr/report/claims.py);
+                           #   not part of the run id: editing a claim re-runs nothing
+
 # How a run is executed, not what it computes: left out of the run id.
 control:
   seeds: null              # a list of seeds to run one after the other in this job (one record each)

@@ -16,6 +16,17 @@ import pandas as pd
 
 from benchmr.cli import add_version
 from benchmr.records import RecordError
+from benchmr.report.claims import (
+    CLAIMS_FILE,
+    SECTION_MARK,
+    VERDICTS,
+    ClaimError,
+    claims_markdown,
+    judge_claims,
+    sweep_claims,
+    with_claims,
+    write_claims,
+)
 from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
 from benchmr.report.runs_table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
@@ -200,9 +211,12 @@ def _generate(
             drawn[name] = outcome.notes
         else:
             left_out[name] = outcome.left_out
+    claims_section = _claims(root, collection, folder, written, say)
+    if "summary" in items:
+        (folder / "summary.md").write_text(with_claims((folder / "summary.md").read_text(), claims_section))
     index = _index(root, collection, written, drawn, left_out)
     (folder / INDEX_FILE).write_text(index)
-    summary = (folder / "summary.md").read_text() if "summary" in items else None
+    summary = (folder / "summary.md").read_text() if "summary" in items else (claims_section or None)
     page = html_page(
         title=f"Report of {root}",
         overview=_overview(root, collection),
@@ -216,6 +230,21 @@ def _generate(
     (folder / HTML_FILE).write_text(page)
     say(f"wrote {folder / HTML_FILE}")
     return folder, collection
+
+
+def _claims(root: Path, collection: Collection, folder: Path, written: list[Path], say: Callable[[str], None]) -> str:
+    """Test the sweep's claims (:mod:`benchmr.report.claims`), write claims.md/csv; the summary's claims section."""
+    try:
+        claims, source = sweep_claims(root)
+    except ClaimError as exc:
+        say(f"claims not tested: {exc}")
+        return f"{SECTION_MARK}\n\n## Claims\n\nNot tested: {exc}\n"
+    verdicts = judge_claims(claims, collection.runs) if claims else []
+    written += write_claims(verdicts, folder, source)
+    if verdicts:
+        say(f"tested {len(claims)} claims: " + ", ".join(
+            f"{sum(v.verdict == name for v in verdicts)} {name}" for name in VERDICTS))
+    return claims_markdown(verdicts, source)
 
 
 #: the figures' (and the summary's) keys and outcomes of the last report in a folder (one whose key is unchanged is
@@ -408,6 +437,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 arguments.sweep_dirs[0], items, arguments.output, width, arguments.jobs, progress
             )
             print(console_summary(collection.runs))
+            claims_file = folder / CLAIMS_FILE
+            if claims_file.is_file():
+                print(claims_file.read_text())
             found = [collection]
     except (RecordError, ValueError, FileNotFoundError) as exc:
         print(f"benchmr-report: {exc}", file=sys.stderr)

@@ -62,6 +62,7 @@ class BenchmrSweeperConf:
     split: bool = True  # split jobs into parts of their seeds when there are fewer than four jobs per worker
     cancel_on_interrupt: bool = True  # Ctrl-C or SIGTERM cancels submitted cluster jobs (false: leave them running)
     lost_after_s: float = 60.0  # s a Slurm job may be missing from squeue, without a result, before it counts as ended
+    dry_run: bool = False  # `benchmr -m ... --dry-run`: print the jobs, runs and CPU-hours, run nothing
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="benchmr", node=BenchmrSweeperConf, provider="benchmr")
@@ -154,6 +155,11 @@ class SweepLock:
             self.descriptor = None
 
 
+def sweep_dir_name(config: Any) -> str:
+    """The sweep folder a sweep of ``config`` writes into (for messages)."""
+    return str(OmegaConf.select(config, "hydra.sweep.dir", default="?"))
+
+
 def _covering_jobs(jobs: list[list[str]]) -> list[list[str]]:
     """The jobs to compose before the first run, so that every value of every swept axis is composed once: the
     first job, then each job that holds an override not seen yet (``planner=rrt,rtt``: the job with ``rtt``).
@@ -210,8 +216,9 @@ class ProgressBar:
 class BenchmrSweeper(BasicSweeper):
     def __init__(self, max_batch_size: int | None = None, params: dict[str, str] | None = None,
                  resume: bool = True, report: bool = True, split: bool = True,
-                 cancel_on_interrupt: bool = True, lost_after_s: float = 60.0) -> None:
+                 cancel_on_interrupt: bool = True, lost_after_s: float = 60.0, dry_run: bool = False) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
+        self.dry_run = dry_run
         self.cancel_on_interrupt = cancel_on_interrupt
         self.lost_after_s = lost_after_s
         self.resume = resume
@@ -222,6 +229,9 @@ class BenchmrSweeper(BasicSweeper):
         assert self.config is not None and self.launcher is not None and self.hydra_context is not None
         started = time.time()
         sweep_dir = Path(self.config.hydra.sweep.dir)
+        if self.dry_run:
+            print(self._plan(arguments), flush=True)
+            return []
         sweep_dir.mkdir(parents=True, exist_ok=True)
         lock = SweepLock(sweep_dir)
         if not lock.acquire():
@@ -307,6 +317,36 @@ class BenchmrSweeper(BasicSweeper):
                   "(finished runs are kept)", file=sys.stderr)
             raise SystemExit(1)
         return returns
+
+    #: what a job's time limit and seeds can depend on besides the sweep's config: overrides of these keys
+    _PLAN_KEYS = ("time_limit", "seed", "control", "experiment", "isolation")
+
+    def _plan(self, arguments: list[str]) -> str:
+        """The dry run's line: jobs, runs and the CPU-hours they need at most (each run using its whole time limit
+        plus :data:`benchmr.sweep_plan.RUN_OVERHEAD_S`), composing one job per distinct value of the overrides
+        that can change a time limit or the seeds (:attr:`_PLAN_KEYS`); nothing is written."""
+        assert self.config is not None and self.hydra_context is not None
+        from benchmr.app import job_seeds
+        from benchmr.sweep_plan import plan_text
+
+        parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
+        overrides = parser.parse_overrides(self._parse_config() + list(arguments))
+        jobs = [job for batch in self.split_arguments(overrides, None) for job in batch]
+        for job in _covering_jobs(jobs):
+            self._validate_first(job)
+        composed: dict[tuple[str, ...], tuple[float, int]] = {}
+        runs: list[tuple[float, int]] = []
+        common = set(jobs[0]).intersection(*jobs[1:]) if jobs else set()  # the command's and the file's fixed ones
+        for job in jobs:
+            parsed = parser.parse_overrides(job)
+            key = tuple(text for text, o in zip(job, parsed, strict=True) if text in common
+                        or o.key_or_group.split(".", 1)[0].split("/", 1)[0] in self._PLAN_KEYS)
+            if key not in composed:
+                cfg = self.hydra_context.config_loader.load_sweep_config(self.config, list(key))
+                seeds = job_seeds(cfg)
+                composed[key] = (float(cfg.time_limit), 1 if seeds is None else len(seeds))
+            runs.append(composed[key])
+        return plan_text(sweep_dir_name(self.config), runs, self._workers())
 
     def _on_cluster(self) -> bool:
         """Whether the jobs go through Hydra's submitit launchers (Slurm, or submitit's local executor)."""
@@ -588,4 +628,7 @@ class BenchmrSweeper(BasicSweeper):
             print(f"[benchmr] the report stage failed: {type(exc).__name__}: {exc}", file=sys.stderr)
             return
         print(console_summary(runs), flush=True)
+        claims = report_dir / "claims.md"
+        if claims.is_file():
+            print(claims.read_text(), flush=True)
         print(f"[benchmr] report: {report_dir}", flush=True)
