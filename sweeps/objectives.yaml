@@ -30,3 +30,26 @@ hydra:
   sweeper:
     params:
       objective: path_length,max_min_clearance,min_curvature
+# Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
+claims:
+  - id: clearance_objective_keeps_away
+    figure: Fig. 10
+    words: "Optimizing the clearance gives paths farther from obstacles than optimizing the path length"
+    metric: mean_clearance
+    a: {objective: max_min_clearance}
+    b: {objective: path_length}
+    expect: higher
+  - id: clearance_costs_length
+    figure: Fig. 10
+    words: "The clearance objective costs path length"
+    metric: path_length
+    a: {objective: max_min_clearance}
+    b: {objective: path_length}
+    expect: higher
+  - id: curvature_objective_smoother
+    figure: Fig. 10
+    words: "Minimizing curvature gives smoother (less curved) paths than minimizing the path length"
+    metric: normalized_curvature
+    a: {objective: min_curvature}
+    b: {objective: path_length}
+    expect: lower

@@ -4,14 +4,15 @@
 # unicycle_0.25.mprim). Bench-MR gave PRM* 0.3 s (cost_threshold 0: it optimizes for the whole limit) and ARA*
 # 1 s, over 100 runs. Reduced scale by default (small maps, 5 seeds). The Halton variant of PRM* joins when
 # deterministic sampling lands.
-#   benchmr -m +sweep=sampling_vs_lattice                        # reduced: 2 planners x 5 seeds = 10 runs
+#   benchmr -m +sweep=sampling_vs_lattice                        # reduced: 2 planners x 10 seeds = 20 runs
+#     (10 paired maps: the signed-rank test needs at least 6 pairs, 10 detect a large effect)
 #   benchmr -m +sweep=sampling_vs_lattice experiment.scale=paper # the paper: 100 x 100, 100 branches, 100 seeds
 experiment:
   name: sampling_vs_lattice
   version: 1
   scale: reduced
   scales:
-    reduced: {size: 50, branches: 40, seeds: [0, 1, 2, 3, 4]}
+    reduced: {size: 50, branches: 40, seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}
     paper:
       size: 100
       branches: 100
@@ -41,3 +42,12 @@ hydra:
   sweeper:
     params:
       planner: prm_star,arastar
+# Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
+claims:
+  - id: lattice_shorter_than_prm_star
+    figure: Fig. 9
+    words: "The state lattice (ARA*) finds shorter paths than PRM* with uniform sampling"
+    metric: path_length
+    a: {planner: arastar}
+    b: {planner: prm_star}
+    expect: lower
