@@ -15,6 +15,7 @@ from typing import Any
 import pytest
 import yaml
 from omegaconf import OmegaConf
+from report.report_records import make_record
 
 from benchmr.records import write_record
 from benchmr.report.claims import (
@@ -30,7 +31,6 @@ from benchmr.report.claims import (
 from benchmr.report.runs_table import collect
 from benchmr.sweep_plan import RUN_OVERHEAD_S, cpu_hours, plan_text
 from benchmr.trust import RefusedConfig, check_shared
-from report.report_records import make_record
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 BENCHMR = [sys.executable, "-c", "from benchmr.app import main; main()"]
@@ -158,7 +158,7 @@ def test_a_monotone_series_is_a_trend_per_planner(tmp_path: Path) -> None:
 
     runs, _ = collect(_write(tmp_path / "sweep", range(1, 5), ratios, length=grows))
     verdicts = judge_claims(parse_claims([TREND]), runs)
-    assert [(v.group, v.verdict) for v in verdicts][0] == ("planner=rrt", "reproduced")
+    assert (verdicts[0].group, verdicts[0].verdict) == ("planner=rrt", "reproduced")
     assert verdicts[0].effect > 0.9 and verdicts[0].n == 20 and verdicts[0].test == "Spearman"
     assert verdicts[1].group == "planner=rrt_star" and verdicts[1].verdict == "inconclusive"
     assert detectable_trend(20, 0.025) == pytest.approx(verdicts[0].detectable)

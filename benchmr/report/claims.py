@@ -135,7 +135,8 @@ def parse_claims(claims: Any, name: str = "claims") -> list[Claim]:
         where = f"{name}[{index}] ({identifier})"
         metric = _text(claim, "metric", where)
         if metric not in _metric_names():
-            raise ClaimError(f"{where}.metric: {metric!r} is not a metric (expected one of {', '.join(_metric_names())})")
+            raise ClaimError(f"{where}.metric: {metric!r} is not a metric (expected one of "
+                             f"{', '.join(_metric_names())})")
         expect = _text(claim, "expect", where)
         trend = claim.get("trend")
         a = _spec(claim, "a", where)
@@ -404,7 +405,7 @@ def _judged(test: Verdict, p_holm: float, level: float, alpha: float) -> Verdict
         verdict = "reproduced" if math.copysign(1.0, test.effect) == expected_sign else "contradicted"
     elif not why:
         why = "not significant" + (" (n too small to detect any effect)" if math.isinf(detectable) else
-                                   f" (|effect| {abs(test.effect):.2f} < {detectable:.2f} detectable)"
+                                   f" (|effect| {abs(test.effect):.2f} < {_detectable(detectable)} detectable)"
                                    if not math.isnan(test.effect) and abs(test.effect) < detectable else "")
     return Verdict(**{**test.__dict__, "p_holm": p_holm, "detectable": detectable, "verdict": verdict, "why": why})
 
@@ -420,6 +421,11 @@ def _number(value: float, spec: str = ".2f") -> str:
     return format(value, spec)
 
 
+def _detectable(value: float) -> str:
+    """The smallest detectable |effect|: "> 1" where even the largest effect (1) has less than 80 % power."""
+    return "> 1" if 1.0 <= value < math.inf else _number(value)
+
+
 def _p(value: float) -> str:
     return "–" if math.isnan(value) else "< 0.001" if value < 0.001 else f"{value:.3f}"
 
@@ -432,7 +438,7 @@ CAPTION = (f"Each claim of the experiment file tested on this sweep's records. n
            f"of the file; verdict at {ALPHA:g}: reproduced (significant, expected direction), contradicted "
            f"(significant, the other way), inconclusive. Smallest detectable: the |effect| that n detects with "
            f"{POWER:.0%} power at the strictest Holm level ({ALPHA:g} / tests); none: no outcome of n runs could "
-           f"reach it.")
+           f"reach it; > 1: even the largest effect has less than that power.")
 
 
 def verdict_rows(verdicts: Sequence[Verdict]) -> list[list[str]]:
@@ -442,7 +448,7 @@ def verdict_rows(verdicts: Sequence[Verdict]) -> list[list[str]]:
         compared = v.claim.compared() + (f" [{v.group}]" if v.group else "")
         effect = f"{v.effect_name} = {_number(v.effect)}" if v.effect_name else "–"
         rows.append([v.claim.id, v.claim.figure or "–", v.claim.metric, compared, v.claim.expect, str(v.n), v.test,
-                     effect, _p(v.p_holm), _number(v.detectable), v.verdict + (f" ({v.why})" if v.why else "")])
+                     effect, _p(v.p_holm), _detectable(v.detectable), v.verdict + (f" ({v.why})" if v.why else "")])
     return rows
 
 

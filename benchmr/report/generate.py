@@ -29,7 +29,14 @@ from benchmr.report.claims import (
 )
 from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.html import HTML_FILE, html_page
-from benchmr.report.runs_table import EXCLUDED_STATUSES, Collection, collect_records, collided, variant_view, write_tables
+from benchmr.report.runs_table import (
+    EXCLUDED_STATUSES,
+    Collection,
+    collect_records,
+    collided,
+    variant_view,
+    write_tables,
+)
 from benchmr.report.summary_tables import SummaryNumbers, console_summary, summary_latex, summary_markdown
 
 #: report items that are tables, not figures (a sweep file may list them beside the figures)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import cast
 
 import pandas as pd
@@ -228,8 +228,9 @@ def comparison_groups(keys: Sequence[str]) -> list[str]:
 
 
 #: the summary keys whose values are compared within a planner when the sweep varies them (besides the planner's
-#: categorical parameters, ``planner.<key>``)
-COMPARED_AXES = ("objective", "smoother")
+#: categorical parameters, ``planner.<key>``): objectives, smoothers (their smoothed paths), steer functions, and
+#: the path variant (a run's smoothed path against its own raw path: paired on the run)
+COMPARED_AXES = ("objective", "smoother", "steer", "variant")
 
 
 def compared_axes(keys: Sequence[str]) -> list[tuple[str, list[str]]]:
@@ -257,8 +258,16 @@ def all_comparisons(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> lis
 
 
 def _axis_label(by: str) -> str:
-    """How a compared axis names its values in sentences: ``sampler`` for ``planner.sampler``."""
-    return by.removeprefix("planner.")
+    """How a compared axis names its values in sentences: ``sampler`` for ``planner.sampler``, ``path`` for the
+    variant (raw, smoothed)."""
+    return "path" if by == "variant" else by.removeprefix("planner.")
+
+
+def _value_name(by: str, value: str) -> str:
+    """A compared value in a sentence: the planner's name, ``the smoothed path``, ``steer dubins``."""
+    if by == "planner":
+        return value
+    return f"the {value} path" if by == "variant" else f"{_axis_label(by)} {value}"
 
 
 def friedman_groups(keys: Sequence[str]) -> list[str]:
@@ -308,7 +317,7 @@ def significance_statements(comparisons: Sequence[statistics.Comparison], keys: 
             continue
         definition = metric_definition(c.metric)
         better = definition.lower_is_better is not False
-        named = {c.a: c.a, c.b: c.b} if c.by == "planner" else {v: f"{_axis_label(c.by)} {v}" for v in (c.a, c.b)}
+        named = {v: _value_name(c.by, v) for v in (c.a, c.b)}
         median = {named[c.a]: c.median_a, named[c.b]: c.median_b}
         lower, higher = (named[c.a], named[c.b]) if c.delta < 0 else (named[c.b], named[c.a])
         unit = "" if definition.unit in ("1", "count") else f" {definition.unit}"
@@ -367,6 +376,89 @@ COMPARISON_CAPTION = (
 )
 
 
+@dataclass(frozen=True)
+class Trend:
+    """Spearman's rank correlation of a metric with a swept numeric parameter (``axis``: ``time_limit``, an
+    ``env.<key>``) within one group (``group``: values of ``group_keys``); ``p_holm`` over the trends of one
+    metric. ``success`` is the share of successful runs (each run 0 or 1)."""
+
+    metric: str
+    axis: str
+    group: tuple[str, ...]
+    group_keys: tuple[str, ...]
+    n: int
+    rho: float
+    p: float
+    p_holm: float = math.nan
+
+
+#: the metric of a trend that is a run's success (1) or not (0), beside the summary metrics
+SUCCESS = "success"
+
+
+def trend_axes(runs: pd.DataFrame, keys: Sequence[str]) -> list[str]:
+    """The numeric swept parameters among the summary ``keys`` (time limit, environment parameters that are
+    physical quantities): each gets a trend test per group of the other keys."""
+    from benchmr.report.runs_table import physical_parameters
+
+    quantities, _ = physical_parameters(counted(runs))
+    return [k for k in keys if k == "time_limit" or k in quantities]
+
+
+def all_trends(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[Trend]:
+    """Every trend (:class:`Trend`) of the success and the summary metrics along each :func:`trend_axes` axis,
+    within each group of the other summary keys (the planner among them), Holm-adjusted per metric and axis."""
+    from scipy import stats as scipy_stats
+
+    keys = summary_keys(runs)
+    axes = trend_axes(runs, keys)
+    if not axes:
+        return []
+    rows = statistic_rows(runs, keys) if rows is None else rows
+    rows = rows.assign(**{SUCCESS: succeeded(rows).astype(float)})
+    found: list[Trend] = []
+    for axis in axes:
+        within = [k for k in keys if k != axis]
+        for metric in [SUCCESS, *SUMMARY_METRICS]:
+            part: list[Trend] = []
+            for key, group in rows.groupby(within, sort=True, dropna=False) if within else [((), rows)]:
+                x = pd.to_numeric(group[axis], errors="coerce").to_numpy(dtype=float)
+                y = group[metric].astype(float).to_numpy()
+                ok = ~(pd.isna(x) | pd.isna(y))
+                x, y = x[ok], y[ok]
+                y = statistics._rankable(y, y)[0] if len(y) else y
+                label = tuple(str(k) for k in (key if isinstance(key, tuple) else (key,)))
+                if len(x) < 3 or len(set(x)) < 2 or len(set(y)) < 2:
+                    continue
+                result = scipy_stats.spearmanr(x, y)
+                part.append(Trend(metric, axis, label, tuple(within), len(x), float(result.statistic),
+                                  float(result.pvalue)))
+            adjusted = statistics.holm([tr.p for tr in part])
+            found += [Trend(**{**tr.__dict__, "p_holm": q}) for tr, q in zip(part, adjusted, strict=True)]
+    return found
+
+
+TREND_CAPTION = (
+    "Spearman's rank correlation ρ of each metric with the swept parameter, within each group (n runs; success: "
+    "each run 1 or 0; path metrics over successful paths; planning time censored at the limit); p adjusted with "
+    "Holm's method over the groups of one metric and parameter. ρ > 0: the metric grows with the parameter."
+)
+
+
+def _trend_markdown(trends: Sequence[Trend]) -> list[str]:
+    lines: list[str] = []
+    for axis in dict.fromkeys(tr.axis for tr in trends):
+        block = [tr for tr in trends if tr.axis == axis]
+        within = list(block[0].group_keys)
+        lines += ["", f"#### Trends along {axis} (Spearman)", ""]
+        headings = [*within, "metric", "n", "ρ", "p", "p (Holm)"]
+        cells = [[*tr.group, tr.metric if tr.metric == SUCCESS else metric_definition(tr.metric).label, str(tr.n),
+                  f"{tr.rho:+.2f}", _p_text(tr.p), _p_text(tr.p_holm)] for tr in block]
+        lines += _markdown_table(headings, cells, len(within) + 1)
+        lines += ["", TREND_CAPTION]
+    return lines
+
+
 @dataclass
 class SummaryNumbers:
     """Everything the summary shows, computed once for its Markdown and LaTeX forms."""
@@ -375,11 +467,13 @@ class SummaryNumbers:
     stats: pd.DataFrame
     comparisons: list[statistics.Comparison]
     friedman: list[tuple[dict[str, object], statistics.FriedmanResult]]
+    trends: list[Trend] = field(default_factory=list)
 
     @classmethod
     def of(cls, runs: pd.DataFrame) -> SummaryNumbers:
         rows = statistic_rows(runs, summary_keys(runs))  # computed once for the tests of both
-        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs, rows), all_friedman(runs, rows))
+        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs, rows), all_friedman(runs, rows),
+                   all_trends(runs, rows))
 
 
 def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:
@@ -401,6 +495,7 @@ def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) 
         lines += ["", f"#### {title}", ""]
         lines += _markdown_table(headings, _comparison_rows(block), len(within) + 2)
         lines += ["", COMPARISON_CAPTION]
+    lines += _trend_markdown(numbers.trends)
     lines += _friedman_markdown(numbers.friedman)
     return "\n".join(lines) + "\n"
 

@@ -83,7 +83,7 @@ def test_summary_has_a_block_per_environment(tables: tuple[pd.DataFrame, pd.Data
     # the obstacle ratio is swept on random_outdoor (berlin has none: "–")
     assert summary_keys(runs) == ["env", "env.obstacle_ratio", "planner", "steer", "smoother", "variant"]
     lines = summary_markdown(runs).splitlines()
-    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 12) + " |"
+    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 14) + " |"  # + normalized curvature, AOL
     table = lines[: lines.index("")]
     envs = [line.split(" | ")[0].removeprefix("| ") for line in table[2:]]
     assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 8  # berlin: no smoother; outdoor: raw and smoothed
