@@ -461,12 +461,18 @@ def _parameter_varies_within_an_environment(runs: pd.DataFrame, column: str) -> 
     return bool((runs.groupby("env")[column].nunique() > 1).any())
 
 
+def _text_column(column: pd.Series) -> bool:
+    """Whether ``column`` holds text: object or pandas' string dtype (pandas 3 reads text columns as ``str``; a
+    sweep of one planner's sampler alone has no missing value to keep its column ``object``)."""
+    return column.dtype == object or pd.api.types.is_string_dtype(column.dtype)
+
+
 def planner_choices(runs: pd.DataFrame) -> list[str]:
     """The planners' categorical parameters (``planner.<key>`` holding text, e.g. a sampler) that the sweep varies:
     more than one value among the runs of one planner (not ``ompl_name``, which only names the planner)."""
     if "planner" not in runs.columns:
         return []
-    return [c for c in runs.columns if c.startswith("planner.") and runs[c].dtype == object
+    return [c for c in runs.columns if c.startswith("planner.") and _text_column(runs[c])
             and bool((runs.groupby("planner")[c].agg(lambda v: v.astype(object).fillna("<none>").nunique()) > 1)
                      .any())]
 

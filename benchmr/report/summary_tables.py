@@ -49,7 +49,7 @@ def summary_keys(runs: pd.DataFrame) -> list[str]:
     keys += [c for c in ("steer", "smoother", "objective") if varying(rows, c)] + planner_choices(rows)
     if (rows["variant"] == "smoothed").any():
         keys.append("variant")
-    return keys
+    return list(dict.fromkeys(keys))  # a sampler is both a swept axis and a planner choice: once
 
 
 def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
