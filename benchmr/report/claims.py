@@ -21,9 +21,10 @@ paths only and the planning time is censored at the limit, as in the summary
 
 The p-values of all tests of one file are Holm-adjusted together. Verdict at 5 %: **reproduced** (significant, in
 the expected direction), **contradicted** (significant, the other way), **inconclusive** (not significant, or not
-testable). Beside it: n, the effect size, and the smallest effect that n could have detected (80 % power at the
-strictest Holm level, 0.05 / tests; normal approximations of each statistic's null variance), "none" when even a
-perfect separation could not reach that level with n.
+testable). Beside it: n, the effect size, and the smallest effect that n could have detected (the critical value
+of the test at the strictest Holm level, 0.05 / tests, from a normal approximation of the statistic's null
+variance: an effect this large is significant), "none" when even a perfect separation could not reach that level
+with n.
 """
 
 from __future__ import annotations
@@ -43,8 +44,9 @@ PAIR_EXPECTATIONS = ("lower", "higher")
 TREND_EXPECTATIONS = ("increasing", "decreasing")
 #: the significance level of the verdicts (Holm-adjusted over a file's tests)
 ALPHA = 0.05
-#: the power at which the smallest detectable effect is computed
-POWER = 0.8
+#: the power at which the smallest detectable effect is computed: 0.5, the test's critical value (the smallest
+#: |effect| that reaches significance with n; at 80 % power it is 1.4 times larger)
+POWER = 0.5
 VERDICTS = ("reproduced", "contradicted", "inconclusive")
 CLAIMS_FILE = "claims.md"
 CLAIMS_CSV = "claims.csv"
@@ -252,23 +254,23 @@ def _z(q: float) -> float:
 
 
 def detectable_paired(n: int, level: float) -> float:
-    """The smallest matched-pairs rank-biserial |r| that Wilcoxon's signed-rank test over ``n`` pairs detects with
-    :data:`POWER` at the two-sided ``level``; inf when no outcome of n pairs reaches that level."""
+    """The smallest matched-pairs rank-biserial |r| that Wilcoxon's signed-rank test over ``n`` pairs detects (with
+    :data:`POWER`) at the two-sided ``level``; inf when no outcome of n pairs reaches that level."""
     if n < 1 or 2.0 / 2.0**n > level:
         return math.inf
     return (_z(1 - level / 2) + _z(POWER)) * math.sqrt(2 * (2 * n + 1) / (3 * n * (n + 1)))
 
 
 def detectable_unpaired(n_a: int, n_b: int, level: float) -> float:
-    """The smallest |Cliff's delta| that Mann-Whitney's U test of ``n_a`` against ``n_b`` values detects with
-    :data:`POWER` at the two-sided ``level``; inf when no outcome of those sizes reaches it."""
+    """The smallest |Cliff's delta| that Mann-Whitney's U test of ``n_a`` against ``n_b`` values detects (with
+    :data:`POWER`) at the two-sided ``level``; inf when no outcome of those sizes reaches it."""
     if n_a < 1 or n_b < 1 or 2.0 / math.comb(n_a + n_b, n_a) > level:
         return math.inf
     return (_z(1 - level / 2) + _z(POWER)) * math.sqrt((n_a + n_b + 1) / (3 * n_a * n_b))
 
 
 def detectable_trend(n: int, level: float) -> float:
-    """The smallest |Spearman rho| detectable over ``n`` points with :data:`POWER` at the two-sided ``level``
+    """The smallest |Spearman rho| detectable over ``n`` points (with :data:`POWER`) at the two-sided ``level``
     (Fisher's z with Spearman's variance 1.06 / (n - 3)); inf below 5 points."""
     if n < 5:
         return math.inf
@@ -422,7 +424,7 @@ def _number(value: float, spec: str = ".2f") -> str:
 
 
 def _detectable(value: float) -> str:
-    """The smallest detectable |effect|: "> 1" where even the largest effect (1) has less than 80 % power."""
+    """The smallest detectable |effect|: "> 1" where the normal approximation asks for more than the largest (1)."""
     return "> 1" if 1.0 <= value < math.inf else _number(value)
 
 
@@ -436,9 +438,9 @@ CAPTION = (f"Each claim of the experiment file tested on this sweep's records. n
            f"seed) for Wilcoxon, values of both groups for Mann-Whitney, points for Spearman. Effect: the matched-"
            f"pairs rank-biserial r, Cliff's δ (negative: a lower) or Spearman's ρ. p: Holm-adjusted over all tests "
            f"of the file; verdict at {ALPHA:g}: reproduced (significant, expected direction), contradicted "
-           f"(significant, the other way), inconclusive. Smallest detectable: the |effect| that n detects with "
-           f"{POWER:.0%} power at the strictest Holm level ({ALPHA:g} / tests); none: no outcome of n runs could "
-           f"reach it; > 1: even the largest effect has less than that power.")
+           f"(significant, the other way), inconclusive. Smallest detectable: the |effect| at which n reaches "
+           f"significance at the strictest Holm level ({ALPHA:g} / tests; the critical value, normal "
+           f"approximation); none: no outcome of n runs could reach it; > 1: the approximation asks for more runs.")
 
 
 def verdict_rows(verdicts: Sequence[Verdict]) -> list[list[str]]:
