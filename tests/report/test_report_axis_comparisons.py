@@ -13,8 +13,8 @@ import pytest
 from scipy import stats
 
 from benchmr.records import write_record
-from benchmr.report.statistics import compare_pairs, holm
 from benchmr.report.runs_table import collect
+from benchmr.report.statistics import compare_pairs, holm
 from benchmr.report.summary_tables import all_comparisons, compared_axes, summary_keys, summary_markdown
 from report.report_records import make_record
 

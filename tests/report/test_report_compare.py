@@ -13,8 +13,8 @@ from PIL import Image
 from benchmr.report import generate_report
 from benchmr.report.compare import compare_sweeps, comparisons
 from benchmr.report.generate import main
-from benchmr.report.statistics import cliffs_delta
 from benchmr.report.runs_table import collect, record_files
+from benchmr.report.statistics import cliffs_delta
 
 
 @pytest.fixture

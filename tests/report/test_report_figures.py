@@ -36,8 +36,8 @@ from benchmr.report.figures import (
     time_split_table,
 )
 from benchmr.report.figures.common import parameter_label, parameter_unit
-from benchmr.report.statistics import wilson_interval
 from benchmr.report.runs_table import collect, variant_view
+from benchmr.report.statistics import wilson_interval
 from report.report_records import make_record
 
 

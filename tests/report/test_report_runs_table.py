@@ -13,7 +13,6 @@ import pytest
 
 from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, path_record, write_record
 from benchmr.report.figures import step_values
-from benchmr.report.statistics import wilson_interval
 from benchmr.report.runs_table import (
     ReportWarning,
     collect,
@@ -24,6 +23,7 @@ from benchmr.report.runs_table import (
     variant_view,
     write_tables,
 )
+from benchmr.report.statistics import wilson_interval
 from benchmr.report.summary_tables import (
     console_keys,
     console_summary,
@@ -243,13 +243,14 @@ def test_summary_texts(sweep: Path) -> None:
     runs, _ = collect(sweep)
     markdown = summary_markdown(runs)
     # medians with Wilson's interval of the success share (2 of 3: 21-94 %; seed 1 collides), the colliding
-    # share and count, then the paper's mean ± std
-    assert ("| 0.1 | rrt | raw | 3 | 67 [21, 94] | 100 | 100 | 67 | 33 (1) | 2 | 62.50 | 0.250 | 0.50 | 2.10 | 0.030 |"
-            in markdown)
+    # share and count, then the paper's mean ± std; normalized curvature ratio * seed and AOL 0.01 * seed (median
+    # over seeds 2 and 3: 0.25 and 0.025)
+    assert ("| 0.1 | rrt | raw | 3 | 67 [21, 94] | 100 | 100 | 67 | 33 (1) | 2 | 62.50 | 0.250 | 0.25 | 0.025 | 0.50 "
+            "| 2.10 | 0.030 |" in markdown)
     assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 67 | 100 | 0 (0) | 2 | 52.00 |" in markdown
     row = (
-        "| 0.1 | rrt | raw | 3 | 67 | 100 | 100 | 67 | 33 (1) | 62.50 ± 0.71 | 0.250 ± 0.071 | 0.50 ± 0.71 "
-        "| 2.10 ± 0.00 | 0.020 ± 0.010 |"
+        "| 0.1 | rrt | raw | 3 | 67 | 100 | 100 | 67 | 33 (1) | 62.50 ± 0.71 | 0.250 ± 0.071 | 0.25 ± 0.07 "
+        "| 0.025 ± 0.007 | 0.50 ± 0.71 | 2.10 ± 0.00 | 0.020 ± 0.010 |"
     )
     assert row in markdown
     assert (
@@ -261,7 +262,7 @@ def test_summary_texts(sweep: Path) -> None:
     assert (r"0.2 & rrt\_star & raw & $3$ & $67$ & $100$ & $67$ & $100$ & $0 (0)$ & $52.00 \pm 1.41$ & "
             r"$0.200 \pm 0.141$") in latex
     assert r"0.1 & rrt & raw & $3$ & $67 [21, 94]$ & $100$ & $100$ & $67$ & $33 (1)$ & $2$ & $62.50$" in latex
-    assert latex.count(r"\begin{tabular}") == 3
+    assert latex.count(r"\begin{tabular}") == 4  # medians, mean ± std, planners' and raw-vs-smoothed comparisons
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
 

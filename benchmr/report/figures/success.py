@@ -13,8 +13,8 @@ from matplotlib.patches import Patch
 
 from benchmr.metrics.definitions import MetricMapping
 from benchmr.report.figures.common import MAX_FACETS, ReportData, both_true, require_runs
-from benchmr.report.statistics import wilson_interval
 from benchmr.report.runs_table import collided, succeeded, variant_view, varying
+from benchmr.report.statistics import wilson_interval
 
 #: the outcome metrics' shares of the ``success`` figure, with their legend labels
 SUCCESS_MEASURES: Mapping[str, str] = MetricMapping(lambda m: m.label, where=lambda m: m.kind == "outcome")
