@@ -89,11 +89,14 @@ def test_paper_scale_is_one_override_away(name: str) -> None:
         reduced = compose(config_name="config", overrides=[f"+sweep={name}"])
         paper = compose(config_name="config", overrides=[f"+sweep={name}", "experiment.scale=paper"])
     GlobalHydra.instance().clear()
-    assert len(paper.control.seeds) > len(reduced.control.seeds)
+    # the paper's scale is larger in maps, time or seeds (a reduced scale may run more seeds than the paper, so that
+    # its paired tests see the effect at shorter limits: smoothing_vs_optimizing)
+    larger = [len(paper.control.seeds) > len(reduced.control.seeds), paper.time_limit > reduced.time_limit]
     if "width" in reduced.env:  # generated grids grow; fixed worlds (parking, Moving AI) get more seeds and time
         assert paper.env.width >= reduced.env.width
-    else:
-        assert paper.time_limit > reduced.time_limit
+        larger.append(paper.env.width > reduced.env.width)
+    assert any(larger)
+    assert len(paper.control.seeds) >= 5  # every figure of the paper has at least 5 runs per configuration
 
 
 def test_user_sweep_folder_is_found(tmp_path: Path) -> None:
