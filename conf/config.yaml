@@ -59,11 +59,12 @@ hydra:                     # sweeps run on benchmr's workers, one per core (hydr
         benchmr env=random_indoor robot=car planner=rrt_star steer=reeds_shepp time_limit=2 seed=3
         benchmr -m planner=rrt,rrt_star steer=dubins,reeds_shepp control.seeds=[0,1,2]
         benchmr -m +sweep=quickstart            (an experiment file from sweeps/)
+        benchmr -m +sweep=quickstart --dry-run  (its jobs, runs and CPU-hours; nothing runs)
       Records land in outputs/; benchmr-report SWEEP_DIR redraws a sweep's figures (see README.md).
     footer: |
       Run-control keys (not part of a run's identity): control.seeds, control.runs, control.skip_existing,
       control.quiet, control.reuse_process, control.data_dirs, report.figures, show.output,
-      hydra.launcher.n_jobs.
+      hydra.launcher.n_jobs; and an experiment file's claims.
   hydra_logging:
     root:
       level: WARNING       # benchmr prints its own plan and progress lines instead of one line per job
