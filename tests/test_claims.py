@@ -230,3 +230,22 @@ def test_dry_run_counts_a_sweep_with_known_axes_and_runs_nothing(tmp_path: Path)
     assert refused.stderr.strip().splitlines() == [
         "benchmr: sweeps/mine.yaml: claims[0].expected: no such claim key (expected one of id, figure, words, "
         "metric, a, b, within, trend, per, expect, note)"]
+
+
+def test_a_trend_along_a_time_limit_is_ranked_within_each_map(tmp_path: Path) -> None:
+    root = tmp_path / "sweep"
+    for limit in (0.5, 1.0, 2.0):
+        for seed in range(1, 7):  # maps 10 m apart; on each, 0.5 m shorter per doubling of the limit
+            record = make_record("rrt_star", 0.1, seed)
+            record.update(run_id=f"{record['run_id']}-{limit}", status="solved", time_limit=limit)
+            record["config"]["time_limit"] = limit
+            record["metrics"]["raw"].update(found=True, exact=True, collision_free=True,
+                                            path_length=50.0 + 10.0 * seed - {0.5: 0.0, 1.0: 0.5, 2.0: 1.0}[limit])
+            record["metrics"]["smoothed"] = None
+            write_record(record, root / f"time_limit={limit}" / f"seed={seed}")
+    runs, _ = collect(root)
+    claim = {"id": "shorter_with_time", "words": "w", "metric": "path_length", "trend": "time_limit",
+             "expect": "decreasing"}
+    (verdict,) = judge_claims(parse_claims([claim]), runs)
+    assert verdict.test == "Spearman within maps" and verdict.n == 18
+    assert verdict.effect == pytest.approx(-1.0) and verdict.verdict == "reproduced"

@@ -11,7 +11,9 @@ data (refused otherwise by :func:`benchmr.trust.check_claims`, key by key agains
   r), else Mann-Whitney's U (effect: Cliff's delta).
 - **a trend** (``trend``: a numeric run column such as ``env.corridor_radius`` or ``time_limit``): Spearman's rank
   correlation of the metric with it, ``expect: increasing`` or ``decreasing``; with ``per: planner`` one test per
-  value of that column (Fig. 11: "for 5 of 5 planners").
+  value of that column (Fig. 11: "for 5 of 5 planners"). Where the parameter varies on the same maps and seeds (a
+  time limit), the metric is ranked within each map and seed first ("Spearman within maps"), so that the spread
+  between maps does not hide the trend.
 
 Common keys: ``id`` (a short name), ``figure``, ``words`` (the paper's statement), ``metric`` (a metric of
 :mod:`benchmr.metrics.definitions`, or ``success``, ``collision_share``, ``steer_share``: see
@@ -358,18 +360,32 @@ def _trend_tests(claim: Claim, rows: pd.DataFrame) -> list[Verdict]:
     groups = part.groupby(claim.per, sort=True) if claim.per else [("", part)]
     found = []
     for key, group in groups:
-        x = pd.to_numeric(group[claim.trend], errors="coerce").to_numpy(dtype=float)
-        y = group[claim.metric].astype(float).to_numpy()
-        ok = ~np.isnan(x) & ~np.isnan(y)
-        x, y = x[ok], _finite_for_ranks(y[ok]) if ok.any() else y[ok]
+        values = group.assign(_x=pd.to_numeric(group[claim.trend], errors="coerce"),
+                              _y=group[claim.metric].astype(float)).dropna(subset=["_x", "_y"])
         label = f"{claim.per}={key}" if claim.per else ""
+        test = "Spearman"
+        if _blocked(values):  # the parameter varies on the same maps (a time limit): ranks within each map and seed
+            values = values.assign(_y=values.groupby(["scenario_id", "seed"])["_y"].rank())
+            test = "Spearman within maps"
+        x = values["_x"].to_numpy(dtype=float)
+        y = _finite_for_ranks(values["_y"].to_numpy(dtype=float)) if len(values) else np.array([])
         if len(x) < 3 or len(np.unique(x)) < 2 or len(np.unique(y)) < 2:
-            found.append(Verdict(claim, label, len(x), "Spearman", math.nan, "ρ", math.nan,
+            found.append(Verdict(claim, label, len(x), test, math.nan, "ρ", math.nan,
                                  why="fewer than 3 values, or a constant parameter or metric"))
             continue
         result = stats.spearmanr(x, y)
-        found.append(Verdict(claim, label, len(x), "Spearman", float(result.statistic), "ρ", float(result.pvalue)))
+        found.append(Verdict(claim, label, len(x), test, float(result.statistic), "ρ", float(result.pvalue)))
     return found
+
+
+def _blocked(values: pd.DataFrame) -> bool:
+    """Whether a trend's runs pair up on scenario and seed: most maps and seeds were run at 2 or more values of
+    the parameter (a time limit; not a corridor width, which makes other maps). Then the metric is ranked within
+    each map and seed before Spearman's test, so that differences between maps do not hide the trend."""
+    if len(values) == 0:
+        return False
+    counts = values.groupby(["scenario_id", "seed"])["_x"].nunique()
+    return bool((counts >= 2).mean() >= 0.5)
 
 
 def judge_claims(claims: Sequence[Claim], runs: pd.DataFrame, alpha: float = ALPHA) -> list[Verdict]:
@@ -395,7 +411,7 @@ def _judged(test: Verdict, p_holm: float, level: float, alpha: float) -> Verdict
     claim = test.claim
     if test.effect_name == "ρ":
         detectable = detectable_trend(test.n, level)
-    elif test.test.startswith("Wilcoxon") or test.test.startswith("signed-rank"):
+    elif test.test.startswith(("Wilcoxon", "signed-rank")):
         detectable = detectable_paired(test.n, level)
     elif test.test == "Mann-Whitney U":
         detectable = detectable_unpaired(*test.sizes, level)

@@ -249,7 +249,7 @@ def _claims(root: Path, collection: Collection, folder: Path, written: list[Path
     verdicts = judge_claims(claims, collection.runs) if claims else []
     written += write_claims(verdicts, folder, source)
     if verdicts:
-        say(f"tested {len(claims)} claims: " + ", ".join(
+        say(f"tested {len(claims)} claims ({len(verdicts)} tests): " + ", ".join(
             f"{sum(v.verdict == name for v in verdicts)} {name}" for name in VERDICTS))
     return claims_markdown(verdicts, source)
 
