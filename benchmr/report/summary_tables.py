@@ -422,10 +422,12 @@ def all_trends(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[Tre
         for metric in [SUCCESS, *SUMMARY_METRICS]:
             part: list[Trend] = []
             for key, group in rows.groupby(within, sort=True, dropna=False) if within else [((), rows)]:
-                x = pd.to_numeric(group[axis], errors="coerce").to_numpy(dtype=float)
-                y = group[metric].astype(float).to_numpy()
-                ok = ~(pd.isna(x) | pd.isna(y))
-                x, y = x[ok], y[ok]
+                values = group.assign(_x=pd.to_numeric(group[axis], errors="coerce"),
+                                      _y=group[metric].astype(float)).dropna(subset=["_x", "_y"])
+                if len(values) and bool((values.groupby(["scenario_id", "seed"])["_x"].nunique() >= 2).mean() >= 0.5):
+                    values = values.assign(_y=values.groupby(["scenario_id", "seed"])["_y"].rank())  # within maps
+                x = values["_x"].to_numpy(dtype=float)
+                y = values["_y"].to_numpy(dtype=float)
                 y = statistics._rankable(y, y)[0] if len(y) else y
                 label = tuple(str(k) for k in (key if isinstance(key, tuple) else (key,)))
                 if len(x) < 3 or len(set(x)) < 2 or len(set(y)) < 2:
@@ -440,8 +442,10 @@ def all_trends(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[Tre
 
 TREND_CAPTION = (
     "Spearman's rank correlation ρ of each metric with the swept parameter, within each group (n runs; success: "
-    "each run 1 or 0; path metrics over successful paths; planning time censored at the limit); p adjusted with "
-    "Holm's method over the groups of one metric and parameter. ρ > 0: the metric grows with the parameter."
+    "each run 1 or 0; path metrics over successful paths; planning time censored at the limit; where the "
+    "parameter varies on the same maps and seeds, such as a time limit, the metric ranked within each); p "
+    "adjusted with Holm's method over the groups of one metric and parameter. ρ > 0: the metric grows with the "
+    "parameter."
 )
 
 
