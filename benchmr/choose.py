@@ -350,7 +350,7 @@ def result_rows(sweep_dir: Path) -> Any:
     with ``first_time``: the first solution's time, else the planning time."""
     import pandas as pd
 
-    from benchmr.report.table import collect, succeeded
+    from benchmr.report.runs_table import collect, succeeded
 
     if not sweep_dir.is_dir() or next(sweep_dir.rglob("record.json"), None) is None:
         return pd.DataFrame()  # the budget ended before the first record

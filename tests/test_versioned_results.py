@@ -111,7 +111,7 @@ def test_report_of_the_old_layout_and_of_versions(tmp_path: Path) -> None:
     chosen, line = sweep_folder(tmp_path)
     assert chosen == tmp_path / "v10"
     assert line is not None and "v2, v9" in line
-    from benchmr.report.table import record_files
+    from benchmr.report.runs_table import record_files
 
     (tmp_path / "v9" / "job").mkdir()
     (tmp_path / "v9" / "job" / "record.json").write_text("{}")

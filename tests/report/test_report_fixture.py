@@ -11,8 +11,8 @@ import pytest
 
 from benchmr.records import METRIC_BLOCK
 from benchmr.report import generate_report
-from benchmr.report.table import collect, record_files
-from benchmr.report.tables import summary_keys, summary_latex, summary_markdown
+from benchmr.report.runs_table import collect, record_files
+from benchmr.report.summary_tables import summary_keys, summary_latex, summary_markdown
 
 FIXTURE = Path(__file__).resolve().parents[1] / "data" / "records"
 
@@ -83,7 +83,7 @@ def test_summary_has_a_block_per_environment(tables: tuple[pd.DataFrame, pd.Data
     # the obstacle ratio is swept on random_outdoor (berlin has none: "–")
     assert summary_keys(runs) == ["env", "env.obstacle_ratio", "planner", "steer", "smoother", "variant"]
     lines = summary_markdown(runs).splitlines()
-    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 12) + " |"
+    assert lines[1] == "| " + " | ".join([":---"] * 6 + ["---:"] * 14) + " |"  # + normalized curvature, AOL
     table = lines[: lines.index("")]
     envs = [line.split(" | ")[0].removeprefix("| ") for line in table[2:]]
     assert envs == ["berlin_0_256"] * 2 + ["random_outdoor"] * 8  # berlin: no smoother; outdoor: raw and smoothed

@@ -15,7 +15,7 @@ from matplotlib.transforms import Bbox
 from benchmr.records import write_record
 from benchmr.report.figures import COLUMN_WIDTHS, FIGURES, FigureSkipped, ReportData, save_figure
 from benchmr.report.figures.fitting import fit_texts
-from benchmr.report.table import collect
+from benchmr.report.runs_table import collect
 from report.report_records import SEEDS, make_record, write_sweep
 
 

@@ -21,7 +21,7 @@ from scipy import stats
 
 from benchmr.report.figures.common import FigureSkipped, ReportData, planner_colours
 from benchmr.report.statistics import wilson_interval
-from benchmr.report.table import DIFFICULTY_COLUMNS, counted, succeeded, variant_view
+from benchmr.report.runs_table import DIFFICULTY_COLUMNS, counted, succeeded, variant_view
 
 #: the measures, their axis labels and units
 MEASURE_LABELS = {"ratio": "route length / straight line", "clearance": "narrowest clearance (m)",

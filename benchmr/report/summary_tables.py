@@ -2,7 +2,7 @@
 varies them), with intervals and tests (:mod:`benchmr.report.statistics`).
 
 Which runs count: every run whose status is not invalid_scenario or error. Success is an exact, collision-free
-path (found, within the goal tolerance and passing the dense re-check: :func:`benchmr.report.table.succeeded`);
+path (found, within the goal tolerance and passing the dense re-check: :func:`benchmr.report.runs_table.succeeded`);
 its share gets Wilson's 95 % interval, and the share of colliding paths (exact but failing the re-check) is shown
 beside it. Quality metrics are taken over the successful paths only (an approximate path that stops short of the
 goal would look short, a colliding one that cuts through a wall too: their quality is missing, never pooled);
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import cast
 
 import pandas as pd
@@ -28,7 +28,7 @@ import pandas as pd
 from benchmr.metrics.definitions import Metric, MetricMapping
 from benchmr.metrics.definitions import metric as metric_definition
 from benchmr.report import statistics
-from benchmr.report.table import collided, counted, planner_choices, succeeded, swept_axes, variant_view, varying
+from benchmr.report.runs_table import collided, counted, planner_choices, succeeded, swept_axes, variant_view, varying
 
 #: the summary's metric columns: the metrics shown in the "summary" view, by name (heading: the label, with the
 #: metric's decimals; effort metrics over all the runs that count, the others over the exact paths)
@@ -42,19 +42,19 @@ CENSORED_METRIC = "planning_time"
 def summary_keys(runs: pd.DataFrame) -> list[str]:
     """The grouping of the summary: the environment where it varies (as the paper's tables, one block per
     environment: path lengths of different maps do not pool), the swept parameters
-    (:func:`benchmr.report.table.swept_axes`), the planner, then steer, smoother, objective and the planner's
+    (:func:`benchmr.report.runs_table.swept_axes`), the planner, then steer, smoother, objective and the planner's
     categorical parameters (its sampler) where they vary, then the path variant where smoothers ran."""
     rows = counted(runs)
     keys = (["env"] if varying(rows, "env") else []) + swept_axes(rows) + ["planner"]
     keys += [c for c in ("steer", "smoother", "objective") if varying(rows, c)] + planner_choices(rows)
     if (rows["variant"] == "smoothed").any():
         keys.append("variant")
-    return keys
+    return list(dict.fromkeys(keys))  # a sampler is both a swept axis and a planner choice: once
 
 
 def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
     """The counted runs as rows of the raw variant and, with ``smoothed``, also of the smoothed one (see
-    :func:`benchmr.report.table.variant_view`); the smoothed planning time includes the smoothing time (s)."""
+    :func:`benchmr.report.runs_table.variant_view`); the smoothed planning time includes the smoothing time (s)."""
     frames = []
     for variant in ["raw", "smoothed"] if smoothed else ["raw"]:
         view = variant_view(runs, variant)
@@ -68,7 +68,7 @@ def variant_rows(runs: pd.DataFrame, smoothed: bool) -> pd.DataFrame:
 def statistic_rows(runs: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
     """The rows the statistics are taken over: the counted runs (raw and, where ``keys`` has ``variant``,
     smoothed), each summary metric as a float; quality metrics NaN where the path is not a success
-    (:func:`benchmr.report.table.succeeded`), the planning time +inf (censored) where the run did not succeed."""
+    (:func:`benchmr.report.runs_table.succeeded`), the planning time +inf (censored) where the run did not succeed."""
     rows = variant_rows(runs, smoothed="variant" in keys).copy()
     exact = succeeded(rows)
     for metric, definition in SUMMARY_METRICS.items():
@@ -228,8 +228,9 @@ def comparison_groups(keys: Sequence[str]) -> list[str]:
 
 
 #: the summary keys whose values are compared within a planner when the sweep varies them (besides the planner's
-#: categorical parameters, ``planner.<key>``)
-COMPARED_AXES = ("objective", "smoother")
+#: categorical parameters, ``planner.<key>``): objectives, smoothers (their smoothed paths), steer functions, and
+#: the path variant (a run's smoothed path against its own raw path: paired on the run)
+COMPARED_AXES = ("objective", "smoother", "steer", "variant")
 
 
 def compared_axes(keys: Sequence[str]) -> list[tuple[str, list[str]]]:
@@ -257,8 +258,16 @@ def all_comparisons(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> lis
 
 
 def _axis_label(by: str) -> str:
-    """How a compared axis names its values in sentences: ``sampler`` for ``planner.sampler``."""
-    return by.removeprefix("planner.")
+    """How a compared axis names its values in sentences: ``sampler`` for ``planner.sampler``, ``path`` for the
+    variant (raw, smoothed)."""
+    return "path" if by == "variant" else by.removeprefix("planner.")
+
+
+def _value_name(by: str, value: str) -> str:
+    """A compared value in a sentence: the planner's name, ``the smoothed path``, ``steer dubins``."""
+    if by == "planner":
+        return value
+    return f"the {value} path" if by == "variant" else f"{_axis_label(by)} {value}"
 
 
 def friedman_groups(keys: Sequence[str]) -> list[str]:
@@ -308,7 +317,7 @@ def significance_statements(comparisons: Sequence[statistics.Comparison], keys: 
             continue
         definition = metric_definition(c.metric)
         better = definition.lower_is_better is not False
-        named = {c.a: c.a, c.b: c.b} if c.by == "planner" else {v: f"{_axis_label(c.by)} {v}" for v in (c.a, c.b)}
+        named = {v: _value_name(c.by, v) for v in (c.a, c.b)}
         median = {named[c.a]: c.median_a, named[c.b]: c.median_b}
         lower, higher = (named[c.a], named[c.b]) if c.delta < 0 else (named[c.b], named[c.a])
         unit = "" if definition.unit in ("1", "count") else f" {definition.unit}"
@@ -367,6 +376,93 @@ COMPARISON_CAPTION = (
 )
 
 
+@dataclass(frozen=True)
+class Trend:
+    """Spearman's rank correlation of a metric with a swept numeric parameter (``axis``: ``time_limit``, an
+    ``env.<key>``) within one group (``group``: values of ``group_keys``); ``p_holm`` over the trends of one
+    metric. ``success`` is the share of successful runs (each run 0 or 1)."""
+
+    metric: str
+    axis: str
+    group: tuple[str, ...]
+    group_keys: tuple[str, ...]
+    n: int
+    rho: float
+    p: float
+    p_holm: float = math.nan
+
+
+#: the metric of a trend that is a run's success (1) or not (0), beside the summary metrics
+SUCCESS = "success"
+
+
+def trend_axes(runs: pd.DataFrame, keys: Sequence[str]) -> list[str]:
+    """The numeric swept parameters among the summary ``keys`` (time limit, environment parameters that are
+    physical quantities): each gets a trend test per group of the other keys."""
+    from benchmr.report.runs_table import physical_parameters
+
+    quantities, _ = physical_parameters(counted(runs))
+    return [k for k in keys if k == "time_limit" or k in quantities]
+
+
+def all_trends(runs: pd.DataFrame, rows: pd.DataFrame | None = None) -> list[Trend]:
+    """Every trend (:class:`Trend`) of the success and the summary metrics along each :func:`trend_axes` axis,
+    within each group of the other summary keys (the planner among them), Holm-adjusted per metric and axis."""
+    from scipy import stats as scipy_stats
+
+    keys = summary_keys(runs)
+    axes = trend_axes(runs, keys)
+    if not axes:
+        return []
+    rows = statistic_rows(runs, keys) if rows is None else rows
+    rows = rows.assign(**{SUCCESS: succeeded(rows).astype(float)})
+    found: list[Trend] = []
+    for axis in axes:
+        within = [k for k in keys if k != axis]
+        for metric in [SUCCESS, *SUMMARY_METRICS]:
+            part: list[Trend] = []
+            for key, group in rows.groupby(within, sort=True, dropna=False) if within else [((), rows)]:
+                values = group.assign(_x=pd.to_numeric(group[axis], errors="coerce"),
+                                      _y=group[metric].astype(float)).dropna(subset=["_x", "_y"])
+                if len(values) and bool((values.groupby(["scenario_id", "seed"])["_x"].nunique() >= 2).mean() >= 0.5):
+                    values = values.assign(_y=values.groupby(["scenario_id", "seed"])["_y"].rank())  # within maps
+                x = values["_x"].to_numpy(dtype=float)
+                y = values["_y"].to_numpy(dtype=float)
+                y = statistics._rankable(y, y)[0] if len(y) else y
+                label = tuple(str(k) for k in (key if isinstance(key, tuple) else (key,)))
+                if len(x) < 3 or len(set(x)) < 2 or len(set(y)) < 2:
+                    continue
+                result = scipy_stats.spearmanr(x, y)
+                part.append(Trend(metric, axis, label, tuple(within), len(x), float(result.statistic),
+                                  float(result.pvalue)))
+            adjusted = statistics.holm([tr.p for tr in part])
+            found += [Trend(**{**tr.__dict__, "p_holm": q}) for tr, q in zip(part, adjusted, strict=True)]
+    return found
+
+
+TREND_CAPTION = (
+    "Spearman's rank correlation ρ of each metric with the swept parameter, within each group (n runs; success: "
+    "each run 1 or 0; path metrics over successful paths; planning time censored at the limit; where the "
+    "parameter varies on the same maps and seeds, such as a time limit, the metric ranked within each); p "
+    "adjusted with Holm's method over the groups of one metric and parameter. ρ > 0: the metric grows with the "
+    "parameter."
+)
+
+
+def _trend_markdown(trends: Sequence[Trend]) -> list[str]:
+    lines: list[str] = []
+    for axis in dict.fromkeys(tr.axis for tr in trends):
+        block = [tr for tr in trends if tr.axis == axis]
+        within = list(block[0].group_keys)
+        lines += ["", f"#### Trends along {axis} (Spearman)", ""]
+        headings = [*within, "metric", "n", "ρ", "p", "p (Holm)"]
+        cells = [[*tr.group, tr.metric if tr.metric == SUCCESS else metric_definition(tr.metric).label, str(tr.n),
+                  f"{tr.rho:+.2f}", _p_text(tr.p), _p_text(tr.p_holm)] for tr in block]
+        lines += _markdown_table(headings, cells, len(within) + 1)
+        lines += ["", TREND_CAPTION]
+    return lines
+
+
 @dataclass
 class SummaryNumbers:
     """Everything the summary shows, computed once for its Markdown and LaTeX forms."""
@@ -375,11 +471,13 @@ class SummaryNumbers:
     stats: pd.DataFrame
     comparisons: list[statistics.Comparison]
     friedman: list[tuple[dict[str, object], statistics.FriedmanResult]]
+    trends: list[Trend] = field(default_factory=list)
 
     @classmethod
     def of(cls, runs: pd.DataFrame) -> SummaryNumbers:
         rows = statistic_rows(runs, summary_keys(runs))  # computed once for the tests of both
-        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs, rows), all_friedman(runs, rows))
+        return cls(summary_keys(runs), summary_statistics(runs), all_comparisons(runs, rows), all_friedman(runs, rows),
+                   all_trends(runs, rows))
 
 
 def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) -> str:
@@ -401,6 +499,7 @@ def summary_markdown(runs: pd.DataFrame, numbers: SummaryNumbers | None = None) 
         lines += ["", f"#### {title}", ""]
         lines += _markdown_table(headings, _comparison_rows(block), len(within) + 2)
         lines += ["", COMPARISON_CAPTION]
+    lines += _trend_markdown(numbers.trends)
     lines += _friedman_markdown(numbers.friedman)
     return "\n".join(lines) + "\n"
 

@@ -13,8 +13,7 @@ import pytest
 
 from benchmr.records import METRIC_BLOCK, RecordError, empty_metrics, path_record, write_record
 from benchmr.report.figures import step_values
-from benchmr.report.statistics import wilson_interval
-from benchmr.report.table import (
+from benchmr.report.runs_table import (
     ReportWarning,
     collect,
     collect_records,
@@ -24,7 +23,8 @@ from benchmr.report.table import (
     variant_view,
     write_tables,
 )
-from benchmr.report.tables import (
+from benchmr.report.statistics import wilson_interval
+from benchmr.report.summary_tables import (
     console_keys,
     console_summary,
     latex_escape,
@@ -243,13 +243,14 @@ def test_summary_texts(sweep: Path) -> None:
     runs, _ = collect(sweep)
     markdown = summary_markdown(runs)
     # medians with Wilson's interval of the success share (2 of 3: 21-94 %; seed 1 collides), the colliding
-    # share and count, then the paper's mean ± std
-    assert ("| 0.1 | rrt | raw | 3 | 67 [21, 94] | 100 | 100 | 67 | 33 (1) | 2 | 62.50 | 0.250 | 0.50 | 2.10 | 0.030 |"
-            in markdown)
+    # share and count, then the paper's mean ± std; normalized curvature ratio * seed and AOL 0.01 * seed (median
+    # over seeds 2 and 3: 0.25 and 0.025)
+    assert ("| 0.1 | rrt | raw | 3 | 67 [21, 94] | 100 | 100 | 67 | 33 (1) | 2 | 62.50 | 0.250 | 0.25 | 0.025 | 0.50 "
+            "| 2.10 | 0.030 |" in markdown)
     assert "| 0.2 | rrt_star | raw | 3 | 67 [21, 94] | 100 | 67 | 100 | 0 (0) | 2 | 52.00 |" in markdown
     row = (
-        "| 0.1 | rrt | raw | 3 | 67 | 100 | 100 | 67 | 33 (1) | 62.50 ± 0.71 | 0.250 ± 0.071 | 0.50 ± 0.71 "
-        "| 2.10 ± 0.00 | 0.020 ± 0.010 |"
+        "| 0.1 | rrt | raw | 3 | 67 | 100 | 100 | 67 | 33 (1) | 62.50 ± 0.71 | 0.250 ± 0.071 | 0.25 ± 0.07 "
+        "| 0.025 ± 0.007 | 0.50 ± 0.71 | 2.10 ± 0.00 | 0.020 ± 0.010 |"
     )
     assert row in markdown
     assert (
@@ -261,7 +262,7 @@ def test_summary_texts(sweep: Path) -> None:
     assert (r"0.2 & rrt\_star & raw & $3$ & $67$ & $100$ & $67$ & $100$ & $0 (0)$ & $52.00 \pm 1.41$ & "
             r"$0.200 \pm 0.141$") in latex
     assert r"0.1 & rrt & raw & $3$ & $67 [21, 94]$ & $100$ & $100$ & $67$ & $33 (1)$ & $2$ & $62.50$" in latex
-    assert latex.count(r"\begin{tabular}") == 3
+    assert latex.count(r"\begin{tabular}") == 4  # medians, mean ± std, planners' and raw-vs-smoothed comparisons
     assert latex_escape("a_b & 50%") == r"a\_b \& 50\%"
 
 
@@ -340,7 +341,7 @@ def test_a_run_that_never_started_is_kept_but_not_counted(sweep: Path) -> None:
 
 
 def test_reading_in_parallel_processes_gives_the_same_tables(sweep: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import benchmr.report.table as table
+    import benchmr.report.runs_table as table
 
     serial = collect_records(sweep)
     monkeypatch.setattr(table, "PARALLEL_READ_MIN", 1)
@@ -357,7 +358,7 @@ def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
 ) -> None:
     import json as json_module
 
-    import benchmr.report.table as table
+    import benchmr.report.runs_table as table
 
     collect_records(sweep)
     assert not (sweep / table.CACHE_FOLDER).exists()  # not a sweep folder Hydra made: nothing written into it
@@ -388,7 +389,7 @@ def test_the_cache_gives_the_same_tables_and_rereads_changed_files(
 def test_a_run_held_twice_is_counted_once_with_a_warning(tmp_path: Path) -> None:
     import shutil
 
-    from benchmr.report.table import ReportWarning, collect_records
+    from benchmr.report.runs_table import ReportWarning, collect_records
     from report.report_records import write_sweep
 
     sweep = write_sweep(tmp_path / "sweep")
