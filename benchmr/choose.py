@@ -346,24 +346,26 @@ class Candidate:
 
 
 def result_rows(sweep_dir: Path) -> Any:
-    """The report's runs table of the sweep, one row per run and candidate (the smoothed variant for a smoother),
-    with ``first_time``: the first solution's time, else the planning time."""
+    """The report's runs table of the sweep, one row per counted run and candidate: the raw path of a run without
+    a smoother, the smoothed path of one with a smoother (a run whose planner found nothing to smooth counts as a
+    failure of its candidate, :func:`variant_view`), with ``first_time``: the first solution's time, else the
+    planning time."""
     import pandas as pd
 
-    from benchmr.report.runs_table import collect, succeeded
+    from benchmr.report.runs_table import NO_SMOOTHER, collect, succeeded, variant_view
 
     if not sweep_dir.is_dir() or next(sweep_dir.rglob("record.json"), None) is None:
         return pd.DataFrame()  # the budget ended before the first record
     runs, _ = collect(sweep_dir)
     if runs.empty:
         return runs
-    smoothed = runs["smoother"].fillna("none") != "none"
-    rows = runs[(smoothed & (runs["variant"] == "smoothed")) | (~smoothed & (runs["variant"] == "raw"))].copy()
-    rows["smoother"] = rows["smoother"].fillna("none")
+    raw = variant_view(runs, "raw")
+    rows = pd.concat([raw[raw["smoother"].fillna(NO_SMOOTHER) == NO_SMOOTHER], variant_view(runs, "smoothed")],
+                     ignore_index=True)
+    rows["smoother"] = rows["smoother"].fillna(NO_SMOOTHER)
     rows["first_time"] = rows["first_solution_time"].where(rows["first_solution_time"].notna(),
                                                             rows["planning_time"])
     rows["success"] = succeeded(rows).astype(bool)
-    rows = rows[~rows["status"].isin(("error", "invalid_scenario"))]
     return pd.DataFrame(rows)
 
 

@@ -20,8 +20,8 @@ from matplotlib.figure import Figure
 from scipy import stats
 
 from benchmr.report.figures.common import FigureSkipped, ReportData, planner_colours
-from benchmr.report.statistics import wilson_interval
 from benchmr.report.runs_table import DIFFICULTY_COLUMNS, counted, succeeded, variant_view
+from benchmr.report.statistics import wilson_interval
 
 #: the measures, their axis labels and units
 MEASURE_LABELS = {"ratio": "route length / straight line", "clearance": "narrowest clearance (m)",
