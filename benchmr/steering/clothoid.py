@@ -48,8 +48,8 @@ _GL_W = np.array([0.0666713443086881, 0.1494513491505806, 0.2190863625159820, 0.
 
 # Word encoding: WORDS[w, e] = (kind, side, direction, start curvature kind, end curvature kind, fixed deflection)
 # kind 0 none, 1 turn, 2 straight; side +1 left / -1 right; direction +1 forward / -1 reverse; curvature kind
-# 0 (curvature 0 at that end: a clothoid) or 1 (full curvature: on the arc, at a cusp); fixed deflection in rad,
-# or -1 when free.
+# 0 (curvature 0 at that end: a clothoid), 1 (full curvature: on the arc, at a cusp) or 2 (full curvature at the
+# start or goal of the path, HC's end curvature ±κ); fixed deflection in rad, or -1 when free.
 E_KIND, E_SIDE, E_DIR, E_KS, E_KE, E_FIXED = 0, 1, 2, 3, 4, 5
 NONE, TURN, STRAIGHT = 0, 1, 2
 MAX_ELEMENTS = 5
@@ -58,11 +58,11 @@ SHARED = -2.0
 #: what :func:`solve_word` returns when the word has no solution for either root
 NO_ROOT = -1.0
 #: grid (intervals over [0, π]) on which the CCCC words' middle deflection is bracketed
-CCCC_GRID = 12
+CCCC_GRID = 48
 
-# params layout shared by the CC and HC kernels
-P_KAPPA, P_SIGMA, P_XO, P_YO, P_RADIUS, P_DMIN, P_CLOTHOID = 0, 1, 2, 3, 4, 5, 6
-PARAM_COUNT = 7
+# params layout shared by the CC and HC kernels; P_HYBRID 1 lets a CC turn reverse on its arc (HC only)
+P_KAPPA, P_SIGMA, P_XO, P_YO, P_RADIUS, P_DMIN, P_CLOTHOID, P_HYBRID = 0, 1, 2, 3, 4, 5, 6, 7
+PARAM_COUNT = 8
 
 
 @njit(cache=True)
@@ -86,15 +86,16 @@ def clothoid_xy(sigma: float, s: float) -> tuple:
     return 0.5 * h * x, 0.5 * h * y
 
 
-def cc_params(kappa: float, sigma: float, words: np.ndarray) -> np.ndarray:
+def cc_params(kappa: float, sigma: float, words: np.ndarray, hybrid: bool = False) -> np.ndarray:
     """The kernel parameters for maximum curvature ``kappa`` (1/m) and maximum sharpness ``sigma`` (1/m²), with
-    the word table appended (so that one set of compiled kernels serves every family)."""
+    the word table appended (so that one set of compiled kernels serves every family); ``hybrid``: a CC turn of
+    deflection above δ_min + π may reverse on its arc (c|A|c, see :func:`reverses_on_arc`)."""
     length = kappa / sigma
     xc, yc = clothoid_xy(sigma, length)
     theta = 0.5 * kappa * length
     radius = 1.0 / kappa
     x_o, y_o = xc - radius * math.sin(theta), yc + radius * math.cos(theta)
-    head = np.array([kappa, sigma, x_o, y_o, radius, kappa * kappa / sigma, length])
+    head = np.array([kappa, sigma, x_o, y_o, radius, kappa * kappa / sigma, length, 1.0 if hybrid else 0.0])
     return np.concatenate([head, np.ascontiguousarray(words, dtype=np.float64).reshape(-1)])
 
 
@@ -169,11 +170,37 @@ def elementary_sharpness(delta: float, params: np.ndarray) -> float:
 
 
 @njit(cache=True)
+def _arc_back(delta: float, ks: float, ke: float, params: np.ndarray) -> float:
+    """The deflection (rad) of the arc driven back in the turn's c|A|c form (see :func:`reverses_on_arc`)."""
+    clothoids = (1.0 if ks == 0.0 else 0.0) + (1.0 if ke == 0.0 else 0.0)
+    turned = 0.5 * clothoids * params[P_DMIN]
+    return turned - delta if delta < turned else TWO_PI - delta + turned
+
+
+@njit(cache=True)
+def reverses_on_arc(delta: float, ks: float, ke: float, params: np.ndarray) -> bool:
+    """Whether a turn of deflection ``delta`` (rad) is shorter as c|A|c: its clothoid(s) driven forward, the arc
+    between them driven back (a cusp at full curvature on each side of it), on the same circle with the same ends.
+    Only in HC paths (curvature continuous between cusps), for turns whose ends are each a clothoid (curvature 0)
+    or the path's start/goal at full curvature (kind 2): a turn with two clothoids when δ > δ_min + π, one with
+    one clothoid when δ is below that clothoid's deflection δ_min/2 (then the forward turn does not exist) or
+    above δ_min/2 + π."""
+    if params[P_HYBRID] == 0.0 or ks == 1.0 or ke == 1.0 or (ks == 2.0 and ke == 2.0):
+        return False
+    if ks == 0.0 and ke == 0.0:
+        return delta > params[P_DMIN] + math.pi
+    half = 0.5 * params[P_DMIN]
+    return delta < half or delta > half + math.pi
+
+
+@njit(cache=True)
 def turn_length(delta: float, ks: float, ke: float, params: np.ndarray) -> float:
     """Length (m) of a turn of deflection ``delta`` (rad) with curvature kinds ``ks``/``ke`` at its ends (0: zero
     curvature, 1: full); ``inf`` when an HC turn is too short for its clothoid."""
     kappa, sigma = params[P_KAPPA], params[P_SIGMA]
-    clothoids = (1.0 - ks) + (1.0 - ke)
+    clothoids = (1.0 if ks == 0.0 else 0.0) + (1.0 if ke == 0.0 else 0.0)
+    if reverses_on_arc(delta, ks, ke, params):
+        return clothoids * params[P_CLOTHOID] + _arc_back(delta, ks, ke, params) / kappa
     if clothoids == 2.0 and delta < params[P_DMIN]:
         if delta <= 0.0:
             return 2.0 * params[P_XO]
@@ -428,9 +455,12 @@ def solved_path(a: np.ndarray, b: np.ndarray, words: np.ndarray, params: np.ndar
         n += 1
     rows = np.zeros((n, ROW))
     x, y, yaw = a[0], a[1], a[2]
+    split = False
     for e in range(n):
         el = word[e]
         row = rows[e]
+        if el[E_KIND] == TURN and reverses_on_arc(values[e], el[E_KS], el[E_KE], params):
+            split = True
         row[R_KIND], row[R_SIDE], row[R_DIR], row[R_KS], row[R_KE] = el[0], el[1], el[2], el[3], el[4]
         row[R_VALUE] = values[e]
         row[R_SX], row[R_SY], row[R_SYAW] = x, y, yaw
@@ -453,7 +483,57 @@ def solved_path(a: np.ndarray, b: np.ndarray, words: np.ndarray, params: np.ndar
                 dx, dy = _rot(yaw, ev[0], ev[1])
                 x, y = ox - dx, oy - dy
         row[R_EX], row[R_EY], row[R_EYAW] = x, y, yaw
+    if split:
+        return _split_reversals(rows, params)
     return rows
+
+
+@njit(cache=True)
+def _split_reversals(rows: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """``rows`` with each c|A|c turn (:func:`reverses_on_arc`) as its three rows: clothoid up to the first cusp,
+    the arc driven back, clothoid down from the second cusp (all on the turn's circle)."""
+    count = 0
+    for e in range(rows.shape[0]):
+        r = rows[e]
+        if r[R_KIND] == TURN and reverses_on_arc(r[R_VALUE], r[R_KS], r[R_KE], params):
+            count += 1 + (r[R_KS] == 0.0) + (r[R_KE] == 0.0)
+        else:
+            count += 1
+    out = np.zeros((count, ROW))
+    i = 0
+    half, kappa, sigma = 0.5 * params[P_DMIN], params[P_KAPPA], params[P_SIGMA]
+    for e in range(rows.shape[0]):
+        r = rows[e]
+        if not (r[R_KIND] == TURN and reverses_on_arc(r[R_VALUE], r[R_KS], r[R_KE], params)):
+            out[i] = r
+            i += 1
+            continue
+        side, direction = r[R_SIDE], r[R_DIR]
+        back = _arc_back(r[R_VALUE], r[R_KS], r[R_KE], params)
+        x1, y1, yaw1 = r[R_SX], r[R_SY], r[R_SYAW]
+        if r[R_KS] == 0.0:  # clothoid up, forward
+            out[i] = r
+            up = out[i]
+            x1, y1, yaw1, _ = _clothoid_pose(x1, y1, yaw1, side, direction, sigma, params[P_CLOTHOID])
+            up[R_KE], up[R_VALUE], up[R_LEN], up[R_ELEM] = 1.0, half, params[P_CLOTHOID], 0.0
+            up[R_EX], up[R_EY], up[R_EYAW] = x1, y1, yaw1
+            i += 1
+        yaw2 = yaw1 - side * direction * back
+        dx, dy = _rot(yaw2, 0.0, side * params[P_RADIUS])
+        x2, y2 = r[R_OX] - dx, r[R_OY] - dy
+        out[i] = r
+        arc = out[i]
+        arc[R_KS], arc[R_KE], arc[R_DIR], arc[R_VALUE], arc[R_LEN] = 1.0, 1.0, -direction, back, back / kappa
+        arc[R_SX], arc[R_SY], arc[R_SYAW], arc[R_ELEM] = x1, y1, yaw1, 0.0
+        if r[R_KE] == 0.0:  # clothoid down, forward
+            arc[R_EX], arc[R_EY], arc[R_EYAW] = x2, y2, yaw2
+            i += 1
+            out[i] = r
+            down = out[i]
+            down[R_KS], down[R_VALUE], down[R_LEN], down[R_ELEM] = 1.0, half, params[P_CLOTHOID], 0.0
+            down[R_SX], down[R_SY], down[R_SYAW] = x2, y2, yaw2
+        i += 1
+    return out
 
 
 @njit(cache=True)
@@ -614,13 +694,20 @@ def _turn(side: int, direction: int, fixed: float = -1.0, ks: int = 0, ke: int =
     return (TURN, side, direction, ks, ke, fixed)
 
 
-def reeds_shepp_words(hybrid: bool) -> np.ndarray:
-    """Reeds and Shepp's word families with CC turns (``hybrid``: HC turns at cusps, at full curvature).
+def reeds_shepp_words(hybrid: bool, start_curvature: int = 0, goal_curvature: int = 0) -> np.ndarray:
+    """Reeds and Shepp's word families with CC turns (``hybrid``: HC turns at cusps, at full curvature), as the
+    ``steering_functions`` library searches them (Fraichard & Scheuer 2004; Banzhaf et al. 2017).
 
     CSC in both directions (8 words), CCC with every direction pattern (16: cusps anywhere), C|CC|C and CC|CC
     with equal middle deflections (8, solved numerically in that one unknown), C|C(π/2)SC and its reverse
-    CS C(π/2)|C (16), C|C(π/2)SC(π/2)|C (4).
+    CS C(π/2)|C (16), C|C(π/2)SC(π/2)|C (8: inner and outer tangents), and the cusp beside a straight: C|SC, CS|C and C|S|C (24).
+
+    ``start_curvature``/``goal_curvature`` (0, +1 or −1, HC only): the curvature at start/goal, 0 or ±κ. At ±κ
+    the first/last turn turns to that side (+1 left) and starts/ends on its arc (no clothoid there): the
+    library's HC0pm, HCpm0 and HCpmpm variants.
     """
+    if (start_curvature or goal_curvature) and not hybrid:
+        raise ValueError("start and goal curvature ±κ are for hybrid-curvature words only")
     half = 0.5 * math.pi
     words: list[list[tuple]] = []
 
@@ -628,14 +715,17 @@ def reeds_shepp_words(hybrid: bool) -> np.ndarray:
         return 1 if hybrid and d_prev != d_next else 0
 
     def turn(side: int, d: int, fixed: float, d_before: int | None, d_after: int | None) -> tuple:
-        ks = 0 if d_before is None else ends(d_before, d)
-        ke = 0 if d_after is None else ends(d, d_after)
+        ks = (2 if start_curvature else 0) if d_before is None else ends(d_before, d)
+        ke = (2 if goal_curvature else 0) if d_after is None else ends(d, d_after)
         return (TURN, side, d, ks, ke, fixed)
+
+    def straight(d: int) -> tuple:
+        return (STRAIGHT, 0, d, 0, 0, -1.0)
 
     for d in (1, -1):
         for s1 in (1, -1):
             for s2 in (1, -1):
-                words.append([turn(s1, d, -1, None, d), (STRAIGHT, 0, d, 0, 0, -1.0), turn(s2, d, -1, d, None)])
+                words.append([turn(s1, d, -1, None, d), straight(d), turn(s2, d, -1, d, None)])
     for s in (1, -1):
         for d1 in (1, -1):
             for d2 in (1, -1):
@@ -645,9 +735,9 @@ def reeds_shepp_words(hybrid: bool) -> np.ndarray:
         for s in (1, -1):
             for s3 in (1, -1):
                 # C|C(pi/2) S C and its reverse C S C(pi/2)|C
-                words.append([turn(s, d, -1, None, -d), turn(-s, -d, half, d, -d), (STRAIGHT, 0, -d, 0, 0, -1.0),
+                words.append([turn(s, d, -1, None, -d), turn(-s, -d, half, d, -d), straight(-d),
                               turn(s3, -d, -1, -d, None)])
-                words.append([turn(s3, d, -1, None, d), (STRAIGHT, 0, d, 0, 0, -1.0), turn(-s, d, half, d, -d),
+                words.append([turn(s3, d, -1, None, d), straight(d), turn(-s, d, half, d, -d),
                               turn(s, -d, -1, d, None)])
     for d in (1, -1):
         for s in (1, -1):
@@ -658,8 +748,20 @@ def reeds_shepp_words(hybrid: bool) -> np.ndarray:
                           turn(-s, -d, -1, -d, None)])
     for d in (1, -1):
         for s in (1, -1):
-            words.append([turn(s, d, -1, None, -d), turn(-s, -d, half, d, -d), (STRAIGHT, 0, -d, 0, 0, -1.0),
-                          turn(s, -d, half, -d, d), turn(-s, d, -1, -d, None)])
+            for s4 in (s, -s):  # the straight an inner or an outer tangent of the middle turns
+                words.append([turn(s, d, -1, None, -d), turn(-s, -d, half, d, -d), straight(-d),
+                              turn(s4, -d, half, -d, d), turn(-s4, d, -1, -d, None)])
+    for d in (1, -1):
+        for s1 in (1, -1):
+            for s2 in (1, -1):
+                # a cusp beside the straight: C|SC, CS|C, C|S|C
+                words.append([turn(s1, d, -1, None, -d), straight(-d), turn(s2, -d, -1, -d, None)])
+                words.append([turn(s1, d, -1, None, d), straight(d), turn(s2, -d, -1, d, None)])
+                words.append([turn(s1, d, -1, None, -d), straight(-d), turn(s2, d, -1, -d, None)])
+    if start_curvature:
+        words = [w for w in words if w[0][E_SIDE] == start_curvature]
+    if goal_curvature:
+        words = [w for w in words if w[-1][E_SIDE] == goal_curvature]
     return make_words(words)
 
 
@@ -686,6 +788,8 @@ class ContinuousCurvatureSteer(CompiledSteer):
 
     #: the word table of the family (see ``make_words``)
     words: np.ndarray
+    #: hybrid curvature (HC): a turn may reverse on its arc, c|A|c (see :func:`reverses_on_arc`)
+    hybrid: bool = False
 
     def __init__(self, turning_radius: float | None = None, kappa: float | None = None, sigma: float = 0.2) -> None:
         if kappa is None:
@@ -701,7 +805,7 @@ class ContinuousCurvatureSteer(CompiledSteer):
         self.kappa = float(kappa)
         self.sigma = float(sigma)
         self._kernel = SteerKernel(cc_distance, cc_interpolate, cc_sample, cc_params(self.kappa, self.sigma,
-                                                                                     self.words))
+                                                                                     self.words, self.hybrid))
 
     def kernel(self) -> SteerKernel:
         return self._kernel
