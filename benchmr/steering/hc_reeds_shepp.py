@@ -41,6 +41,9 @@ class HCReedsSheppSteer(ContinuousCurvatureSteer):
                  start_curvature: object = 0, goal_curvature: object = 0) -> None:
         self.start_curvature = end_curvature(start_curvature, "start_curvature")
         self.goal_curvature = end_curvature(goal_curvature, "goal_curvature")
+        if self.start_curvature or self.goal_curvature:  # the YAML's name, e.g. hcpm_reeds_shepp (+κ, then −κ)
+            code = {0: "0", 1: "p", -1: "m"}
+            self.name = f"hc{code[self.start_curvature]}{code[self.goal_curvature]}_reeds_shepp"
         # with curvature at the ends the curve b->a is not the reversed curve a->b in general
         self.symmetric = self.start_curvature == 0 and self.goal_curvature == 0
         self.words = reeds_shepp_words(True, self.start_curvature, self.goal_curvature)

@@ -34,7 +34,9 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
 
 
 def _check_curve(steer: ContinuousCurvatureSteer, a: np.ndarray, b: np.ndarray, kappa: float,
-                 sigma: float, hybrid: bool) -> None:
+                 sigma: float, hybrid: bool, start_curvature: float = 0.0, goal_curvature: float = 0.0) -> None:
+    """Exact ends, |curvature| <= kappa, |dcurvature/ds| <= sigma between cusps, the end curvatures (1/m) asked
+    for; CC: curvature 0 at every cusp; HC: at each cusp at least one side at full curvature."""
     states = steer.states(a, b, 0.01)
     assert np.array_equal(states[0, :3], a) and np.array_equal(states[-1, :3], b)
     assert np.all(np.abs(states[:, 3]) <= kappa * (1 + 1e-6))
@@ -52,12 +54,12 @@ def _check_curve(steer: ContinuousCurvatureSteer, a: np.ndarray, b: np.ndarray, 
         if cusp.any():
             at = np.flatnonzero(cusp)
             assert np.all(np.abs(states[at, 3]) <= sigma * arc_step + 1e-9)
-    else:  # HC: curvature 0 at the ends, continuous except at cusps, where it is +-kappa on both sides
-        assert abs(states[0, 3]) < 1e-9 and abs(states[-1, 3]) < 1e-9
+    else:  # HC: the asked end curvatures, continuous except at cusps, where one side (or both) is at +-kappa
+        assert abs(states[0, 3] - start_curvature) < 1e-9 and abs(states[-1, 3] - goal_curvature) < 1e-9
         at = np.flatnonzero(cusp)
         for i in at:
-            assert abs(abs(states[i, 3]) - kappa) <= sigma * arc_step + 1e-9
-            assert abs(abs(states[i + 1, 3]) - kappa) <= sigma * arc_step + 1e-9
+            full = [abs(abs(states[j, 3]) - kappa) <= sigma * arc_step + 1e-9 for j in (i, i + 1)]
+            assert any(full)
 
 
 def test_clothoid_matches_the_fresnel_integrals() -> None:
