@@ -19,10 +19,18 @@ Shepp's families: CSC, C|C(π/2)SC, CSC(π/2)|C and C|C(π/2)SC(π/2)|C (one str
 circles in a triangle) in closed form, C|CC|C and CC|CC (two equal middle deflections) by a bracketed root.
 Units: metres and radians; curvature 1/m, sharpness 1/m².
 
+The Reeds-Shepp tables hold every word family the ``steering_functions`` library searches (also a cusp beside
+the straight: C|SC, CS|C, C|S|C); in HC paths a turn between curvature-0 ends (or a start/goal at ±κ) may drive
+its arc back between two cusps at full curvature (c|A|c, :func:`reverses_on_arc`), as the library's irregular
+turns do. ``benchmr/steering/reference_clothoid.py`` searches the same families exhaustively (tests only).
+
 Known limits, measured: two turns joined by a straight need their centres at least 2·x_Ω apart, so forward-only
 (CC-Dubins) U-turns whose lateral offset lies in (2·y_Ω, 2·y_Ω + 2·x_Ω) have only looping words (κ = σ = 0.2,
-offset 10.5 m: 48.2 m against Dubins' 16.2 m; CC-Reeds-Shepp takes a cusp instead: 23.3 m). Single-turn words
-(T, TS, ST), which solve only a set of pose pairs of measure zero, are not in the tables.
+offset 10.5 m: 48.2 m against Dubins' 16.2 m; CC-Reeds-Shepp takes a cusp instead: 23.3 m); the exhaustive search
+confirms that no other CC-Dubins word exists there (tests/steering/test_cc_reference.py), so the loop stays: a
+shorter curve would need turns outside the CC family (e.g. curvature dipping below κ between two turns).
+Single-turn words (T, TS, ST, TT, T|T), which solve only a set of pose pairs of measure zero, are not in the
+tables.
 """
 
 from __future__ import annotations
@@ -58,7 +66,7 @@ SHARED = -2.0
 #: what :func:`solve_word` returns when the word has no solution for either root
 NO_ROOT = -1.0
 #: grid (intervals over [0, π]) on which the CCCC words' middle deflection is bracketed
-CCCC_GRID = 48
+CCCC_GRID = 96
 
 # params layout shared by the CC and HC kernels; P_HYBRID 1 lets a CC turn reverse on its arc (HC only)
 P_KAPPA, P_SIGMA, P_XO, P_YO, P_RADIUS, P_DMIN, P_CLOTHOID, P_HYBRID = 0, 1, 2, 3, 4, 5, 6, 7
@@ -348,11 +356,26 @@ def _middle_offset(word: np.ndarray, params: np.ndarray, u: float) -> tuple:
     return wx, wy, phi
 
 
+# |offset(u)|² of a CCCC word is a trigonometric polynomial of degree 2 in u: five samples over a period give its
+# coefficients (a discrete Fourier transform), the grid's cosines and sines are constants
+_DFT_ANGLES = TWO_PI * np.arange(5) / 5.0
+_DFT = np.vstack((np.cos(_DFT_ANGLES), np.sin(_DFT_ANGLES), np.cos(2 * _DFT_ANGLES), np.sin(2 * _DFT_ANGLES)))
+_GRID_ANGLES = math.pi * np.arange(CCCC_GRID + 1) / CCCC_GRID
+_GRID = np.vstack((np.cos(_GRID_ANGLES), np.sin(_GRID_ANGLES), np.cos(2 * _GRID_ANGLES), np.sin(2 * _GRID_ANGLES)))
+
+
+@njit(cache=True)
+def _trig2(c: np.ndarray, u: float) -> float:
+    cu, su = math.cos(u), math.sin(u)
+    return c[0] + c[1] * cu + c[2] * su + c[3] * (2.0 * cu * cu - 1.0) + c[4] * (2.0 * su * cu)
+
+
 @njit(cache=True)
 def _solve_equal_middle(word: np.ndarray, params: np.ndarray, dx: float, dy: float, dist: float,
                         root: int) -> tuple:
     """Reeds and Shepp's CCCC words (C|CC|C, CC|CC): the two middle turns deflect by the same ``u`` in [0, π].
-    ``|offset(u)| = dist`` is solved by bracketing on a grid and regula falsi; ``root`` picks the bracket.
+    ``|offset(u)|² = dist²`` (a trigonometric polynomial of degree 2 in u, the offset's links turning by ±u and
+    ±2u against each other) is bracketed on a grid and solved by regula falsi; ``root`` picks the bracket.
     Returns ``(ok, heading after the first turn, heading at the start of the last, u)``."""
     reach = 0.0  # |offset(u)| never exceeds the sum of the three links' lengths
     prev = _end_vec(word[0, E_KE], word[0, E_SIDE], word[0, E_DIR], params)
@@ -362,13 +385,19 @@ def _solve_equal_middle(word: np.ndarray, params: np.ndarray, dx: float, dy: flo
         prev = _end_vec(word[e, E_KE], word[e, E_SIDE], word[e, E_DIR], params)
     if dist > reach:
         return False, 0.0, 0.0, 0.0
+    coef = np.zeros(5)
+    for k in range(5):
+        wx, wy, _ = _middle_offset(word, params, _DFT_ANGLES[k])
+        f = wx * wx + wy * wy - dist * dist
+        coef[0] += 0.2 * f
+        for j in range(4):
+            coef[j + 1] += 0.4 * f * _DFT[j, k]
     found = -1
     previous_u, previous_f = 0.0, 0.0
     lo, hi, f_lo, f_hi = 0.0, 0.0, 0.0, 0.0
     for i in range(CCCC_GRID + 1):
-        u = math.pi * i / CCCC_GRID
-        wx, wy, _ = _middle_offset(word, params, u)
-        f = wx * wx + wy * wy - dist * dist
+        u = _GRID_ANGLES[i]
+        f = coef[0] + coef[1] * _GRID[0, i] + coef[2] * _GRID[1, i] + coef[3] * _GRID[2, i] + coef[4] * _GRID[3, i]
         if i > 0 and (f == 0.0 or (f > 0.0) != (previous_f > 0.0)):
             found += 1
             if found == root:
@@ -379,13 +408,13 @@ def _solve_equal_middle(word: np.ndarray, params: np.ndarray, dx: float, dy: flo
         return False, 0.0, 0.0, 0.0
     u = hi
     side = 0
+    scale = max(1.0, dist * dist)
     for _ in range(60):
         if f_hi == f_lo:
             break
         u = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-        wx, wy, _ = _middle_offset(word, params, u)
-        f = wx * wx + wy * wy - dist * dist
-        if abs(f) < 1e-13 * max(1.0, dist * dist) or hi - lo < 1e-15:
+        f = _trig2(coef, u)
+        if abs(f) < 1e-13 * scale or hi - lo < 1e-15:
             break
         if (f > 0.0) == (f_hi > 0.0):
             hi, f_hi = u, f
@@ -700,7 +729,8 @@ def reeds_shepp_words(hybrid: bool, start_curvature: int = 0, goal_curvature: in
 
     CSC in both directions (8 words), CCC with every direction pattern (16: cusps anywhere), C|CC|C and CC|CC
     with equal middle deflections (8, solved numerically in that one unknown), C|C(π/2)SC and its reverse
-    CS C(π/2)|C (16), C|C(π/2)SC(π/2)|C (8: inner and outer tangents), and the cusp beside a straight: C|SC, CS|C and C|S|C (24).
+    CS C(π/2)|C (16), C|C(π/2)SC(π/2)|C (8: inner and outer tangents), and the cusp beside a straight: C|SC,
+    CS|C and C|S|C (24).
 
     ``start_curvature``/``goal_curvature`` (0, +1 or −1, HC only): the curvature at start/goal, 0 or ±κ. At ±κ
     the first/last turn turns to that side (+1 left) and starts/ends on its arc (no clothoid there): the

@@ -231,18 +231,18 @@ class Reference:
         """Deflections of the turns (and placeholders for straights) given the first free one(s), the last from
         the heading equation."""
         values: list = []
-        shared = second
+        shared = second  # the second free deflection, or the shared one of a CCCC word's middle turns
         known = 0.0 * free
         for el in word[:-1]:
             if el.kind == "S":
                 values.append(None)
                 continue
+            v: np.ndarray
             if not values:
                 v = free
-            elif el.fixed == "u":
+            elif el.fixed == "u" or el.fixed is None:
+                assert shared is not None, "a second free deflection only in words without a straight"
                 v = shared
-            elif el.fixed is None:
-                v = second
             else:
                 v = np.full_like(free, float(el.fixed))
             values.append(v)

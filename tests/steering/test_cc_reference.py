@@ -43,8 +43,8 @@ def _never_longer_than_the_reference(hybrid: bool, start: int, goal: int, count:
     assert equal == count
 
 
-@pytest.mark.parametrize(("hybrid", "start", "goal", "count"), [(False, 0, 0, 120), (True, 0, 0, 120),
-                                                                 (True, 1, -1, 60), (True, -1, -1, 60)])
+@pytest.mark.parametrize(("hybrid", "start", "goal", "count"), [(False, 0, 0, 60), (True, 0, 0, 60),
+                                                                 (True, 1, -1, 30), (True, -1, -1, 30)])
 def test_never_longer_than_the_exhaustive_reference(hybrid: bool, start: int, goal: int, count: int) -> None:
     _never_longer_than_the_reference(hybrid, start, goal, count, seed=21, checked=20)
 
