@@ -1,8 +1,9 @@
 """Continuous-curvature Reeds-Shepp curves (Fraichard & Scheuer 2004): curvature 0 at both ends and at every cusp.
 
-The words and their closed-form solution are in :mod:`benchmr.steering.clothoid`; the shortest solved word is
-the curve, its length the distance (m). Start and goal have curvature 0: benchmr's poses carry no curvature
-(Bench-MR also tried start and goal curvature ±κ and kept the shortest; those variants are not built here).
+The words (every family the ``steering_functions`` library searches, also a cusp beside the straight) and their
+closed-form solution are in :mod:`benchmr.steering.clothoid`; the shortest solved word is the curve, its length
+the distance (m). Start and goal have curvature 0, as in the library's CC00 (its only CC-Reeds-Shepp); every cusp
+is at curvature 0 (where the library's curve has a cusp at full curvature, it is not a CC curve).
 """
 
 from __future__ import annotations
