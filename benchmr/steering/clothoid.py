@@ -27,7 +27,7 @@ turns do. ``benchmr/steering/reference_clothoid.py`` searches the same families 
 Known limits, measured: two turns joined by a straight need their centres at least 2·x_Ω apart, so forward-only
 (CC-Dubins) U-turns whose lateral offset lies in (2·y_Ω, 2·y_Ω + 2·x_Ω) have only looping words (κ = σ = 0.2,
 offset 10.5 m: 48.2 m against Dubins' 16.2 m; CC-Reeds-Shepp takes a cusp instead: 18.2 m); the exhaustive search
-confirms that no other CC-Dubins word exists there (tests/steering/test_cc_reference.py), so the loop stays: a
+confirms that every CC-Dubins curve there loops (tests/steering/test_cc_reference.py), so the loop stays: a
 shorter curve would need turns outside the CC family (e.g. curvature dipping below κ between two turns).
 Single-turn words (T, TS, ST, TT, T|T), which solve only a set of pose pairs of measure zero, are not in the
 tables.
