@@ -107,10 +107,16 @@ def check_steer(steer: SteerFunction, pairs: int = 100, area: float = 50.0, seed
         ends.append(_same_pose(curve[0], a) and _same_pose(curve[-1], b))
         distance = steer.distance(a, b)
         distances.append(distance)
-        fine = np.asarray(steer.curve(a, b, min(0.01, max(distance, 1e-9) / 200), 0.0))
+        fine_step = min(0.01, max(distance, 1e-9) / 200)
+        fine = np.asarray(steer.curve(a, b, fine_step, 0.0))
         turns = np.abs(wrap_angles(np.diff(fine[:, 2])))
         measured = float(np.sum(np.hypot(*np.diff(fine[:, :2], axis=0).T)) + steer.heading_weight * np.sum(turns))
-        lengths.append(abs(measured - distance) <= LENGTH_TOLERANCE * max(distance, 1.0))
+        allowance = LENGTH_TOLERANCE * max(distance, 1.0)
+        if isinstance(steer, CompiledSteer) and steer.reverses:  # the polyline cuts each cusp by up to a step
+            kernel = steer.kernel()
+            cusps = np.count_nonzero(np.diff(kernel.sample(a, b, fine_step, 0.0, kernel.params)[:, 3]))
+            allowance += fine_step * cusps
+        lengths.append(abs(measured - distance) <= allowance)
         spacing.append(max_step(curve, rotation_radius) <= step * (1 + 1e-9))
         if steer.symmetric:
             symmetric.append(abs(steer.distance(b, a) - distance) <= 1e-9 * max(distance, 1.0))
