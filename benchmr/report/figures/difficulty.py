@@ -92,8 +92,15 @@ def difficulty_figure(data: ReportData) -> Figure:
     trends = difficulty_trends(data.runs)
     planners = sorted(rows["planner"].unique())
     colours = planner_colours(planners)
-    figure = Figure(figsize=(3.4 * len(measures) + 0.6, 5.6), layout="constrained")
-    axes = figure.subplots(2, len(measures), squeeze=False)
+    width = 3.4 * len(measures) + 0.6
+    stacked = data.width is not None and width > data.width  # a paper column: the measures one below the other
+    if stacked:
+        assert data.width is not None
+        figure = Figure(figsize=(data.width, 2.9 * 2 * len(measures)), layout="constrained")
+        axes = figure.subplots(2 * len(measures), 1, squeeze=False).reshape(len(measures), 2).T
+    else:
+        figure = Figure(figsize=(width, 5.6), layout="constrained")
+        axes = figure.subplots(2, len(measures), squeeze=False)
     wins = succeeded(rows).astype(bool)
     for k, name in enumerate(measures):
         column = f"difficulty.{name}"
@@ -116,8 +123,10 @@ def difficulty_figure(data: ReportData) -> Figure:
             bottom.scatter(good[column].astype(float), good["path_length"].astype(float), s=12, alpha=0.7,
                            color=colours[planner], label=_trend_text(trends, planner, name, "path_length"))
         top.set_ylim(-5, 105)
-        top.set_ylabel("success (%)" if k == 0 else "")
-        bottom.set_ylabel("path length (m)" if k == 0 else "")
+        top.set_ylabel("success (%)" if k == 0 or stacked else "")
+        bottom.set_ylabel("path length (m)" if k == 0 or stacked else "")
+        if stacked:
+            top.set_xlabel(MEASURE_LABELS[name])
         bottom.set_xlabel(MEASURE_LABELS[name])
         for ax in (top, bottom):
             ax.legend(fontsize=6, loc="best", title="Spearman", title_fontsize=6)
