@@ -1,7 +1,7 @@
 # @package _global_
 # Paper Fig. 7 and 8, second half: asymptotically optimal planners on the indoor grids of
 # sweeps/feasible_with_smoothers.yaml, at increasing time limits (Reeds-Shepp), with their anytime progress.
-#   benchmr -m +sweep=anytime_optimizing                        # reduced: 5 x 3 x 6 = 90 runs (6 seeds
+#   benchmr -m +sweep=anytime_optimizing                        # reduced: 6 x 3 x 6 = 108 runs (6 seeds
 #     per limit: 18 points per planner for the Spearman trend, short limits)
 #   benchmr -m +sweep=anytime_optimizing experiment.scale=paper # the paper: 150 x 150, r = 5, 5 seeds (and
 #                                                               #   time_limit=5,10,15,30,45,60 as the sweep axis)
@@ -28,7 +28,7 @@ report:
 hydra:
   sweeper:
     params:
-      planner: rrt_star,informed_rrt_star,sorrt_star,bit_star,rrt_sharp   # after #21: add cforest
+      planner: rrt_star,informed_rrt_star,sorrt_star,bit_star,rrt_sharp,cforest
       time_limit: 0.5,1,2
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:

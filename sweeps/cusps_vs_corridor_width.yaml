@@ -1,7 +1,7 @@
 # @package _global_
 # Paper Fig. 11 (left): cusps, path length, curvature and exact solutions against the corridor width of indoor
 # grids, Reeds-Shepp steering. Reduced scale by default (small maps, short limits, 3 seeds).
-#   benchmr -m +sweep=cusps_vs_corridor_width                       # reduced: 9 x 6 x 5 = 270 runs
+#   benchmr -m +sweep=cusps_vs_corridor_width                       # reduced: 12 x 6 x 5 = 360 runs
 #     (5 seeds per width: 30 points per planner for the Spearman trend)
 #   benchmr -m +sweep=cusps_vs_corridor_width experiment.scale=paper # the paper: 100 x 100, 100 branches, 10 seeds
 experiment:
@@ -28,8 +28,7 @@ hydra:
   sweeper:
     params:
       env.corridor_radius: 3,4,5,6,7,8
-      planner: rrt,rrt_star,informed_rrt_star,bit_star,kpiece,est,sbl,stride,rrt_sharp   # after #21/#22: add
-        #   cforest,spars,spars2
+      planner: rrt,rrt_star,informed_rrt_star,bit_star,kpiece,est,sbl,stride,rrt_sharp,cforest,spars,spars2
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:
   - id: fewer_cusps_in_wider_corridors

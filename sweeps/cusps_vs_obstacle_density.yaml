@@ -1,7 +1,7 @@
 # @package _global_
 # Paper Fig. 11 (right): cusps, path length, curvature and exact solutions against the obstacle density of random
 # outdoor grids, Reeds-Shepp steering. Reduced scale by default.
-#   benchmr -m +sweep=cusps_vs_obstacle_density                       # reduced: 9 x 3 x 8 = 216 runs
+#   benchmr -m +sweep=cusps_vs_obstacle_density                       # reduced: 12 x 3 x 8 = 288 runs
 #     (8 seeds per density: only 3 densities, so more seeds for the trend's 24 points per planner)
 #   benchmr -m +sweep=cusps_vs_obstacle_density experiment.scale=paper # the paper: 100 x 100, 15 s, 10 seeds
 experiment:
@@ -27,8 +27,7 @@ hydra:
   sweeper:
     params:
       env.obstacle_ratio: 0.01,0.02,0.03
-      planner: rrt,rrt_star,informed_rrt_star,bit_star,kpiece,est,sbl,stride,rrt_sharp   # after #21/#22: add
-        #   cforest,spars,spars2
+      planner: rrt,rrt_star,informed_rrt_star,bit_star,kpiece,est,sbl,stride,rrt_sharp,cforest,spars,spars2
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:
   - id: more_cusps_when_denser

@@ -2,7 +2,7 @@
 # Paper Fig. 7 and 8, first half: feasible planners followed by each post-smoother on indoor grids (Reeds-Shepp).
 # Compare with sweeps/anytime_optimizing.yaml (the optimizing planners on the same grids); the report draws the
 # raw and smoothed paths' metrics side by side.
-#   benchmr -m +sweep=feasible_with_smoothers                        # reduced: 7 x 5 x 8 = 280 runs
+#   benchmr -m +sweep=feasible_with_smoothers                        # reduced: 9 x 5 x 8 = 360 runs
 #     (8 paired runs per claim; the feasible planners stop at their first solution, so runs are short)
 #   benchmr -m +sweep=feasible_with_smoothers experiment.scale=paper # the paper: 150 x 150, r = 5, 50 s, 5 seeds
 experiment:
@@ -31,8 +31,7 @@ report:
 hydra:
   sweeper:
     params:
-      planner: rrt,rrt_connect,kpiece,bkpiece,est,sbl,stride   # after #22: add spars,spars2 (the paper's
-                                                                #   feasible set)
+      planner: rrt,rrt_connect,kpiece,bkpiece,est,sbl,stride,spars,spars2   # the paper's feasible set
       smoother: none,shortcut,simplify_max,bspline,reduce_vertices
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:

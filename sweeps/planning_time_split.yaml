@@ -1,10 +1,10 @@
 # @package _global_
 # Paper Fig. 12 (Bench-MR's "Timing Details"): where planning time goes, collision checking, steering and the
-# rest, for RRT, Informed RRT* and the lattice planner MHA* (the paper also has CForest) on indoor grids with the
+# rest, for RRT, Informed RRT*, the lattice planner MHA* and CForest (the paper's four) on indoor grids with the
 # car and Reeds-Shepp steering. The time_split figure draws the shares; the claims test them per run.
 # Scale: a share is measured in every run, and its spread over maps is small, so 10 seeds at short limits detect
 # differences of a tenth of the time; the paper's runs are longer (RRT to its first solution, Informed RRT* 10 s).
-#   benchmr -m +sweep=planning_time_split --dry-run                  # reduced: 3 planners x 10 seeds = 30 runs
+#   benchmr -m +sweep=planning_time_split --dry-run                  # reduced: 4 planners x 10 seeds = 40 runs
 #   benchmr -m +sweep=planning_time_split experiment.scale=paper     # 100 x 100, 100 branches, 10 s, 10 seeds
 experiment:
   name: planning_time_split
@@ -30,7 +30,7 @@ report:
 hydra:
   sweeper:
     params:
-      planner: rrt,informed_rrt_star,mhastar   # after #21: add cforest
+      planner: rrt,informed_rrt_star,mhastar,cforest
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:
   - id: rrt_mostly_collision_checking

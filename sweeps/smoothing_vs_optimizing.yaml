@@ -6,8 +6,8 @@
 # optimizing planners use the whole limit.
 # Scale: the effect at stake is a few per cent of the path length (the issue's reduced run: 121.9 m against
 # 117.8 m, p = 0.15 over 10 maps at 10 s), so the reduced scale buys paired maps, not planning time: 20 seeds at
-# 10 s. The paper: 150 x 150 grids, r = 5, 60 s, 5 seeds (its planners: also CForest).
-#   benchmr -m +sweep=smoothing_vs_optimizing --dry-run                  # reduced: 4 planners x 20 seeds = 80 runs
+# 10 s. The paper: 150 x 150 grids, r = 5, 60 s, 5 seeds (its planners, CForest among them).
+#   benchmr -m +sweep=smoothing_vs_optimizing --dry-run                  # reduced: 5 planners x 20 seeds = 100 runs
 #   benchmr -m +sweep=smoothing_vs_optimizing experiment.scale=paper     # 150 x 150, 60 s, 5 seeds
 experiment:
   name: smoothing_vs_optimizing
@@ -34,7 +34,7 @@ report:
 hydra:
   sweeper:
     params:
-      planner: rrt,informed_rrt_star,bit_star,rrt_sharp   # after #21: add cforest
+      planner: rrt,informed_rrt_star,bit_star,rrt_sharp,cforest
 # Claims: the paper's statements of this figure (paraphrased), tested by the report (benchmr/report/claims.py)
 claims:
   - id: rrt_simplify_max_shorter_than_informed_rrt_star
