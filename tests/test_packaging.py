@@ -14,6 +14,7 @@ import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
@@ -128,6 +129,37 @@ def test_benchmr_installed_from_the_wheel_runs_a_sweep_from_an_empty_folder(whee
     assert short["config"]["experiment"] == {"name": "tiny", "version": 1}
     assert (paper / "outputs" / "sweeps" / "tiny" / "v1" / "report" / "index.md").is_file()  # versioned
     assert sorted(p.name for p in paper.iterdir()) == ["conf", "outputs", "sweeps"]
+
+
+def test_benchmr_choose_installed_from_the_wheel_recommends_for_a_users_ros_map(wheel: Path, tmp_path: Path) -> None:
+    """issue 25's done-when: from an empty folder with a wheel install, a ROS map.yaml + PGM and a YAML footprint
+    made here give recommendation.json, the page and the held-out confirmation, within the budget."""
+    target = tmp_path / "site"
+    install = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--no-index", "-q", "--target",
+                              str(target), str(wheel)], capture_output=True, text=True, timeout=300, check=False)
+    assert install.returncode == 0, install.stderr[-3000:]
+    user = tmp_path / "robot"  # the user's folder: their map and footprint, nothing else
+    user.mkdir()
+    pixels = np.full((40, 60), 254, dtype=np.uint8)  # a 6 m x 4 m room at 0.1 m, a wall from the top
+    pixels[0, :] = pixels[-1, :] = pixels[:, 0] = pixels[:, -1] = 0
+    pixels[0:28, 30] = 0
+    (user / "map.pgm").write_bytes(b"P5\n60 40\n255\n" + pixels.tobytes())
+    (user / "map.yaml").write_text("image: map.pgm\nresolution: 0.1\norigin: [-1.0, -2.0, 0.0]\nnegate: 0\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    (user / "footprint.yaml").write_text("footprint: [[0.15, 0.1], [-0.15, 0.1], [-0.15, -0.1], [0.15, -0.1]]\n")
+    environment = {k: v for k, v in os.environ.items() if not k.startswith("BENCHMR_")}
+    environment["PYTHONPATH"] = str(target)
+    budget_s = 120.0
+    done = subprocess.run([sys.executable, "-m", "benchmr.choose", "map=./map.yaml", "robot.footprint=./footprint.yaml",
+                           "robot.turning_radius=0.3", "budget_minutes=2", "pairs=3", "held_out=2", "seeds=1",
+                           "planners=[rrt,rrt_star]", "smoothers=[none]", "cores=2"],
+                          cwd=user, env=environment, capture_output=True, text=True, timeout=1200, check=False)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    output = user / "outputs" / "choose" / "map"
+    result = json.loads((output / "recommendation.json").read_text())
+    assert result["elapsed_s"] <= budget_s  # the command's own clock: it stops its sweeps at the budget
+    assert "confirmation" in result and "Held-out confirmation" in (output / "index.html").read_text()
+    assert {s["split"] for s in result["scenarios"]} == {"choose", "held_out"}
 
 
 # ---- where configs are found (the development install) --------------------------------------------------------------
