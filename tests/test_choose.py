@@ -149,3 +149,20 @@ def test_maps_by_kind() -> None:
         map_overrides(parse_arguments(["map=berlin_0_256"]))
     with pytest.raises(ChooseError, match=r"expected a ROS map\.yaml"):
         map_overrides(parse_arguments(["map=./notes.txt"]))
+
+
+def test_a_smoothed_candidates_runs_without_a_path_count_as_its_failures(tmp_path: Path) -> None:
+    """Every counted run is one row of its candidate: a run configured with a smoother whose planner found nothing
+    (no smoothed path) is a failure of that candidate, not left out (which inflated its success share)."""
+    from report.report_records import write_sweep
+
+    from benchmr.choose import result_rows
+    from benchmr.report.runs_table import collect, counted, succeeded, variant_view
+
+    sweep = write_sweep(tmp_path / "sweep")
+    runs, _ = collect(sweep)
+    raw = counted(runs[runs["variant"] == "raw"])
+    assert (raw["smoother"] == "shortcut").all() and not succeeded(raw).all()  # some runs found no path
+    rows = result_rows(sweep)
+    assert len(rows) == len(raw) and set(rows["run_id"]) == set(raw["run_id"])
+    assert rows["success"].sum() == succeeded(variant_view(runs, "smoothed")).sum() < len(rows)
