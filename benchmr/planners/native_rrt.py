@@ -156,8 +156,9 @@ def specialized_grow(steer: SteerKernel, collision: CollisionKernel) -> Any:
 
 def specialized_core(steer: SteerKernel, collision: CollisionKernel) -> Any:
     """The module of :func:`specialized_grow` (``rrt_core`` itself for its own kernels)."""
-    return specialized_module(rrt_core, ["benchmr.steering.dubins", "benchmr.steering.reeds_shepp"], steer,
-                              collision, spec_prefix="benchmr_native_rrt")
+    return specialized_module(rrt_core, ["benchmr.search.heap", "benchmr.steering.dubins",
+                                         "benchmr.steering.reeds_shepp"], steer, collision,
+                              spec_prefix="benchmr_native_rrt")
 
 
 def specialized_module(core: ModuleType, dependencies: list[str], steer: SteerKernel, collision: CollisionKernel,

@@ -22,6 +22,7 @@ from numba import njit
 from benchmr.collision.grid import _point_pose_free as POSE_FREE
 from benchmr.planners import cycles
 from benchmr.sampling.halton import PRIMES, radical_inverse
+from benchmr.search.heap import heap_pop, heap_push
 from benchmr.steering.dubins import dubins_distance
 from benchmr.steering.linear import linear_distance as DISTANCE
 from benchmr.steering.linear import linear_interpolate as INTERPOLATE
@@ -252,13 +253,13 @@ def near_nodes(poses: np.ndarray, query: np.ndarray, k: int, limit: float, param
                             if n_heap == heap_lb.shape[0]:
                                 heap_lb = grown_floats(heap_lb, 2 * n_heap)
                                 heap_node = grown_ints(heap_node, 2 * n_heap, -1)
-                            n_heap = _heap_push(heap_lb, heap_node, n_heap, lb, node)
+                            n_heap = heap_push(heap_lb, heap_node, n_heap, lb, node)
                     node = cell_next[node]
         ring = _ring_bound(query, bounds, side, ci, cj, r)
         # every node not yet visited has a lower bound >= ring: measure the candidates below it, least bound first
         while n_heap > 0 and heap_lb[0] < ring and heap_lb[0] < bound:
             node = heap_node[0]
-            n_heap = _heap_pop(heap_lb, heap_node, n_heap)
+            _, _, n_heap = heap_pop(heap_lb, heap_node, n_heap)
             if metric != 0 and metric_bound(metric, poses[node], query, metric_params) >= bound:
                 continue
             d = _distance(poses[node], query, params, counters)
@@ -939,41 +940,6 @@ def sst_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, s
 
 
 @njit(cache=True)
-def _heap_push(keys: np.ndarray, items: np.ndarray, size: int, key: float, item: int) -> int:
-    i = size
-    keys[i] = key
-    items[i] = item
-    while i > 0:
-        up = (i - 1) // 2
-        if keys[up] <= keys[i]:
-            break
-        keys[up], keys[i] = keys[i], keys[up]
-        items[up], items[i] = items[i], items[up]
-        i = up
-    return size + 1
-
-
-@njit(cache=True)
-def _heap_pop(keys: np.ndarray, items: np.ndarray, size: int) -> int:
-    """Remove the top (least key) of a heap of ``size``; returns the new size."""
-    size -= 1
-    keys[0] = keys[size]
-    items[0] = items[size]
-    i = 0
-    while True:
-        left, smallest = 2 * i + 1, i
-        if left < size and keys[left] < keys[smallest]:
-            smallest = left
-        if left + 1 < size and keys[left + 1] < keys[smallest]:
-            smallest = left + 1
-        if smallest == i:
-            return size
-        keys[smallest], keys[i] = keys[i], keys[smallest]
-        items[smallest], items[i] = items[i], items[smallest]
-        i = smallest
-
-
-@njit(cache=True)
 def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple, start: np.ndarray,
                goal: np.ndarray, bounds: np.ndarray, tolerance: np.ndarray, step: float, rotation_radius: float,
                extension: float, goal_bias: float, radius: float, heading_weight: float, metric: int,
@@ -1105,12 +1071,12 @@ def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple,
             if h_size >= h_keys.shape[0]:
                 h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
                 h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
-            h_size = _heap_push(h_keys, h_items, h_size, lmc[node] + heuristic[node], node)
+            h_size = heap_push(h_keys, h_items, h_size, lmc[node] + heuristic[node], node)
         # replanning: make the promising vertices consistent, least key first (never cut short by the clock, so
         # that the returned path is consistent)
         while h_size > 0 and h_keys[0] < best_cost:
             key, v = h_keys[0], h_items[0]
-            h_size = _heap_pop(h_keys, h_items, h_size)
+            _, _, h_size = heap_pop(h_keys, h_items, h_size)
             if g[v] == lmc[v] or key != lmc[v] + heuristic[v]:
                 continue  # a stale entry
             g[v] = lmc[v]
@@ -1127,7 +1093,7 @@ def sharp_grow(steer_params: np.ndarray, symmetric: bool, collision_args: tuple,
                     if h_size >= h_keys.shape[0]:
                         h_keys = grown_floats(h_keys, 2 * h_keys.shape[0])
                         h_items = grown_ints(h_items, 2 * h_items.shape[0], 0)
-                    h_size = _heap_push(h_keys, h_items, h_size, through + heuristic[w], w)
+                    h_size = heap_push(h_keys, h_items, h_size, through + heuristic[w], w)
                 e = e_next[e]
     counters[NODES] = count
     counters[BEST] = best_node
